@@ -48,7 +48,7 @@ from render.camera import NCLT_CAM5_FOCAL_HALF  # noqa: E402
 
 def _step_for(world, session: str, frames: int) -> float:
     """Frame spacing giving about ``frames`` frames on ``session``'s route."""
-    length = float(worlds.session_track(world, session, step=1.0).s[-1])
+    length = float(worlds.session_track(world, session, step=1.0).along_m[-1])
     return max(0.05, length / max(1, frames - 1))
 
 

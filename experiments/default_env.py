@@ -193,7 +193,7 @@ def default_tables(
     tables.parent.mkdir(parents=True, exist_ok=True)
     tmp = tables.with_name(f".{tables.name}.tmp{os.getpid()}")
     with open(tmp, "wb") as fh:
-        np.savez(fh, s=table.s, place=table.place, scores=table.scores, route_s=route.s,
+        np.savez(fh, s=table.along_m, place=table.place, scores=table.scores, route_s=route.along_m,
                  route_place=route.place, num_classes=np.int64(route.num_classes))  # fmt: skip
     os.replace(tmp, tables)
     return table, route

@@ -101,17 +101,17 @@ def _frames(exp, role: str):
 def plot_overlays(exp, path: Path, places: int = 2) -> Path:
     """S2Gs (with merging) of the same along-track places in every session."""
     ref = exp.tables[exp.cfg.train_session]
-    spots = [ref.s[-1] * (k + 1) / (places + 1) for k in range(places)]
+    spots = [ref.along_m[-1] * (k + 1) / (places + 1) for k in range(places)]
     fig, axes = plt.subplots(places, len(exp.roles), figsize=(2.2 * len(exp.roles), 2.9 * places), squeeze=False)
     for r, s in enumerate(spots):
         for c, role in enumerate(exp.roles):
             t = exp.tables[role]
-            i = int(np.argmin(np.abs(t.s - s)))
+            i = int(np.argmin(np.abs(t.along_m - s)))
             item = exp.datasets[(role, True)].items[i]
             ids = read_label_png(_frames(exp, role)[i].label_path)
             ax = axes[r, c]
             ax.imshow(draw_overlay(ids, item.graph))
-            ax.set_title(f"{role} s={t.s[i]:.0f} m\n{item.graph.num_nodes} nodes", fontsize=8)
+            ax.set_title(f"{role} s={t.along_m[i]:.0f} m\n{item.graph.num_nodes} nodes", fontsize=8)
             ax.axis("off")
     fig.suptitle("S2G of the same places across seasons (with region merging)", fontsize=10)
     return save_figure(fig, path)

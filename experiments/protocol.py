@@ -72,22 +72,22 @@ class SessionTable:
         name: session role (``EX``, ``WI``, ...).
         utime: (N,) int64 frame times, microseconds.
         xy: (N, 2) float64 positions, metres.
-        s: (N,) float64 along-track distance travelled, metres (from ``xy``).
+        along_m: (N,) float64 along-track distance travelled, metres (from ``xy``).
         place: (N,) int64 place class under the training grid.
     """
 
     name: str
     utime: np.ndarray
     xy: np.ndarray
-    s: np.ndarray
+    along_m: np.ndarray
     place: np.ndarray
 
     def __len__(self) -> int:
-        return int(self.s.size)
+        return int(self.along_m.size)
 
 
 def session_table(name: str, utime: np.ndarray, xy: np.ndarray, place: np.ndarray) -> SessionTable:
-    """Build a :class:`SessionTable`; ``s`` is the cumulative path length of ``xy``."""
+    """Build a :class:`SessionTable`; ``along_m`` is the cumulative path length of ``xy``."""
     xy = np.asarray(xy, dtype=np.float64)[:, :2]
     return SessionTable(name, np.asarray(utime, np.int64), xy, along_track(xy), np.asarray(place, np.int64))
 
@@ -109,8 +109,8 @@ def make_env(
         cfg: experiment config (horizon, actions, filter).
     """
     c = test_scores.shape[1]
-    table = ViewTable(test.s, test.place, test_scores)
-    rmap = RouteMap(route.s, route.place, c)
+    table = ViewTable(test.along_m, test.place, test_scores)
+    rmap = RouteMap(route.along_m, route.place, c)
     return ActiveLocalizationEnv(
         table, rmap, filter_config=filter_config(cfg), horizon=cfg.steps_per_episode, num_actions=cfg.n_actions
     )

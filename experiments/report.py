@@ -161,7 +161,7 @@ def _data(exp: Experiment) -> dict:
     sessions = {}
     for r in exp.roles:
         t = exp.tables[r]
-        sessions[r] = {"session": exp.src.sessions[r], "frames": len(t), "route_m": round(float(t.s[-1]), 3),
+        sessions[r] = {"session": exp.src.sessions[r], "frames": len(t), "route_m": round(float(t.along_m[-1]), 3),
                        "classes_visited": int(np.unique(t.place).size)}  # fmt: skip
     return {"source": exp.src.kind, "meta": exp.src.meta, "sessions": sessions,
             "num_classes": exp.grid.num_classes, "grid": exp.grid.to_dict()}  # fmt: skip

@@ -328,8 +328,8 @@ class Experiment:
             desc = json.dumps({"nnql": ncfg.__dict__, "episodes": cfg.nnql_episodes, "seed": seed,
                                "steps": cfg.steps_per_episode, "actions": cfg.n_actions,
                                "particles": cfg.n_particles, "noise": cfg.motion_noise_m}, sort_keys=True)  # fmt: skip
-            key = digest_arrays(sc, tab.s, tab.place, extra=desc + code_version(s3g.env, s3g.particle_filter, s3g.planner))
-            specs.append(((meth, f, mg, m), key, (sc, tab.s, tab.place, cfg.to_dict(), ncfg.__dict__, seed)))
+            key = digest_arrays(sc, tab.along_m, tab.place, extra=desc + code_version(s3g.env, s3g.particle_filter, s3g.planner))
+            specs.append(((meth, f, mg, m), key, (sc, tab.along_m, tab.place, cfg.to_dict(), ncfg.__dict__, seed)))
         todo = [sp for sp in specs if not self.pipe.is_cached("planners", sp[1])]
         for sp in specs:
             if sp[1] not in {t[1] for t in todo}:
@@ -381,7 +381,7 @@ class Experiment:
         parts.append(code_version(s3g.env, s3g.episodes, s3g.particle_filter, s3g.planner))
         proto = cfg.stage_key("seed", "episodes_per_pair", "steps_per_episode", "n_actions", "n_particles",
                               "motion_noise_m", "fixed_step_m", "pairs")  # fmt: skip
-        key = digest_arrays(*[self.tables[r].s for r in self.roles], extra="|".join(parts) + proto)
+        key = digest_arrays(*[self.tables[r].along_m for r in self.roles], extra="|".join(parts) + proto)
 
         def build(out: Path) -> None:
             jobs = []

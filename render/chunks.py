@@ -85,7 +85,7 @@ def session_frames(world, session: str, step: float, camera: CameraSpec) -> Sess
 
     spec = world.session(session)
     track = worlds.session_track(world, session, step=step)
-    n = len(track.s)
+    n = len(track.along_m)
     height = np.full(n, camera.mount_height) if camera.mount_height is not None else np.asarray(track.height)
     pitch = np.full(n, camera.mount_pitch) if camera.mount_pitch is not None else np.asarray(track.pitch)
     xy = np.asarray(track.xy, dtype=np.float64)
@@ -94,7 +94,7 @@ def session_frames(world, session: str, step: float, camera: CameraSpec) -> Sess
         CameraPose(float(xy[i, 0]), float(xy[i, 1]), float(height[i]), float(heading[i]), float(pitch[i]))
         for i in range(n)
     )
-    utimes = frame_utimes(session_start_utime(spec.date), track.s)
+    utimes = frame_utimes(session_start_utime(spec.date), track.along_m)
     return SessionFrames(utimes, poses, world_to_ned(xy, height, heading, pitch))
 
 

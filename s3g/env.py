@@ -91,7 +91,7 @@ class ActiveLocalizationEnv(gym.Env):
         self.action_space = gym.spaces.Discrete(int(num_actions))
         # Start frames leave room for horizon maximal moves (see s3g.episodes).
         reach = self.horizon * num_actions * self.step_m
-        self._starts = np.flatnonzero(table.s <= table.s[-1] - reach)
+        self._starts = np.flatnonzero(table.along_m <= table.along_m[-1] - reach)
         if self._starts.size == 0:
             self._starts = np.array([0])
         self._pos = 0.0
@@ -124,7 +124,7 @@ class ActiveLocalizationEnv(gym.Env):
         else:
             start = int(self._starts[rng.integers(self._starts.size)])
         self._frame = start
-        self._pos = float(self.table.s[start])
+        self._pos = float(self.table.along_m[start])
         self._t = 0
         self.filter.reset(rng)
         self.filter.update(self._meas[start])
@@ -138,7 +138,7 @@ class ActiveLocalizationEnv(gym.Env):
         if self._t >= self.horizon:
             raise RuntimeError("step: episode is over; call reset()")
         rng = self.np_random
-        target = min(self._pos + (int(action) + 1) * self.step_m, float(self.table.s[-1]))
+        target = min(self._pos + (int(action) + 1) * self.step_m, float(self.table.along_m[-1]))
         travelled = target - self._pos
         self._pos = target
         self._frame = self.table.nearest(target)

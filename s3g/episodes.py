@@ -51,42 +51,42 @@ class ViewTable:
     """One test session, precomputed per frame so that episodes never run a classifier.
 
     Attributes:
-        s: (N,) float64 along-track position of each frame, metres, non-decreasing.
+        along_m: (N,) float64 along-track position of each frame, metres, non-decreasing.
         place: (N,) int64 ground-truth place class of each frame.
         scores: (N, C) float32 classifier class probabilities (or any scores, higher
             is more likely; the ``"bayes"`` filter mode needs probabilities).
         rr: (N, C) float32 reciprocal-rank vectors of ``scores``, derived.
     """
 
-    s: np.ndarray
+    along_m: np.ndarray
     place: np.ndarray
     scores: np.ndarray
     rr: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
-        s = np.ascontiguousarray(self.s, dtype=np.float64)
+        s = np.ascontiguousarray(self.along_m, dtype=np.float64)
         place = np.ascontiguousarray(self.place, dtype=np.int64)
         scores = np.ascontiguousarray(self.scores, dtype=np.float32)
         if s.ndim != 1 or s.size == 0:
-            raise ValueError(f"ViewTable.s: expected a non-empty (N,) array, got shape {s.shape}")
+            raise ValueError(f"ViewTable.along_m: expected a non-empty (N,) array, got shape {s.shape}")
         if place.shape != s.shape:
             raise ValueError(f"ViewTable.place: shape {place.shape} does not match s {s.shape}")
         if scores.ndim != 2 or scores.shape[0] != s.size:
             raise ValueError(f"ViewTable.scores: expected ({s.size}, C), got shape {scores.shape}")
         if not np.all(np.isfinite(s)) or np.any(np.diff(s) < 0):
-            raise ValueError("ViewTable.s: must be finite and non-decreasing")
+            raise ValueError("ViewTable.along_m: must be finite and non-decreasing")
         if place.min() < 0 or place.max() >= scores.shape[1]:
             raise ValueError(
                 f"ViewTable.place: values must lie in 0..{scores.shape[1] - 1}, "
                 f"got {place.min()}..{place.max()}"
             )
-        object.__setattr__(self, "s", s)
+        object.__setattr__(self, "along_m", s)
         object.__setattr__(self, "place", place)
         object.__setattr__(self, "scores", scores)
         object.__setattr__(self, "rr", reciprocal_rank(scores))
 
     def __len__(self) -> int:
-        return int(self.s.size)
+        return int(self.along_m.size)
 
     @property
     def num_classes(self) -> int:
@@ -95,12 +95,12 @@ class ViewTable:
 
     def nearest(self, x: float) -> int:
         """Index of the frame whose along-track position is nearest ``x`` metres."""
-        j = int(np.searchsorted(self.s, x))
+        j = int(np.searchsorted(self.along_m, x))
         if j <= 0:
             return 0
-        if j >= self.s.size:
-            return self.s.size - 1
-        return j if self.s[j] - x < x - self.s[j - 1] else j - 1
+        if j >= self.along_m.size:
+            return self.along_m.size - 1
+        return j if self.along_m[j] - x < x - self.along_m[j - 1] else j - 1
 
 
 class Policy(Protocol):

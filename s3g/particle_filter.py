@@ -27,7 +27,7 @@ after every update by default (``resample_threshold=1.0``).
 
 Example:
     >>> import numpy as np
-    >>> route = RouteMap(s=np.arange(10.0), place=np.array([0] * 5 + [1] * 5), num_classes=2)
+    >>> route = RouteMap(along_m=np.arange(10.0), place=np.array([0] * 5 + [1] * 5), num_classes=2)
     >>> pf = ParticleFilter(route, FilterConfig(num_particles=100))
     >>> pf.reset(np.random.default_rng(0))
     >>> pf.update(np.array([0.5, 1.0], dtype=np.float32))
@@ -52,7 +52,7 @@ class RouteMap:
     """The map route as the filter sees it: place class by along-track distance.
 
     Attributes:
-        s: (M,) float64 along-track distance of each map frame, metres, non-decreasing.
+        along_m: (M,) float64 along-track distance of each map frame, metres, non-decreasing.
         place: (M,) int64 place class of each map frame, in ``0..num_classes-1``.
         num_classes: C, the classifier's number of classes.
         resolution: grid step of the class lookup, metres (coarsened so that the
@@ -63,7 +63,7 @@ class RouteMap:
     ``resolution / 2``. Distances outside the route take the end frames' classes.
     """
 
-    s: np.ndarray
+    along_m: np.ndarray
     place: np.ndarray
     num_classes: int
     resolution: float = 0.05
@@ -71,20 +71,20 @@ class RouteMap:
     _inv_res: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        s = np.ascontiguousarray(self.s, dtype=np.float64)
+        s = np.ascontiguousarray(self.along_m, dtype=np.float64)
         place = np.ascontiguousarray(self.place, dtype=np.int64)
         if s.ndim != 1 or s.size == 0:
-            raise ValueError(f"RouteMap.s: expected a non-empty (M,) array, got shape {s.shape}")
+            raise ValueError(f"RouteMap.along_m: expected a non-empty (M,) array, got shape {s.shape}")
         if place.shape != s.shape:
             raise ValueError(f"RouteMap.place: shape {place.shape} does not match s {s.shape}")
         if not np.all(np.isfinite(s)) or np.any(np.diff(s) < 0):
-            raise ValueError("RouteMap.s: must be finite and non-decreasing")
+            raise ValueError("RouteMap.along_m: must be finite and non-decreasing")
         if self.num_classes < 1 or place.min() < 0 or place.max() >= self.num_classes:
             raise ValueError(
                 f"RouteMap.place: values must lie in 0..{self.num_classes - 1}, "
                 f"got {place.min()}..{place.max()}"
             )
-        object.__setattr__(self, "s", s)
+        object.__setattr__(self, "along_m", s)
         object.__setattr__(self, "place", place)
         # Nearest-frame class sampled on a uniform grid: one multiply and one gather per
         # lookup instead of a binary search, which is 10x slower on unsorted particles.
@@ -97,11 +97,11 @@ class RouteMap:
     @property
     def length(self) -> float:
         """Route length ``s[-1] - s[0]``, metres."""
-        return float(self.s[-1] - self.s[0])
+        return float(self.along_m[-1] - self.along_m[0])
 
     def place_at(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Place class (N,) int64 of the map frame nearest each distance in ``x`` (N,) metres."""
-        cell = ((np.asarray(x, dtype=np.float64) - self.s[0]) * self._inv_res).astype(np.int64)
+        cell = ((np.asarray(x, dtype=np.float64) - self.along_m[0]) * self._inv_res).astype(np.int64)
         return np.take(self._lut, cell, mode="clip", out=out)
 
 
@@ -177,7 +177,7 @@ class ParticleFilter:
         self.x = np.zeros(n, dtype=np.float64)
         self.w = np.full(n, 1.0 / n)
         self.place = np.zeros(n, dtype=np.int64)
-        self._lo, self._hi = float(route.s[0]), float(route.s[-1])
+        self._lo, self._hi = float(route.along_m[0]), float(route.along_m[-1])
         self._buf = np.empty(n, dtype=np.float64)
         self._cum = np.empty(n, dtype=np.float64)
         self._pointers = np.empty(n, dtype=np.float64)

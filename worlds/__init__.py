@@ -5,7 +5,7 @@ Example:
     >>> world = generate_world(WorldConfig.preset("tiny"), seed=0)
     >>> scene = build_scene(world, "WI")
     >>> track = session_track(world, "WI", step=1.0)
-    >>> bool(track.s[1] - track.s[0] == 1.0)
+    >>> bool(track.along_m[1] - track.along_m[0] == 1.0)
     True
 """
 

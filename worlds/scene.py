@@ -87,14 +87,14 @@ class Track:
     """The camera trajectory of one session, one row per frame.
 
     Attributes:
-        s: (N,) float64 nominal along-route distance, metres (0, step, 2*step, ...).
+        along_m: (N,) float64 nominal along-route distance, metres (0, step, 2*step, ...).
         xy: (N, 2) float64 camera position, world metres (with the session's drift).
         heading: (N,) float64 camera yaw, radians.
         height: (N,) float64 camera height above ground, metres.
         pitch: (N,) float64 camera pitch, radians, positive looking up.
     """
 
-    s: np.ndarray
+    along_m: np.ndarray
     xy: np.ndarray
     heading: np.ndarray
     height: np.ndarray

@@ -70,6 +70,6 @@ def session_track(world, session_name: str, step: float = 1.0) -> Track:
     dlat = np.interp(s, grid, np.gradient(lat))
     yaw = heading + np.arctan(dlat) + np.interp(s, grid, yaw_j)
     return Track(
-        s=s, xy=pos, heading=np.arctan2(np.sin(yaw), np.cos(yaw)),
+        along_m=s, xy=pos, heading=np.arctan2(np.sin(yaw), np.cos(yaw)),
         height=spec.camera_height + np.interp(s, grid, h_j), pitch=spec.camera_pitch + np.interp(s, grid, p_j),
     )  # fmt: skip

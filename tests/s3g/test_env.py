@@ -51,7 +51,7 @@ def test_episode_protocol(env):
     np.testing.assert_allclose(info["belief"].sum(), 1.0)
     np.testing.assert_allclose(np.sort(obs)[::-1], 1.0 / np.arange(1, obs.size + 1), rtol=1e-6)
     start = info["position"]
-    assert start <= env.table.s[-1] - 100.0  # room for ten 10 m moves
+    assert start <= env.table.along_m[-1] - 100.0  # room for ten 10 m moves
     moves = [9, 0, 4, 9, 2, 9, 9, 1, 5, 3]
     for i, a in enumerate(moves):
         obs, reward, terminated, truncated, info = env.step(a)
@@ -97,12 +97,12 @@ def test_short_route_clamps_at_the_end():
     assert info["frame"] == 0
     for _ in range(10):
         obs, r, term, _, info = env.step(9)
-    assert info["position"] == pytest.approx(table.s[-1]) and term
+    assert info["position"] == pytest.approx(table.along_m[-1]) and term
 
 
 def test_start_frame_option_and_bad_value(env):
     _, info = env.reset(seed=0, options={"start_frame": 5})
-    assert info["frame"] == 5 and info["position"] == env.table.s[5]
+    assert info["frame"] == 5 and info["position"] == env.table.along_m[5]
     with pytest.raises(ValueError, match="start_frame"):
         env.reset(options={"start_frame": 10_000})
 
@@ -196,7 +196,7 @@ def test_env_from_dataset_on_disk(dataset):
               cache_dir=dataset / "cache", progress=False)  # fmt: skip
     table, route = tables_from_dataset(**kw)
     assert len(table) == 90 and route.num_classes == 6 and table.num_classes == 6
-    assert table.s[0] == 0.0 and 170 < table.s[-1] < 185  # path length of the poses
+    assert table.along_m[0] == 0.0 and 170 < table.along_m[-1] < 185  # path length of the poses
     assert set(np.unique(table.place).tolist()) == set(range(6))
     env = gym.make(s3g.ENV_ID, **kw)
     check_env(env.unwrapped, skip_render_check=True)

@@ -118,7 +118,7 @@ def _run_filter(route, table, starts, rng, mode="additive", moves=10, step=5.0):
     hits = []
     for start in starts:
         pf.reset(rng)
-        pos = table.s[start]
+        pos = table.along_m[start]
         pf.update(meas[start])
         pf.maybe_resample(rng)
         for _ in range(moves):
@@ -130,7 +130,7 @@ def _run_filter(route, table, starts, rng, mode="additive", moves=10, step=5.0):
 
 def test_converges_with_oracle_classifier():
     route = _route(300)
-    table = ViewTable(route.s, route.place, np.eye(route.num_classes, dtype=np.float32)[route.place])
+    table = ViewTable(route.along_m, route.place, np.eye(route.num_classes, dtype=np.float32)[route.place])
     rng = np.random.default_rng(5)
     acc = _run_filter(route, table, rng.integers(0, 240, size=30), rng)
     assert acc >= 0.95
@@ -141,9 +141,9 @@ def test_converges_with_noisy_classifier(mode):
     route = _route(300)
     c = route.num_classes
     rng = np.random.default_rng(6)
-    logits = 1.2 * np.eye(c)[route.place] + rng.normal(0.0, 1.0, size=(route.s.size, c))
+    logits = 1.2 * np.eye(c)[route.place] + rng.normal(0.0, 1.0, size=(route.along_m.size, c))
     probs = np.exp(logits) / np.exp(logits).sum(axis=1, keepdims=True)
-    table = ViewTable(route.s, route.place, probs.astype(np.float32))
+    table = ViewTable(route.along_m, route.place, probs.astype(np.float32))
     single = float(np.mean(np.argmax(probs, axis=1) == route.place))
     assert 0.2 < single < 0.6  # the single view is unreliable
     acc = _run_filter(route, table, rng.integers(0, 240, size=40), rng, mode=mode)

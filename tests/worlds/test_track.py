@@ -9,8 +9,8 @@ from worlds.track import nominal_poses
 
 def test_track_spacing_and_shapes(tiny):
     tr = session_track(tiny, "WI", step=0.5)
-    n = len(tr.s)
-    assert np.allclose(np.diff(tr.s), 0.5) and tr.s[0] == 0.0
+    n = len(tr.along_m)
+    assert np.allclose(np.diff(tr.along_m), 0.5) and tr.along_m[0] == 0.0
     assert tr.xy.shape == (n, 2) and tr.heading.shape == tr.height.shape == tr.pitch.shape == (n,)
     coarse = session_track(tiny, "WI", step=1.0)
     # Noise lives on a fixed grid along the route: the two steps agree where samples coincide.
@@ -22,7 +22,7 @@ def test_drift_statistics_and_same_place(campus):
     lat = {}
     for name in campus.session_names:
         tr = session_track(campus, name)
-        assert np.array_equal(tr.s, s0)
+        assert np.array_equal(tr.along_m, s0)
         normal = np.stack([-np.sin(hd0), np.cos(hd0)], axis=1)
         off = tr.xy - xy0
         lat[name] = np.sum(off * normal, axis=1)
