@@ -33,40 +33,10 @@ from render.camera import CameraPose, CameraSpec
 from render.chunks import session_frames
 from render.files import atomic_write_text
 from render.occlusion import render_session
-from worlds.appearance import material_rgba
-from worlds.dynamic import bicycle_pieces, car_pieces, person_pieces
-from worlds.primitives import merge
-from worlds.scene import GroundMap, MeshPart, Scene
-from worlds.seeding import factor_rng
-from worlds.track import nominal_poses
+from worlds.occluders import SLOT_M, OccluderSpec, lead_vehicle_scene, occluded_scene, occluder_parts
 
 __all__ = ["OccluderSpec", "DriftSpec", "Variant", "occluder_parts", "lead_vehicle_scene", "drifted_poses", "pose_drift",
            "drift_csv_path", "read_drift_csv", "render_variant", "SLOT_M"]  # fmt: skip
-
-#: Spacing of occluder slots along the route, metres (two slots per station, one each side).
-SLOT_M = 3.0
-_KINDS = ("car", "person", "bicycle")
-_HALF_WIDTH = {"car": 0.93, "person": 0.25, "bicycle": 0.1}
-
-
-@dataclass(frozen=True)
-class OccluderSpec:
-    """Occluders of one occlusion level.
-
-    Attributes:
-        density: occluders per 100 m of route (both sides together); at most 200 / SLOT_M = 66.7
-            (every slot filled).
-        gap: clearance between the camera's drift band and an occluder's near side, metres.
-        mix: relative frequency of (car, person, bicycle).
-        lead_gap: with a value, a car drives this many metres ahead of the camera (its rear
-            to the camera), along the camera's heading; None: no lead vehicle.
-    """
-
-    density: float
-    gap: float
-    mix: tuple[float, float, float] = (0.5, 0.35, 0.15)
-    lead_gap: float | None = None
-
 
 @dataclass(frozen=True)
 class DriftSpec:
@@ -108,68 +78,6 @@ class Variant:
     def key(self) -> str:
         """Canonical JSON of the variant (its render cache key, with camera and step)."""
         return json.dumps(asdict(self), sort_keys=True)
-
-
-def occluder_parts(world, spec, occ: OccluderSpec, key: str) -> tuple[MeshPart, ...]:
-    """Meshes of the occluders of ``occ`` along ``world``'s route, coloured for session ``spec``.
-
-    Args:
-        world: the world (its root seed and route).
-        spec: the session they appear in (colours; its ``lateral_drift_max`` is the band kept clear).
-        occ: density and gap.
-        key: seed key, the same for every level of a sweep (e.g. the base session's name).
-    """
-    s, xy, heading = nominal_poses(world, SLOT_M)
-    n = 2 * len(s)
-    rng = factor_rng(world.seed, "stress", "occluders", key)
-    # Every draw is made for every slot, so the level (density, gap) never shifts another slot's draws.
-    u, kind_u, along = rng.random(n), rng.random(n), rng.uniform(-0.4, 0.4, n) * SLOT_M
-    flip, colour, height = rng.random(n) < 0.5, rng.integers(0, 12, n), rng.uniform(1.55, 1.9, n)
-    if occ.density <= 0:
-        return ()
-    rate = min(1.0, occ.density * SLOT_M / 200.0)
-    cum = np.cumsum(np.asarray(occ.mix, np.float64) / np.sum(occ.mix))
-    route = nominal_poses(world, 1.0)[1]
-    band = spec.lateral_drift_max
-    pieces = []
-    for i in np.flatnonzero(u < rate):
-        j, side = i // 2, (1.0 if i % 2 == 0 else -1.0)
-        kind = _KINDS[int(np.searchsorted(cum, kind_u[i], side="right"))]
-        h = heading[j]
-        t, nrm = np.array([math.cos(h), math.sin(h)]), np.array([-math.sin(h), math.cos(h)])
-        lat = band + occ.gap + _HALF_WIDTH[kind]
-        c = xy[j] + along[i] * t + side * lat * nrm
-        # Keep clear of every part of the route (bends, crossings), not only of this slot's station.
-        if np.min(np.hypot(*(route - c).T)) < lat - 1e-6:
-            continue
-        yaw = float(h + (math.pi if flip[i] else 0.0))
-        if kind == "car":
-            pieces += car_pieces(float(c[0]), float(c[1]), yaw, int(colour[i]) % 4)
-        elif kind == "person":
-            pieces += person_pieces(float(c[0]), float(c[1]), float(height[i]), int(colour[i]) % 3)
-        else:
-            pieces += bicycle_pieces(float(c[0]), float(c[1]), yaw)
-    # One part per (class, material, tile), as worlds merges its meshes: small enough for pybullet's
-    # per-shape vertex limit, and parts outside the view frustum are culled.
-    tile = float(world.config.mesh_tile)
-    groups: dict[tuple[int, str, int, int], list] = {}
-    for mat, tid, mesh in pieces:
-        c = mesh[0].mean(axis=0)
-        groups.setdefault((int(tid), mat, int(c[0] // tile), int(c[1] // tile)), []).append(mesh)
-    return tuple(MeshPart(f"stress/occluder/{tid}/{mat}/{i}_{j}", tid, *merge(groups[(tid, mat, i, j)]),
-                          material_rgba(mat, spec)) for tid, mat, i, j in sorted(groups))  # fmt: skip
-
-
-def lead_vehicle_scene(spec, gap: float, light_dir: np.ndarray) -> Scene:
-    """A car ``gap`` metres ahead, in the camera's ground frame (x forward, y left), coloured for ``spec``."""
-    pieces = car_pieces(gap + 2.15, 0.0, 0.0, 1)
-    groups: dict[tuple[int, str], list] = {}
-    for mat, tid, mesh in pieces:
-        groups.setdefault((int(tid), mat), []).append(mesh)
-    parts = tuple(MeshPart(f"stress/lead/{tid}/{mat}", tid, *merge(groups[(tid, mat)]), material_rgba(mat, spec))
-                  for tid, mat in sorted(groups))  # fmt: skip
-    ground = GroundMap(np.zeros(2), 1.0, np.zeros((1, 1), np.uint8), np.zeros((1, 1, 3), np.uint8))
-    return Scene(parts, ground, np.zeros(3, np.uint8), np.asarray(light_dir, np.float64))
 
 
 def drifted_poses(map_poses: list[CameraPose], drift: DriftSpec) -> list[CameraPose]:
@@ -231,13 +139,11 @@ def render_variant(root: str | Path, world_path: str | Path, v: Variant, camera:
     if v.occluders is not None:
         spec = base.replace(name=v.name, parked_car_density=0.0, pedestrian_density=0.0, bicycle_density=0.0)
         w2 = worlds.with_session(world, spec)
-        scene = worlds.build_scene(w2, v.name)
-        extra = occluder_parts(w2, spec, v.occluders, v.base)
-        scene = type(scene)(scene.parts + extra, scene.ground, scene.sky_rgb, scene.light_dir)
+        scene = occluded_scene(w2, v.name, v.occluders, v.base)
         fr = session_frames(w2, v.name, step, camera)
         poses, ut = list(fr.poses[:n_cap]), fr.utimes[:n_cap]
         lead = v.occluders.lead_gap
-        follow = lead_vehicle_scene(spec, lead, scene.light_dir) if lead is not None else None
+        follow = lead_vehicle_scene(spec, lead, scene.light_dir, w2.config.mesh_tile) if lead is not None else None
         ratio = render_session(root, v.name, scene, poses, ut, camera, measure_occlusion=True,
                                clean_labels=v.clean_labels, follow=follow, progress=progress)  # fmt: skip
         return {"frames": len(poses), "occlusion_mean": float(np.mean(ratio)) if len(ratio) else 0.0}

@@ -6,7 +6,8 @@ modest for renderers with per-body overhead. Faces on the ground plane that
 face down (box bottoms, mound bases) are dropped: no viewpoint above the ground
 sees them, and TinyRenderer pays for every triangle. Part names are
 ``"<class>/<material>/<tile>/<digest>"``; the digest hashes the geometry, so a name
-is a safe mesh-cache key across sessions.
+is a safe mesh-cache key across sessions. :func:`mesh_parts` is that grouping for
+any list of pieces (the stress occluders of :mod:`worlds.occluders` use it too).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from worlds.objects import (
 from worlds.primitives import drop_ground_faces, merge
 from worlds.scene import MeshPart, Scene
 
-__all__ = ["build_scene", "static_pieces"]
+__all__ = ["build_scene", "static_pieces", "group_pieces", "mesh_parts"]
 
 
 def static_pieces(world) -> list[Piece]:
@@ -56,8 +57,18 @@ _Merged = dict[tuple[int, str, int, int], tuple[str, np.ndarray, np.ndarray]]
 _STATIC_CACHE: dict[tuple, _Merged] = {}
 
 
-def _merge_groups(pieces: list[Piece], tile: float) -> _Merged:
-    """Merge pieces per (trainId, material, tile): key -> (name, vertices, faces)."""
+def group_pieces(pieces: list[Piece], tile: float, prefix: str = "") -> _Merged:
+    """Merge pieces per (trainId, material, tile), ground-facing bottoms dropped.
+
+    Args:
+        pieces: (material, trainId, mesh) pieces, world metres.
+        tile: side of the square tiles, metres; a piece's tile is that of its first vertex.
+        prefix: prepended to every part name (e.g. ``"occluder/"``).
+
+    Returns:
+        (trainId, material, i, j) -> (name, (V, 3) float32 vertices, (F, 3) int32 faces), sorted
+        by key; the arrays are read-only.
+    """
     groups: dict[tuple[int, str, int, int], list] = {}
     for mat, tid, mesh in pieces:
         c = mesh[0][0]  # tile of the first vertex: cheap and deterministic
@@ -72,7 +83,7 @@ def _merge_groups(pieces: list[Piece], tile: float) -> _Merged:
         v.setflags(write=False)
         f.setflags(write=False)
         digest = hashlib.blake2b(v.tobytes() + f.tobytes(), digest_size=6).hexdigest()
-        out[key] = (f"{CLASS_NAMES[tid].replace(' ', '_')}/{mat}/{i}_{j}/{digest}", v, f)
+        out[key] = (f"{prefix}{CLASS_NAMES[tid].replace(' ', '_')}/{mat}/{i}_{j}/{digest}", v, f)
     return out
 
 
@@ -81,13 +92,19 @@ def _static_groups(world) -> _Merged:
     if key not in _STATIC_CACHE:
         if len(_STATIC_CACHE) > 4:
             _STATIC_CACHE.clear()
-        _STATIC_CACHE[key] = _merge_groups(static_pieces(world), world.config.mesh_tile)
+        _STATIC_CACHE[key] = group_pieces(static_pieces(world), world.config.mesh_tile)
     return _STATIC_CACHE[key]
 
 
 def _parts(merged: _Merged, spec) -> list[MeshPart]:
     # Arrays are shared between sessions' parts; MeshPart is frozen and nothing writes to them.
     return [MeshPart(name, key[0], v, f, material_rgba(key[1], spec)) for key, (name, v, f) in merged.items()]
+
+
+def mesh_parts(pieces: list[Piece], tile: float, spec, prefix: str = "") -> list[MeshPart]:
+    """One :class:`~worlds.scene.MeshPart` per (trainId, material, tile) of ``pieces``, coloured for
+    session ``spec``, in key order (see :func:`group_pieces`)."""
+    return _parts(group_pieces(pieces, tile, prefix), spec)
 
 
 def build_scene(world, session_name: str) -> Scene:
@@ -106,6 +123,6 @@ def build_scene(world, session_name: str) -> Scene:
 
     spec = world.session(session_name)
     pieces = tree_season_pieces(world, spec) + seasonal_pieces(world, spec) + dynamic_pieces(world, spec)
-    parts = _parts(_static_groups(world), spec) + _parts(_merge_groups(pieces, world.config.mesh_tile), spec)
+    parts = _parts(_static_groups(world), spec) + mesh_parts(pieces, world.config.mesh_tile, spec)
     parts.sort(key=lambda p: p.name)
     return Scene(tuple(parts), ground_map(world, spec), sky_rgb(spec), light_dir(spec))
