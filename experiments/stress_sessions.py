@@ -6,9 +6,7 @@ root next to the clean sessions:
 - **occlusion**: the base session's season and camera path with its own dynamic
   objects removed and ``density`` occluders per 100 m of route (parked cars,
   pedestrians, bicycles) whose near side keeps ``gap`` metres from the edge of the
-  camera's drift band. Occluder candidates sit in fixed slots along the route, each
-  with a fixed uniform draw, and a slot is filled when its draw is below the
-  density's rate: a denser level holds a superset of a sparser one's occluders.
+  camera's drift band; :mod:`worlds.occluders` builds them (nested levels, own seed).
   The occlusion ratio of every frame is logged (:mod:`render.occlusion`).
 - **drift**: the base session's season and objects seen from the *map* session's
   camera path shifted by a constant lateral offset (left positive), heading, height
@@ -33,7 +31,13 @@ from render.camera import CameraPose, CameraSpec
 from render.chunks import session_frames
 from render.files import atomic_write_text
 from render.occlusion import render_session
-from worlds.occluders import SLOT_M, OccluderSpec, lead_vehicle_scene, occluded_scene, occluder_parts
+from worlds.occluders import (
+    SLOT_M,
+    OccluderSpec,
+    lead_vehicle_scene,
+    occluded_scene,
+    occluder_parts,
+)
 
 __all__ = ["OccluderSpec", "DriftSpec", "Variant", "occluder_parts", "lead_vehicle_scene", "drifted_poses", "pose_drift",
            "drift_csv_path", "read_drift_csv", "render_variant", "SLOT_M"]  # fmt: skip

@@ -7,7 +7,6 @@ import pytest
 from render_scenes import SKY, box_part, ground_map
 
 import worlds
-from experiments.stress_sessions import OccluderSpec, occluder_parts
 from render.camera import CameraPose, CameraSpec
 from render.chunks import session_frames
 from render.occlusion import (
@@ -19,6 +18,7 @@ from render.occlusion import (
     without_occluders,
 )
 from s3g.label_io import read_label_png
+from worlds.occluders import OccluderSpec, lead_vehicle_scene, occluder_parts
 from worlds.scene import Scene
 
 CAM = CameraSpec(64, 80, 40.0)
@@ -114,8 +114,6 @@ def test_bad_log(tmp_path):
 
 
 def test_lead_vehicle_composite_equals_the_car_in_the_world(tmp_path):
-    from experiments.stress_sessions import lead_vehicle_scene
-
     static = _wall_and_car()
     wall_only = Scene(static.parts[:1], static.ground, static.sky_rgb, static.light_dir)
     spec = worlds.generate_world(worlds.WorldConfig.preset("tiny"), seed=0).session("SU")
