@@ -1,6 +1,14 @@
 """Experiment configuration: one frozen dataclass with defaults, presets, TOML/JSON loading.
 
-Every run writes the full config (``ExperimentConfig.to_dict``) into
+The settings of the s3g stack are held as the s3g config objects themselves, one
+section each, with the s3g field names: ``train`` (:class:`s3g.training.TrainConfig`),
+``gcn`` (:class:`s3g.gcn.GCNConfig`), ``nnql`` (:class:`s3g.planner.NNQLConfig`),
+``filter`` (:class:`s3g.particle_filter.FilterConfig`) and ``env``
+(:class:`s3g.env.EnvConfig`). A config file sets them as nested tables
+(``[nnql]`` / ``{"nnql": {...}}``), :meth:`ExperimentConfig.replace` as dotted keys
+(``"nnql.k"``), nested dicts or whole objects.
+
+Every run writes the full config (``ExperimentConfig.to_dict``, nested) into
 ``results.json``; the config's hash (:meth:`ExperimentConfig.stage_key`) keys the
 stage caches, so a changed setting never reuses a stale cache entry.
 
@@ -11,10 +19,12 @@ Presets:
 
 Example:
     >>> cfg = ExperimentConfig.preset("quick")
-    >>> cfg.world_preset, cfg.render_size
-    ('tiny', (64, 80))
-    >>> ExperimentConfig.from_dict({"seed": 3}).seed
-    3
+    >>> cfg.world_preset, cfg.render_size, cfg.env.horizon
+    ('tiny', (64, 80), 5)
+    >>> ExperimentConfig.from_dict({"seed": 3, "nnql": {"k": 6}}).nnql.k
+    6
+    >>> cfg.replace(**{"filter.num_particles": 50}).filter.num_particles
+    50
 """
 
 from __future__ import annotations
@@ -22,11 +32,19 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["ExperimentConfig", "ConfigError", "PRESETS", "load_config"]
+from s3g.env import EnvConfig
+from s3g.gcn import GCNConfig
+from s3g.particle_filter import FilterConfig
+from s3g.planner import NNQLConfig
+from s3g.training import TrainConfig
+
+__all__ = ["ExperimentConfig", "ConfigError", "PRESETS", "SECTIONS", "load_config", "resolve_config"]
 
 
 class ConfigError(ValueError):
@@ -34,6 +52,12 @@ class ConfigError(ValueError):
 
 
 DEFAULT_PAIRS: tuple[tuple[str, str], ...] = (("WI", "SP"), ("SP", "SU"), ("SU", "AU"), ("AU", "WI"))
+
+#: Config sections: field of :class:`ExperimentConfig` -> the s3g config class it holds.
+SECTIONS: dict[str, type] = {"train": TrainConfig, "gcn": GCNConfig, "nnql": NNQLConfig, "filter": FilterConfig,
+                             "env": EnvConfig}  # fmt: skip
+#: Section fields the runner sets per model; a config cannot set them and ``to_dict`` leaves them out.
+PER_MODEL: dict[str, tuple[str, ...]] = {"gcn": ("features", "edges", "num_classes")}
 
 
 @dataclass(frozen=True)
@@ -52,18 +76,19 @@ class ExperimentConfig:
         pairs: (map season, test season) pairs. The map season is the kNN/NBNN
             database and the NNQL training domain; the test season supplies the queries.
         grid: (nx, ny) place-class grid over the bounding box of the training poses.
-        gcn_layers, gcn_hidden, gcn_epochs, gcn_lr, gcn_patience, gcn_batch: GCN training (the
-            defaults are those of ``s3g.training.TrainConfig``: at most 200 epochs, patience 20).
+        train: GCN optimizer and schedule (the s3g defaults: at most 200 epochs, patience 20).
+        gcn: GCN model; ``num_layers``, ``hidden_channels``, ``num_bases`` apply to every
+            trained model, the runner sets ``features``, ``edges``, ``num_classes`` per model.
         knn_k: neighbours voted in the kNN baseline.
         episodes_per_pair: query episodes per pair (N).
-        steps_per_episode: actions per episode (viewpoints = steps + 1, the start included).
-        n_actions: action set A = {1, ..., n_actions} metres forward.
-        n_particles: particle-filter size.
-        motion_noise_m: std of the filter's motion noise, metres.
+        env: episode settings: ``horizon`` actions per episode (viewpoints = horizon + 1,
+            the start included), action set A = {1, ..., ``num_actions``} x ``step_m`` metres.
+        filter: particle filter (``num_particles``, ``motion_noise_std`` metres, ``mode``, ...).
         passive: the passive VPR baseline's step policy, ``"random"`` or ``"fixed"``.
         fixed_step_m: step of the fixed-step baseline, metres.
         nnql_episodes: NNQL training episodes per (method, feature, merge, map season).
-        nnql_k, nnql_gamma, nnql_epsilon, nnql_lr: NNQL hyper-parameters.
+        nnql: NNQL hyper-parameters; the experiment explores and learns faster than the s3g
+            defaults (``epsilon`` 0.2, ``alpha`` 0.2).
         bootstrap: bootstrap resamples for the confidence intervals.
         ci_level: confidence level of the intervals.
         speed_frames: frames timed for the ms-per-S2G figures.
@@ -79,30 +104,24 @@ class ExperimentConfig:
     sessions: tuple[str, ...] = ("EX", "WI", "SP", "SU", "AU")
     pairs: tuple[tuple[str, str], ...] = DEFAULT_PAIRS
     grid: tuple[int, int] = (10, 10)
-    gcn_layers: int = 2
-    gcn_hidden: int = 64
-    gcn_epochs: int = 200
-    gcn_lr: float = 0.005
-    gcn_patience: int = 20
-    gcn_batch: int = 64
+    train: TrainConfig = TrainConfig()
+    gcn: GCNConfig = GCNConfig()
     knn_k: int = 5
     episodes_per_pair: int = 100
-    steps_per_episode: int = 10
-    n_actions: int = 10
-    n_particles: int = 1000
-    motion_noise_m: float = 0.5
+    env: EnvConfig = EnvConfig()
+    filter: FilterConfig = FilterConfig()
     passive: str = "random"
     fixed_step_m: int = 5
     nnql_episodes: int = 150
-    nnql_k: int = 4
-    nnql_gamma: float = 0.9
-    nnql_epsilon: float = 0.2
-    nnql_lr: float = 0.2
+    nnql: NNQLConfig = NNQLConfig(epsilon=0.2, alpha=0.2)
     bootstrap: int = 1000
     ci_level: float = 0.95
     speed_frames: int = 100
 
     def __post_init__(self) -> None:
+        for sec, cls in SECTIONS.items():
+            if not isinstance(getattr(self, sec), cls):
+                raise ConfigError(f"{sec}: expects a {cls.__name__}, got {getattr(self, sec)!r}")
         _validate(self)
 
     # ------------------------------------------------------------------ presets
@@ -115,43 +134,119 @@ class ExperimentConfig:
         """
         if name not in PRESETS:
             raise ConfigError(f"unknown preset {name!r}; expected one of {sorted(PRESETS)}")
-        return cls.from_dict({"name": name, **PRESETS[name]})
+        return cls.from_dict({"name": name, **PRESETS[name]}, source=f"preset {name!r}")
 
     # ------------------------------------------------------------ (de)serialise
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict of every field (tuples become lists)."""
-        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if not f.name.startswith("_")}
+        """JSON-ready nested dict of every field (tuples become lists; a section is a dict)."""
+        d: dict[str, Any] = {}
+        for f in dataclasses.fields(self):
+            val = getattr(self, f.name)
+            if f.name in SECTIONS:
+                skip = PER_MODEL.get(f.name, ())
+                val = {k: v for k, v in dataclasses.asdict(val).items() if k not in skip}
+            d[f.name] = val
         return json.loads(json.dumps(d))
 
     @classmethod
     def from_dict(cls, d: dict[str, Any], *, source: str = "<dict>", base: ExperimentConfig | None = None) -> ExperimentConfig:
         """Build a config from a (partial) dict over ``base`` (default: the dataclass defaults).
 
+        A section is given as a dict of its fields (changing only those), as dotted keys
+        (``"nnql.k": 6``) or as a whole s3g config object.
+
         Raises:
-            ConfigError: an unknown field or a value of the wrong type, naming both.
+            ConfigError: an unknown field or a value of the wrong type or range, naming the
+                source and the dotted field.
         """
-        names = {f.name: f for f in dataclasses.fields(cls) if not f.name.startswith("_")}
-        values = {} if base is None else {k: getattr(base, k) for k in names}
+        names = {f.name: f for f in dataclasses.fields(cls)}
+        values = {k: (f.default if base is None else getattr(base, k)) for k, f in names.items()}
+        changes: dict[str, Any] = {}
         for key, val in d.items():
-            if key not in names:
-                raise ConfigError(f"{source}: unknown config field {key!r}")
-            values[key] = _coerce(key, val, names[key].type, source)
-        return cls(**values)
+            top, dot, rest = str(key).partition(".")
+            if top not in names or (dot and top not in SECTIONS):
+                raise ConfigError(f"{source}: {key}: unknown field; expected one of {sorted(names)}")
+            if dot:
+                changes.setdefault(top, {})
+                if not isinstance(changes[top], dict):
+                    raise ConfigError(f"{source}: {key}: {top} is also given whole")
+                changes[top][rest] = val
+            elif top in SECTIONS and isinstance(changes.get(top), dict) and isinstance(val, dict):
+                changes[top].update(val)
+            else:
+                changes[top] = dict(val) if isinstance(val, dict) else val
+        for key, val in changes.items():
+            if key in SECTIONS:
+                values[key] = _section(key, val, values[key], source)
+            else:
+                values[key] = _coerce(key, val, names[key].type, source)
+        try:
+            return cls(**values)
+        except ConfigError as exc:
+            raise ConfigError(f"{source}: {exc}") from None
 
     def replace(self, **changes: Any) -> ExperimentConfig:
-        """A copy with some fields changed (validated like :meth:`from_dict`)."""
+        """A copy with some fields changed (validated like :meth:`from_dict`).
+
+        Example: ``cfg.replace(seed=1, **{"nnql.k": 6}, filter={"num_particles": 50})``.
+        """
         return ExperimentConfig.from_dict(changes, source="override", base=self)
 
     def stage_key(self, *fields: str, **extra: Any) -> str:
-        """Hex digest over the named fields (all when none) plus ``extra``: a stage's cache key."""
+        """Hex digest over the named fields (all when none) plus ``extra``: a stage's cache key.
+
+        A field is a top-level name (a section name covers the whole section) or a dotted
+        section field (``"nnql.k"``).
+
+        Raises:
+            ConfigError: an unknown field.
+        """
         d = self.to_dict()
-        picked = {k: d[k] for k in (fields or d)}
+        picked = {}
+        for name in fields or tuple(d):
+            node: Any = d
+            for part in name.split("."):
+                if not isinstance(node, dict) or part not in node:
+                    raise ConfigError(f"stage_key: {name}: unknown field")
+                node = node[part]
+            picked[name] = node
         blob = json.dumps({"cfg": picked, "extra": extra}, sort_keys=True, default=str)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
+def _section(sec: str, val: Any, current: Any, source: str) -> Any:
+    """The section ``sec`` with ``val`` (a dict of fields, or a whole config object) applied."""
+    cls = SECTIONS[sec]
+    if isinstance(val, cls):
+        return val
+    if not isinstance(val, dict):
+        raise ConfigError(f"{source}: {sec}: expects a table of {cls.__name__} fields, got {val!r}")
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    allowed = sorted(k for k in fields if k not in PER_MODEL.get(sec, ()))
+    changed = {}
+    for key, v in val.items():
+        if key not in allowed:
+            why = "set per model by the runner" if key in fields else "unknown field"
+            raise ConfigError(f"{source}: {sec}.{key}: {why}; expected one of {allowed}")
+        changed[key] = _coerce(f"{sec}.{key}", v, fields[key].type, source)
+    try:
+        return dataclasses.replace(current, **changed)
+    except ValueError as exc:
+        msg = str(exc)
+        named = re.match(rf"{cls.__name__}\.(\w+)", msg)
+        hits = [k for k in changed if re.search(rf"\b{k}\b", msg)]
+        key = named.group(1) if named else hits[0] if len(hits) == 1 else next(iter(changed)) if len(changed) == 1 else ""
+        where = f"{sec}.{key}" if key else sec
+        shown = f" = {changed[key]!r}" if key in changed else ""
+        raise ConfigError(f"{source}: {where}{shown}: {msg}") from None
+
+
 def _coerce(key: str, val: Any, typ: Any, source: str) -> Any:
     typ = str(typ)
+    if typ.endswith(" | None"):
+        if val is None:
+            return None
+        typ = typ[: -len(" | None")]
     try:
         if typ == "bool":
             if not isinstance(val, bool):
@@ -162,7 +257,7 @@ def _coerce(key: str, val: Any, typ: Any, source: str) -> Any:
                 raise TypeError
             return int(val)
         if typ == "float":
-            if isinstance(val, bool):
+            if isinstance(val, bool) or not math.isfinite(float(val)):
                 raise TypeError
             return float(val)
         if typ == "str":
@@ -170,7 +265,7 @@ def _coerce(key: str, val: Any, typ: Any, source: str) -> Any:
                 raise TypeError
             return val
         if typ == "tuple[int, int]":
-            out = tuple(int(v) for v in val)
+            out = tuple(_coerce(key, v, "int", source) for v in val)
             if len(out) != 2:
                 raise TypeError
             return out
@@ -183,14 +278,17 @@ def _coerce(key: str, val: Any, typ: Any, source: str) -> Any:
             if any(len(p) != 2 for p in out):
                 raise TypeError
             return out
-    except (TypeError, ValueError):
-        raise ConfigError(f"{source}: field {key!r} expects {typ}, got {val!r}") from None
-    return val
+    except (TypeError, ValueError, ConfigError):
+        raise ConfigError(f"{source}: {key}: expects {typ}, got {val!r}") from None
+    raise ConfigError(f"{source}: {key}: field type {typ} is not loadable from a config")
 
 
 def _validate(c: ExperimentConfig) -> None:
     def bad(field_: str, why: str) -> ConfigError:
-        return ConfigError(f"config field {field_!r} = {getattr(c, field_)!r}: {why}")
+        node: Any = c
+        for part in field_.split("."):
+            node = getattr(node, part)
+        return ConfigError(f"{field_} = {node!r}: {why}")
 
     if c.train_session not in c.sessions:
         raise bad("train_session", f"not in sessions {list(c.sessions)}")
@@ -204,39 +302,36 @@ def _validate(c: ExperimentConfig) -> None:
         raise bad("render_size", "each side must be >= 8 px")
     if min(c.grid) < 1:
         raise bad("grid", "cells must be >= 1")
-    for k in ("episodes_per_pair", "steps_per_episode", "n_actions", "n_particles", "gcn_layers",
-              "gcn_hidden", "gcn_epochs", "gcn_batch", "knn_k", "nnql_k", "bootstrap", "speed_frames"):
+    for k in ("episodes_per_pair", "knn_k", "bootstrap", "speed_frames"):
         if getattr(c, k) < 1:
             raise bad(k, "must be >= 1")
-    for k in ("workers", "nnql_episodes", "gcn_patience"):
+    for k in ("workers", "nnql_episodes"):
         if getattr(c, k) < 0:
             raise bad(k, "must be >= 0")
     if c.render_step_m <= 0:
         raise bad("render_step_m", "must be > 0")
     if c.passive not in ("random", "fixed"):
         raise bad("passive", "expected 'random' or 'fixed'")
-    if not 1 <= c.fixed_step_m <= c.n_actions:
-        raise bad("fixed_step_m", f"must be in 1..{c.n_actions}")
+    if not 1 <= c.fixed_step_m <= c.env.num_actions:
+        raise bad("fixed_step_m", f"must be in 1..env.num_actions = {c.env.num_actions}")
     if not 0.0 < c.ci_level < 1.0:
         raise bad("ci_level", "must be in (0, 1)")
-    if not 0.0 <= c.nnql_epsilon <= 1.0:
-        raise bad("nnql_epsilon", "must be in [0, 1]")
+    if c.nnql.step_state == "index" and c.nnql.horizon != c.env.horizon:
+        raise bad("nnql.horizon", f"must equal env.horizon = {c.env.horizon} with nnql.step_state = 'index'")
 
 
-#: Field overrides of each preset over the dataclass defaults.
+#: Field overrides of each preset over the dataclass defaults (sections as nested dicts).
 PRESETS: dict[str, dict[str, Any]] = {
     "quick": {
         "world_preset": "tiny",
         "render_size": (64, 80),
         "grid": (4, 4),
-        "gcn_epochs": 10,
-        "gcn_patience": 5,
-        "gcn_hidden": 32,
+        "train": {"epochs": 10, "patience": 5},
+        "gcn": {"hidden_channels": 32},
         "episodes_per_pair": 20,
-        "steps_per_episode": 5,
-        "n_actions": 5,
+        "env": {"horizon": 5, "num_actions": 5},
         "fixed_step_m": 3,
-        "n_particles": 300,
+        "filter": {"num_particles": 300},
         "nnql_episodes": 30,
         "bootstrap": 200,
         "speed_frames": 20,

@@ -202,7 +202,7 @@ def default_tables(
 def make_env(**kwargs: Any) -> ActiveLocalizationEnv:
     """Build the environment; see the module docstring for the argument sets.
 
-    Keywords of :class:`~s3g.env.ActiveLocalizationEnv` (``filter_config``,
+    Keywords of :class:`~s3g.env.ActiveLocalizationEnv` (``filter_config``, ``config``,
     ``horizon``, ``num_actions``, ``step_m``) pass through in every case.
 
     Raises:

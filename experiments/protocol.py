@@ -8,7 +8,7 @@ Protocol (documented in ``docs/experiments.md``):
   route, and the NNQL planner's training domain; the test season supplies the
   query episodes.
 - Each pair runs N episodes (``episodes_per_pair``). An episode starts at a random
-  test-season frame, takes ``steps_per_episode`` moves of 1..``n_actions`` metres,
+  test-season frame, takes ``env.horizon`` moves of 1..``env.num_actions`` metres,
   fuses every view with the particle filter, and scores top-1 at every viewpoint
   (start included). An episode's score is its top-1 rate over its viewpoints.
 - VPR (passive) moves by the configured passive policy (random step by default);
@@ -31,14 +31,13 @@ from experiments.config import ExperimentConfig
 from experiments.stats import bootstrap_ci, mean_of_pair_means, t_interval
 from s3g.env import ActiveLocalizationEnv
 from s3g.episodes import EpisodeStats, ViewTable, along_track, evaluate
-from s3g.particle_filter import FilterConfig, RouteMap
+from s3g.particle_filter import RouteMap
 
 __all__ = [
     "SessionTable",
     "derive_seed",
     "session_table",
     "make_env",
-    "filter_config",
     "run_episodes",
     "summarize_cell",
     "pair_name",
@@ -92,11 +91,6 @@ def session_table(name: str, utime: np.ndarray, xy: np.ndarray, place: np.ndarra
     return SessionTable(name, np.asarray(utime, np.int64), xy, along_track(xy), np.asarray(place, np.int64))
 
 
-def filter_config(cfg: ExperimentConfig) -> FilterConfig:
-    """The particle-filter settings of a config (additive RR update, as the paper)."""
-    return FilterConfig(num_particles=cfg.n_particles, motion_noise_std=cfg.motion_noise_m, mode="additive")
-
-
 def make_env(
     test: SessionTable, test_scores: np.ndarray, route: SessionTable, cfg: ExperimentConfig
 ) -> ActiveLocalizationEnv:
@@ -106,14 +100,12 @@ def make_env(
         test: the query session.
         test_scores: (N_test, C) float32 classifier scores of the query frames.
         route: the map session, whose route the filter tracks.
-        cfg: experiment config (horizon, actions, filter).
+        cfg: experiment config (its ``env`` and ``filter`` sections).
     """
     c = test_scores.shape[1]
     table = ViewTable(test.along_m, test.place, test_scores)
     rmap = RouteMap(route.along_m, route.place, c)
-    return ActiveLocalizationEnv(
-        table, rmap, filter_config=filter_config(cfg), horizon=cfg.steps_per_episode, num_actions=cfg.n_actions
-    )
+    return ActiveLocalizationEnv(table, rmap, filter_config=cfg.filter, config=cfg.env)
 
 
 def run_episodes(env: ActiveLocalizationEnv, policy, n: int, seed: int) -> EpisodeStats:

@@ -23,7 +23,7 @@ import tempfile
 import time
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -47,11 +47,10 @@ from experiments.protocol import (
 )
 from experiments.scoring import digest_arrays, fit_baseline, predict_all
 from s3g.episodes import EpisodeStats
-from s3g.gcn import GCNConfig
 from s3g.graph_dataset import GraphDataset, build_graph_dataset
 from s3g.places import PlaceGrid
 from s3g.planner import NNQL, FixedStep, NNQLConfig, RandomStep
-from s3g.training import TrainConfig, load_model, save_model, train_gcn
+from s3g.training import load_model, save_model, train_gcn
 
 __all__ = ["DataSource", "Experiment", "GCN_SPECS", "TABLE_A_COMBOS", "METHODS", "POLICIES"]
 
@@ -129,7 +128,7 @@ def _nnql_job(args: tuple) -> bytes:
     sc, s, place, cfg_dict, ncfg_dict, seed = args
     cfg = ExperimentConfig.from_dict(cfg_dict)
     tab = SessionTable("map", np.zeros(len(s), np.int64), np.zeros((len(s), 2)), s, place)
-    planner = NNQL(sc.shape[1], cfg.n_actions, NNQLConfig(**ncfg_dict))
+    planner = NNQL(sc.shape[1], cfg.env.num_actions, NNQLConfig(**ncfg_dict))
     planner.learn(make_env(tab, sc, tab, cfg), cfg.nnql_episodes, np.random.default_rng(seed), progress=False)
     with tempfile.TemporaryDirectory() as d:
         return planner.save(Path(d) / "nnql.npz").read_bytes()
@@ -216,11 +215,10 @@ class Experiment:
         self.pipe.header("train GCN", f"{len(GCN_SPECS)} models on {ex}")
         labels = self.tables[ex].place
         c = self.grid.num_classes
-        tc = TrainConfig(epochs=cfg.gcn_epochs, batch_size=cfg.gcn_batch, lr=cfg.gcn_lr, patience=cfg.gcn_patience)
+        tc = cfg.train
         specs = []
         for feature, merge, edges in GCN_SPECS:
-            mc = GCNConfig(features=feature, edges=edges, num_classes=c, num_layers=cfg.gcn_layers,
-                           hidden_channels=cfg.gcn_hidden)  # fmt: skip
+            mc = replace(cfg.gcn, features=feature, edges=edges, num_classes=c)
             seed = derive_seed(cfg.seed, "gcn", feature, int(merge), int(edges))
             desc = json.dumps({"model": mc.to_dict(), "train": tc.__dict__, "seed": seed,
                                "grid": self.grid.to_dict()}, sort_keys=True)  # fmt: skip
@@ -231,7 +229,7 @@ class Experiment:
         for sp in specs:
             if sp[1] not in {t[1] for t in todo}:
                 self.pipe.stage("models", sp[1], _cached_only)  # a cache hit: recorded, nothing built
-        work = sum(len(sp[2][0]) for sp in todo) * cfg.gcn_epochs
+        work = sum(len(sp[2][0]) for sp in todo) * cfg.train.epochs
         results = parallel_map(_gcn_job, [sp[2] for sp in todo], self.workers(work))
         t = time.perf_counter()
         for ((feature, merge, edges), key, _), files in self.pipe.bar(zip(todo, results, strict=True), "GCN models",
@@ -318,7 +316,7 @@ class Experiment:
         maps = sorted({m for m, _ in cfg.pairs})
         jobs = [(meth, f, mg, m) for meth in METHODS for f, mg in TABLE_A_COMBOS for m in maps]
         self.pipe.header("train NNQL", f"{len(jobs)} planners x {cfg.nnql_episodes} episodes on the map seasons")
-        ncfg = NNQLConfig(k=cfg.nnql_k, gamma=cfg.nnql_gamma, alpha=cfg.nnql_lr, epsilon=cfg.nnql_epsilon)
+        ncfg = cfg.nnql
         specs = []
         for meth, f, mg, m in jobs:
             edges = meth == "gcn"
@@ -326,15 +324,14 @@ class Experiment:
             tab = self.tables[m]
             seed = derive_seed(cfg.seed, "nnql", meth, f, int(mg), m)
             desc = json.dumps({"nnql": ncfg.__dict__, "episodes": cfg.nnql_episodes, "seed": seed,
-                               "steps": cfg.steps_per_episode, "actions": cfg.n_actions,
-                               "particles": cfg.n_particles, "noise": cfg.motion_noise_m}, sort_keys=True)  # fmt: skip
+                               "env": asdict(cfg.env), "filter": asdict(cfg.filter)}, sort_keys=True)  # fmt: skip
             key = digest_arrays(sc, tab.along_m, tab.place, extra=desc + code_version(s3g.env, s3g.particle_filter, s3g.planner))
             specs.append(((meth, f, mg, m), key, (sc, tab.along_m, tab.place, cfg.to_dict(), ncfg.__dict__, seed)))
         todo = [sp for sp in specs if not self.pipe.is_cached("planners", sp[1])]
         for sp in specs:
             if sp[1] not in {t[1] for t in todo}:
                 self.pipe.stage("planners", sp[1], _cached_only)  # a cache hit: recorded, nothing built
-        work = len(todo) * cfg.nnql_episodes * cfg.steps_per_episode
+        work = len(todo) * cfg.nnql_episodes * cfg.env.horizon
         results = parallel_map(_nnql_job, [sp[2] for sp in todo], self.workers(work))
         t = time.perf_counter()
         for (job, key, _), blob in self.pipe.bar(zip(todo, results, strict=True), "NNQL planners", total=len(todo),
@@ -365,9 +362,9 @@ class Experiment:
     def policy(self, kind: str, meth: str, feature: str, merge: bool, map_role: str, seed: int):
         """The step policy of one evaluation run."""
         if kind == "random":
-            return RandomStep(np.random.default_rng(derive_seed(seed, "random-step")), self.cfg.n_actions)
+            return RandomStep(np.random.default_rng(derive_seed(seed, "random-step")), self.cfg.env.num_actions)
         if kind == "fixed":
-            return FixedStep(self.cfg.fixed_step_m, self.cfg.n_actions)
+            return FixedStep(self.cfg.fixed_step_m, self.cfg.env.num_actions)
         return self.planners[(meth, feature, merge, map_role)]
 
     def evaluate(self) -> None:
@@ -379,8 +376,7 @@ class Experiment:
                  for (m, f, mg, e, _), p, _ in runs]  # fmt: skip
         parts += [k for _, k in sorted(self.planner_keys.items())]
         parts.append(code_version(s3g.env, s3g.episodes, s3g.particle_filter, s3g.planner))
-        proto = cfg.stage_key("seed", "episodes_per_pair", "steps_per_episode", "n_actions", "n_particles",
-                              "motion_noise_m", "fixed_step_m", "pairs")  # fmt: skip
+        proto = cfg.stage_key("seed", "episodes_per_pair", "env", "filter", "fixed_step_m", "pairs")
         key = digest_arrays(*[self.tables[r].along_m for r in self.roles], extra="|".join(parts) + proto)
 
         def build(out: Path) -> None:
@@ -390,7 +386,7 @@ class Experiment:
                 jobs.append((self.tables[t], self.eval_scores(meth, f, mg, e, m, t), self.tables[m], cfg.to_dict(),
                              self.policy(pol, meth, f, mg, m, seed), seed))  # fmt: skip
             arrays = {}
-            work = len(jobs) * cfg.episodes_per_pair * (cfg.steps_per_episode + 1)
+            work = len(jobs) * cfg.episodes_per_pair * (cfg.env.horizon + 1)
             done = parallel_map(_episodes_job, jobs, self.workers(work))
             for ((meth, f, mg, e, _), (m, t), pol), st in self.pipe.bar(zip(runs, done, strict=True), "episodes",
                                                                          total=len(runs), unit="run"):  # fmt: skip

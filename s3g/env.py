@@ -27,6 +27,7 @@ embedded synthetic default (see :func:`register`).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -36,11 +37,33 @@ from s3g.episodes import ViewTable
 from s3g.particle_filter import FilterConfig, ParticleFilter, RouteMap
 from s3g.ranking import reciprocal_rank
 
-__all__ = ["ENV_ID", "ENTRY_POINT", "ActiveLocalizationEnv", "register"]
+__all__ = ["ENV_ID", "ENTRY_POINT", "EnvConfig", "ActiveLocalizationEnv", "register"]
 
 ENV_ID = "s3g/ActiveLocalization-v0"
 #: A string, so that ``import s3g`` never imports ``experiments`` (nor the simulator).
 ENTRY_POINT = "experiments.default_env:make_env"
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Episode settings of :class:`ActiveLocalizationEnv` (the filter's are a :class:`FilterConfig`).
+
+    Attributes:
+        horizon: moves per episode.
+        num_actions: size of the action set; action ``i`` moves ``(i + 1) * step_m`` metres.
+        step_m: metres per action unit.
+    """
+
+    horizon: int = 10
+    num_actions: int = 10
+    step_m: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("horizon", "num_actions"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"EnvConfig.{name}: must be >= 1, got {getattr(self, name)}")
+        if not self.step_m > 0:
+            raise ValueError(f"EnvConfig.step_m: must be > 0, got {self.step_m}")
 
 
 class ActiveLocalizationEnv(gym.Env):
@@ -51,9 +74,12 @@ class ActiveLocalizationEnv(gym.Env):
         route: the map session's route, as the filter sees it.
         filter_config: particle-filter settings; its ``mode`` picks the measurement
             (``"additive"`` feeds RR vectors, ``"bayes"`` feeds probabilities).
-        horizon: moves per episode.
-        num_actions: size of the action set; action ``i`` moves ``(i + 1) * step_m`` metres.
-        step_m: metres per action unit.
+        horizon: moves per episode (default ``config.horizon``).
+        num_actions: size of the action set; action ``i`` moves ``(i + 1) * step_m`` metres
+            (default ``config.num_actions``).
+        step_m: metres per action unit (default ``config.step_m``).
+        config: the episode settings at once (default :class:`EnvConfig`); ``horizon``,
+            ``num_actions`` and ``step_m``, where given, override its fields.
     """
 
     metadata = {"render_modes": []}
@@ -64,10 +90,15 @@ class ActiveLocalizationEnv(gym.Env):
         route: RouteMap,
         *,
         filter_config: FilterConfig | None = None,
-        horizon: int = 10,
-        num_actions: int = 10,
-        step_m: float = 1.0,
+        horizon: int | None = None,
+        num_actions: int | None = None,
+        step_m: float | None = None,
+        config: EnvConfig | None = None,
     ) -> None:
+        config = config if config is not None else EnvConfig()
+        horizon = config.horizon if horizon is None else horizon
+        num_actions = config.num_actions if num_actions is None else num_actions
+        step_m = config.step_m if step_m is None else step_m
         if not isinstance(table, ViewTable) or not isinstance(route, RouteMap):
             raise TypeError("ActiveLocalizationEnv: expected a ViewTable and a RouteMap")
         if table.num_classes != route.num_classes:
@@ -80,6 +111,7 @@ class ActiveLocalizationEnv(gym.Env):
                 f"ActiveLocalizationEnv: horizon={horizon}, num_actions={num_actions}, "
                 f"step_m={step_m} must all be positive"
             )
+        self.config = EnvConfig(int(horizon), int(num_actions), float(step_m))
         self.table = table
         self.route = route
         self.filter = ParticleFilter(route, filter_config)

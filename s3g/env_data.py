@@ -86,7 +86,7 @@ def make_from_dataset(
 ) -> ActiveLocalizationEnv:
     """:class:`ActiveLocalizationEnv` of one (map, test) session pair on disk.
 
-    ``env_kwargs`` go to the env (``filter_config``, ``horizon``, ``num_actions``, ``step_m``).
+    ``env_kwargs`` go to the env (``filter_config``, ``config``, ``horizon``, ``num_actions``, ``step_m``).
     """
     table, route = tables_from_dataset(
         root, map_session, test_session, model_dir,
