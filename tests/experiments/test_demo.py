@@ -46,6 +46,18 @@ def test_second_run_reuses_every_stage_and_gives_same_bytes(quick_run):
     assert {"world", "render", "models", "scores", "planners", "episodes"} <= hits
 
 
+def test_changed_nnql_k_retrains_planners_but_reuses_gcns(quick_run, tmp_path):
+    cfg = tmp_path / "k.toml"
+    cfg.write_text("[nnql]\nk = 3\n")
+    out = tmp_path / "k"
+    assert main(["demo", "--quick", "--config", str(cfg), "--cache", str(quick_run / "cache"), "--out", str(out),
+                 "--quiet"]) == 0  # fmt: skip
+    assert json.loads((out / "results.json").read_text())["config"]["nnql"]["k"] == 3
+    hits = [h.split("/")[0] for h in json.loads((out / "timings.json").read_text())["cache_hits"]]
+    assert hits.count("models") == 7 and "scores" in hits  # the GCN stage key ignores nnql
+    assert "planners" not in hits and "episodes" not in hits  # a stale planner is never reused
+
+
 def test_bad_config_is_one_line_error(tmp_path, capsys):
     cfg = tmp_path / "bad.toml"
     cfg.write_text("episodes_per_pair = -3\n")

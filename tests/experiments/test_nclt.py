@@ -11,8 +11,8 @@ from experiments.cli import main
 
 DATES = ("2012-05-11", "2012-01-22", "2012-03-31", "2012-08-04", "2012-11-17")
 
-SMALL = {"preset": "quick", "steps_per_episode": 3, "n_actions": 3, "fixed_step_m": 2, "gcn_epochs": 4,
-         "nnql_episodes": 10, "episodes_per_pair": 12, "bootstrap": 50, "n_particles": 200}  # fmt: skip
+SMALL = {"preset": "quick", "env": {"horizon": 3, "num_actions": 3}, "fixed_step_m": 2, "train": {"epochs": 4},
+         "nnql_episodes": 10, "episodes_per_pair": 12, "bootstrap": 50, "filter": {"num_particles": 200}}  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +51,7 @@ def test_outputs_and_schema(first_run):
     for c in cells:
         lo, hi = c["ci95_pct"]
         assert 0.0 <= lo <= c["top1_pct"] <= hi <= 100.0
-        assert len(c["by_viewpoint_pct"]) == SMALL["steps_per_episode"] + 1
+        assert len(c["by_viewpoint_pct"]) == SMALL["env"]["horizon"] + 1
         # the cell mean is the mean of its pair means
         pp = list(c["per_pair_pct"].values())
         assert len(pp) == 4 and abs(sum(pp) / 4 - c["top1_pct"]) < 1e-2

@@ -103,7 +103,7 @@ def _loop(n=300, classes=6):
 
 def test_episodes_with_an_oracle_classifier_localize():
     tab, place = _loop()
-    cfg = ExperimentConfig.preset("quick").replace(steps_per_episode=6, n_actions=5, n_particles=500)
+    cfg = ExperimentConfig.preset("quick").replace(env={"horizon": 6, "num_actions": 5}, **{"filter.num_particles": 500})
     oracle = np.eye(6, dtype=np.float32)[place]
     env = make_env(tab, oracle, tab, cfg)
     st_ = run_episodes(env, FixedStep(3, 5), 30, seed=7)
@@ -115,7 +115,7 @@ def test_episodes_with_an_oracle_classifier_localize():
 
 def test_uninformative_classifier_stays_near_chance():
     tab, _ = _loop()
-    cfg = ExperimentConfig.preset("quick").replace(steps_per_episode=4, n_actions=5)
+    cfg = ExperimentConfig.preset("quick").replace(**{"env.horizon": 4, "env.num_actions": 5})
     flat = np.full((len(tab), 6), 1 / 6, dtype=np.float32)
     st_ = run_episodes(make_env(tab, flat, tab, cfg), FixedStep(2, 5), 60, seed=3)
     assert st_.top1 < 0.5
@@ -143,8 +143,8 @@ def test_presets_and_overrides(tmp_path):
 
 
 @pytest.mark.parametrize("data, match", [
-    ({"seeed": 1}, "unknown config field 'seeed'"),
-    ({"seed": "x"}, "field 'seed' expects int"),
+    ({"seeed": 1}, r"bad\.json: seeed: unknown field; expected one of \[.*'nnql'"),
+    ({"seed": "x"}, "seed: expects int, got 'x'"),
     ({"passive": "sideways"}, "passive"),
     ({"pairs": [["WI", "XX"]]}, "XX"),
     ({"render_size": [64]}, "render_size"),

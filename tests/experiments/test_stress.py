@@ -29,9 +29,10 @@ from render.camera import CameraSpec
 from render.chunks import session_frames
 from s3g.datasets import read_groundtruth
 
-SMALL = {"preset": "quick", "render_size": [32, 40], "render_step_m": 4.0, "gcn_epochs": 2, "gcn_hidden": 16,
-         "episodes_per_pair": 6, "steps_per_episode": 3, "nnql_episodes": 4, "bootstrap": 50, "n_particles": 100,
-         "speed_frames": 5, "sessions": ["EX", "SU", "AU"], "pairs": [["SU", "AU"]]}  # fmt: skip
+SMALL = {"preset": "quick", "render_size": [32, 40], "render_step_m": 4.0, "train": {"epochs": 2},
+         "gcn": {"hidden_channels": 16}, "episodes_per_pair": 6, "env": {"horizon": 3}, "nnql_episodes": 4,
+         "bootstrap": 50, "filter": {"num_particles": 100}, "speed_frames": 5,
+         "sessions": ["EX", "SU", "AU"], "pairs": [["SU", "AU"]]}  # fmt: skip
 
 
 # ----------------------------------------------------------------------------- levels

@@ -255,3 +255,21 @@ def test_import_s3g_registers_without_importing_the_simulator():
         "assert not bad, bad\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_env_config_equals_keywords_and_keywords_override_it():
+    from s3g.env import EnvConfig
+
+    table, route = _tables()
+    fc = FilterConfig(num_particles=200)
+    by_cfg = ActiveLocalizationEnv(table, route, filter_config=fc, config=EnvConfig(horizon=3, num_actions=4, step_m=2.0))
+    by_kw = ActiveLocalizationEnv(table, route, filter_config=fc, horizon=3, num_actions=4, step_m=2.0)
+    assert by_cfg.config == by_kw.config == EnvConfig(3, 4, 2.0) and by_cfg.action_space.n == 4
+    a = evaluate(by_cfg, FixedStep(2, 4), 5, seed=1)
+    b = evaluate(by_kw, FixedStep(2, 4), 5, seed=1)
+    assert a.correct.shape == (5, 4) and np.array_equal(a.correct, b.correct)
+    assert ActiveLocalizationEnv(table, route).config == EnvConfig()  # the defaults of the old signature
+    mixed = ActiveLocalizationEnv(table, route, config=EnvConfig(horizon=3), horizon=6)
+    assert mixed.config == EnvConfig(horizon=6) and mixed.horizon == 6
+    with pytest.raises(ValueError, match=r"EnvConfig\.step_m"):
+        EnvConfig(step_m=0.0)
