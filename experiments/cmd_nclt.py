@@ -5,7 +5,7 @@ Reads the real NCLT layout under ``--root`` (``ground_truth/groundtruth_<date>.c
 under ``--labels`` mirroring ``images/`` (``<date>/lb3/Cam5/<utime>.png``, any
 resolution: the graph thresholds scale with the pixel count).
 
-``--sessions`` lists the session dates in the config's role order (default
+``--sessions`` lists the session dates in the config's season-code order (default
 EX, WI, SP, SU, AU): 2012-05-11, 2012-01-22, 2012-03-31, 2012-08-04, 2012-11-17.
 
 Every session, image and label is checked before anything is written: a missing
@@ -25,7 +25,7 @@ from s3g.errors import DatasetError
 
 __all__ = ["add_parser", "run", "check_sessions", "DEFAULT_SESSIONS"]
 
-#: The paper's sessions in role order EX, WI, SP, SU, AU.
+#: The paper's sessions in season-code order EX, WI, SP, SU, AU.
 DEFAULT_SESSIONS = ("2012-05-11", "2012-01-22", "2012-03-31", "2012-08-04", "2012-11-17")
 _IMAGE_EXTS = (".tiff", ".tif", ".png")
 
@@ -38,7 +38,7 @@ def add_parser(sub) -> None:
     p.add_argument("--labels", required=True, type=Path, help="label root mirroring images/ (trainId PNGs)")
     p.add_argument("--out", required=True, type=Path, help="output folder")
     p.add_argument("--sessions", default=",".join(DEFAULT_SESSIONS),
-                   help="comma-separated dates in role order (default: %(default)s)")  # fmt: skip
+                   help="comma-separated dates in season-code order (default: %(default)s)")  # fmt: skip
     p.add_argument("--preset", default="campus", help="protocol preset (default: %(default)s)")
     p.add_argument("--config", type=Path, default=None, help="TOML/JSON config over the preset")
     p.add_argument("--episodes", type=int, default=None, help="episodes per pair (overrides the config)")
@@ -94,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     if len(dates) != len(cfg.sessions):
         raise DatasetError(
             f"--sessions: {len(dates)} given ({','.join(dates)}), but the protocol needs "
-            f"{len(cfg.sessions)} in role order {','.join(cfg.sessions)}"
+            f"{len(cfg.sessions)} in season-code order {','.join(cfg.sessions)}"
         )
     if len(set(dates)) != len(dates):
         raise DatasetError(f"--sessions: duplicate session in {','.join(dates)}")

@@ -34,8 +34,8 @@ def graph_stats(exp) -> dict:
     """Mean nodes and edges per S2G by merge setting, over all sessions' frames."""
     out = {}
     for merge in (True, False):
-        n = [it.graph.num_nodes for r in exp.roles for it in exp.datasets[(r, merge)].items]
-        e = [it.graph.num_edges for r in exp.roles for it in exp.datasets[(r, merge)].items]
+        n = [it.graph.num_nodes for r in exp.seasons for it in exp.datasets[(r, merge)].items]
+        e = [it.graph.num_edges for r in exp.seasons for it in exp.datasets[(r, merge)].items]
         out["merge" if merge else "no_merge"] = {
             "nodes_mean": round(float(np.mean(n)), 3), "nodes_std": round(float(np.std(n)), 3),
             "edges_mean": round(float(np.mean(e)), 3), "graphs": len(n),
@@ -50,8 +50,8 @@ def bit_stats(exp, per_session: int = 200) -> dict:
     for merge in (True, False):
         sums: dict[str, float] = {}
         count = 0
-        for role in tests:
-            items = exp.datasets[(role, merge)].items
+        for season in tests:
+            items = exp.datasets[(season, merge)].items
             for i in sample_indices(len(items), per_session):
                 d = bit_costs(items[int(i)].graph).as_dict()
                 for part in ("fixed", "entropy"):

@@ -48,9 +48,9 @@ def plot_routes(exp, path: Path) -> Path:
         ax.plot([g.y_min, g.y_max], [x, x], color="0.85", lw=0.6, zorder=0)
     for y in np.linspace(g.y_min, g.y_max, g.ny + 1):
         ax.plot([y, y], [g.x_min, g.x_max], color="0.85", lw=0.6, zorder=0)
-    for role in exp.roles:
-        t = exp.tables[role]
-        ax.plot(t.xy[:, 1], t.xy[:, 0], lw=1.2, label=f"{role} ({exp.src.sessions[role]})")
+    for season in exp.seasons:
+        t = exp.tables[season]
+        ax.plot(t.xy[:, 1], t.xy[:, 0], lw=1.2, label=f"{season} ({exp.src.sessions[season]})")
     ax.set_xlabel("y (east), m")
     ax.set_ylabel("x (north), m")
     ax.set_aspect("equal")
@@ -89,12 +89,12 @@ def _rgb_image(path: Path | None, shape: tuple[int, int]) -> np.ndarray | None:
 _FRAMES: dict[tuple, tuple] = {}
 
 
-def _frames(exp, role: str):
-    key = (str(exp.src.root), str(exp.src.labels_root), exp.src.sessions[role])
+def _frames(exp, season: str):
+    key = (str(exp.src.root), str(exp.src.labels_root), exp.src.sessions[season])
     if key not in _FRAMES:  # listing a real NCLT session is slow; the plots ask repeatedly
         if len(_FRAMES) > 16:
             _FRAMES.clear()
-        _FRAMES[key] = load_session(exp.src.root, exp.src.sessions[role], labels_root=exp.src.labels_root).frames
+        _FRAMES[key] = load_session(exp.src.root, exp.src.sessions[season], labels_root=exp.src.labels_root).frames
     return _FRAMES[key]
 
 
@@ -102,16 +102,16 @@ def plot_overlays(exp, path: Path, places: int = 2) -> Path:
     """S2Gs (with merging) of the same along-track places in every session."""
     ref = exp.tables[exp.cfg.train_session]
     spots = [ref.along_m[-1] * (k + 1) / (places + 1) for k in range(places)]
-    fig, axes = plt.subplots(places, len(exp.roles), figsize=(2.2 * len(exp.roles), 2.9 * places), squeeze=False)
+    fig, axes = plt.subplots(places, len(exp.seasons), figsize=(2.2 * len(exp.seasons), 2.9 * places), squeeze=False)
     for r, s in enumerate(spots):
-        for c, role in enumerate(exp.roles):
-            t = exp.tables[role]
+        for c, season in enumerate(exp.seasons):
+            t = exp.tables[season]
             i = int(np.argmin(np.abs(t.along_m - s)))
-            item = exp.datasets[(role, True)].items[i]
-            ids = read_label_png(_frames(exp, role)[i].label_path)
+            item = exp.datasets[(season, True)].items[i]
+            ids = read_label_png(_frames(exp, season)[i].label_path)
             ax = axes[r, c]
             ax.imshow(draw_overlay(ids, item.graph))
-            ax.set_title(f"{role} s={t.along_m[i]:.0f} m\n{item.graph.num_nodes} nodes", fontsize=8)
+            ax.set_title(f"{season} at {t.along_m[i]:.0f} m\n{item.graph.num_nodes} nodes", fontsize=8)
             ax.axis("off")
     fig.suptitle("S2G of the same places across seasons (with region merging)", fontsize=10)
     return save_figure(fig, path)
@@ -157,22 +157,22 @@ def plot_planned_moves(exp, path: Path, examples: int = 3, feature: str = "brs")
 def plot_confusion(res: dict, path: Path) -> Path:
     """Single-view top-1 % for every (database, query) season: kNN and NBNN matrices, GCN row."""
     sc = res["season_confusion"]
-    roles = sc["sessions"]
+    seasons = sc["sessions"]
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), gridspec_kw={"width_ratios": [1, 1, 1]})
     for ax, meth in zip(axes[:2], ("knn", "nbnn"), strict=True):
         mat = np.array(sc[meth])
         im = ax.imshow(mat, vmin=0, vmax=100, cmap="viridis")
-        for i in range(len(roles)):
-            for j in range(len(roles)):
+        for i in range(len(seasons)):
+            for j in range(len(seasons)):
                 ax.text(j, i, f"{mat[i, j]:.0f}", ha="center", va="center", color="w" if mat[i, j] < 60 else "k",
                         fontsize=8)  # fmt: skip
-        ax.set_xticks(range(len(roles)), roles)
-        ax.set_yticks(range(len(roles)), roles)
+        ax.set_xticks(range(len(seasons)), seasons)
+        ax.set_yticks(range(len(seasons)), seasons)
         ax.set_xlabel("query season")
         ax.set_ylabel("database (map) season")
         ax.set_title(f"{_METHOD[meth]} single-view top-1 %")
     fig.colorbar(im, ax=axes[1], fraction=0.046, pad=0.04)
-    axes[2].bar(roles, sc["gcn"], color="tab:blue")
+    axes[2].bar(seasons, sc["gcn"], color="tab:blue")
     axes[2].set_ylim(0, 100)
     axes[2].set_title(f"GCN (trained on {res['protocol']['train_session']}) single-view top-1 %")
     axes[2].set_xlabel("query season")

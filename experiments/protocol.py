@@ -69,7 +69,7 @@ class SessionTable:
     """Ground truth of one session, one row per frame (time order).
 
     Attributes:
-        name: session role (``EX``, ``WI``, ...).
+        name: season code (``EX``, ``WI``, ...).
         utime: (N,) int64 frame times, microseconds.
         xy: (N, 2) float64 positions, metres.
         along_m: (N,) float64 along-track distance travelled, metres (from ``xy``).

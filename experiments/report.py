@@ -58,12 +58,12 @@ def _single_view(exp: Experiment) -> list[dict]:
 
 
 def _confusion(exp: Experiment, single: list[dict]) -> dict:
-    roles = exp.roles
+    seasons = exp.seasons
     look = {(r["method"], r["feature"], r["merge"], r["edges"], r["db"], r["query"]): r["top1_pct"] for r in single}
-    out: dict[str, Any] = {"sessions": roles, "feature": "brs", "merge": True}
+    out: dict[str, Any] = {"sessions": seasons, "feature": "brs", "merge": True}
     for meth in ("knn", "nbnn"):
-        out[meth] = [[look[(meth, "brs", True, False, db, q)] for q in roles] for db in roles]
-    out["gcn"] = [look[("gcn", "brs", True, True, "-", q)] for q in roles]
+        out[meth] = [[look[(meth, "brs", True, False, db, q)] for q in seasons] for db in seasons]
+    out["gcn"] = [look[("gcn", "brs", True, True, "-", q)] for q in seasons]
     return out
 
 
@@ -159,7 +159,7 @@ def _seeds(exp: Experiment) -> dict:
 
 def _data(exp: Experiment) -> dict:
     sessions = {}
-    for r in exp.roles:
+    for r in exp.seasons:
         t = exp.tables[r]
         sessions[r] = {"session": exp.src.sessions[r], "frames": len(t), "route_m": round(float(t.along_m[-1]), 3),
                        "classes_visited": int(np.unique(t.place).size)}  # fmt: skip

@@ -1,7 +1,7 @@
 """The experiment runner: graphs -> GCN models -> score tables -> planners -> episodes.
 
 It works on any NCLT-layout dataset (synthetic renders or real NCLT) through
-:class:`DataSource`, which maps the protocol's session roles (EX, WI, SP, SU,
+:class:`DataSource`, which maps the protocol's season codes (EX, WI, SP, SU,
 AU) to session folders. Each stage is cached by :class:`experiments.pipeline.Pipeline`
 under a content key (hashes of its input arrays plus the settings it uses), so a
 second run reuses everything and a changed input or setting rebuilds only what
@@ -77,7 +77,7 @@ class DataSource:
         kind: ``"synthetic"`` or ``"nclt"``.
         root: dataset root (NCLT layout).
         labels_root: label folder mirroring ``images/``; None = ``root/labels``.
-        sessions: role (EX, WI, ...) -> session folder name.
+        sessions: season (EX, WI, ...) -> session folder name.
         meta: JSON-ready description (world preset, seeds, paths...).
     """
 
@@ -169,7 +169,7 @@ class Experiment:
 
     def __init__(self, source: DataSource, cfg: ExperimentConfig, pipe: Pipeline) -> None:
         self.src, self.cfg, self.pipe = source, cfg, pipe
-        self.roles = list(cfg.sessions)
+        self.seasons = list(cfg.sessions)
         self.datasets: dict[tuple[str, bool], GraphDataset] = {}
         self.tables: dict[str, SessionTable] = {}
         self.grid: PlaceGrid | None = None
@@ -184,29 +184,29 @@ class Experiment:
     # ------------------------------------------------------------------ graphs
     def build_graphs(self) -> None:
         """Scene graphs of every session, with and without region merging (cached)."""
-        self.pipe.header("graphs", f"{len(self.roles)} sessions x merge/no-merge")
+        self.pipe.header("graphs", f"{len(self.seasons)} sessions x merge/no-merge")
         cache = self.pipe.cache_root / "graphs"
         if self.pipe.fresh and cache.exists():
             shutil.rmtree(cache)
-        for role in self.roles:
+        for season in self.seasons:
             for merge in (True, False):
-                self.datasets[(role, merge)] = build_graph_dataset(
-                    self.src.root, self.src.sessions[role], merge=merge, labels_root=self.src.labels_root,
+                self.datasets[(season, merge)] = build_graph_dataset(
+                    self.src.root, self.src.sessions[season], merge=merge, labels_root=self.src.labels_root,
                     cache_dir=cache, progress=self.pipe.progress,
                 )  # fmt: skip
         ex = self.datasets[(self.cfg.train_session, True)]
         self.grid = PlaceGrid.from_poses(ex.poses[:, :2], nx=self.cfg.grid[0], ny=self.cfg.grid[1])
-        for role in self.roles:
-            ds = self.datasets[(role, True)]
-            self.tables[role] = session_table(role, ds.utimes, ds.poses[:, :2], ds.labels(self.grid))
+        for season in self.seasons:
+            ds = self.datasets[(season, True)]
+            self.tables[season] = session_table(season, ds.utimes, ds.poses[:, :2], ds.labels(self.grid))
 
-    def _dataset_digest(self, role: str, merge: bool) -> str:
-        ds = self.datasets[(role, merge)]
+    def _dataset_digest(self, season: str, merge: bool) -> str:
+        ds = self.datasets[(season, merge)]
         codes = np.concatenate([it.graph.code for it in ds.items] + [np.zeros(0, np.int64)])
         attrs = np.concatenate([it.graph.edge_attr for it in ds.items] + [np.zeros(0, np.int64)])
         n = np.array([it.graph.num_nodes for it in ds.items], np.int64)
         regions = np.array([it.regions for it in ds.items], np.float32)
-        return digest_arrays(ds.utimes, ds.poses, codes, attrs, n, regions, extra=f"{role}|{merge}")
+        return digest_arrays(ds.utimes, ds.poses, codes, attrs, n, regions, extra=f"{season}|{merge}")
 
     # ------------------------------------------------------------------ models
     def train_models(self) -> None:
@@ -252,7 +252,7 @@ class Experiment:
         cfg, ex = self.cfg, self.cfg.train_session
         req = []
         for feature, merge, edges in GCN_SPECS:
-            for q in self.roles:
+            for q in self.seasons:
                 req.append(("gcn", feature, merge, edges, "-", q))
         maps = sorted({m for m, _ in cfg.pairs})
         for method in ("knn", "nbnn"):
@@ -261,8 +261,8 @@ class Experiment:
                     req.append((method, feature, merge, False, ex, m))
                 for m, t in cfg.pairs:  # evaluation: test-season queries, map-season database
                     req.append((method, feature, merge, False, m, t))
-            for db in self.roles:  # season confusion, BRS with merging
-                for q in self.roles:
+            for db in self.seasons:  # season confusion, BRS with merging
+                for q in self.seasons:
                     req.append((method, "brs", True, False, db, q))
         seen, out = set(), []
         for r in req:
@@ -276,7 +276,7 @@ class Experiment:
         reqs = self._score_requests()
         self.pipe.header("score tables", f"{len(reqs)} (method, feature, merge, db, query) tables")
         parts = [self.model_info[k]["key"] for k in sorted(self.model_info)]
-        parts += [self._dataset_digest(r, m) for r in self.roles for m in (True, False)]
+        parts += [self._dataset_digest(r, m) for r in self.seasons for m in (True, False)]
         key = digest_arrays(extra="|".join(parts) + f"|k={self.cfg.knn_k}|" + json.dumps(self.grid.to_dict())
                             + code_version(s3g.baselines, s3g.gcn))
 
@@ -301,15 +301,15 @@ class Experiment:
         with np.load(path / "scores.npz", allow_pickle=False) as z:
             self.scores = {k.replace("~", "|"): z[k] for k in z.files}
 
-    def eval_scores(self, method: str, feature: str, merge: bool, edges: bool, map_role: str, test_role: str):
+    def eval_scores(self, method: str, feature: str, merge: bool, edges: bool, map_season: str, query_season: str):
         """Score table of the test session for one pair (GCN: its own; baselines: map database)."""
-        db = "-" if method == "gcn" else map_role
-        return self.scores[score_key(method, feature, merge, edges, db, test_role)]
+        db = "-" if method == "gcn" else map_season
+        return self.scores[score_key(method, feature, merge, edges, db, query_season)]
 
-    def train_scores(self, method: str, feature: str, merge: bool, edges: bool, map_role: str):
+    def train_scores(self, method: str, feature: str, merge: bool, edges: bool, map_season: str):
         """Score table of the map session as NNQL training queries (baselines: EX database)."""
         db = "-" if method == "gcn" else self.cfg.train_session
-        return self.scores[score_key(method, feature, merge, edges, db, map_role)]
+        return self.scores[score_key(method, feature, merge, edges, db, map_season)]
 
     # ---------------------------------------------------------------- planners
     def train_planners(self) -> None:
@@ -362,13 +362,13 @@ class Experiment:
                   ("gcn", "brs", True, False, ("random", "fixed"))]  # fmt: skip
         return cells
 
-    def policy(self, kind: str, meth: str, feature: str, merge: bool, map_role: str, seed: int):
+    def policy(self, kind: str, meth: str, feature: str, merge: bool, map_season: str, seed: int):
         """The step policy of one evaluation run."""
         if kind == "random":
             return RandomStep(np.random.default_rng(derive_seed(seed, "random-step")), self.cfg.n_actions)
         if kind == "fixed":
             return FixedStep(self.cfg.fixed_step_m, self.cfg.n_actions)
-        return self.planners[(meth, feature, merge, map_role)]
+        return self.planners[(meth, feature, merge, map_season)]
 
     def evaluate(self) -> None:
         """Episodes of every cell, pair and policy (one cached stage)."""
@@ -381,7 +381,7 @@ class Experiment:
         parts.append(code_version(s3g.env, s3g.episodes, s3g.particle_filter, s3g.planner))
         proto = cfg.stage_key("seed", "episodes_per_pair", "steps_per_episode", "n_actions", "n_particles",
                               "motion_noise_m", "fixed_step_m", "pairs")  # fmt: skip
-        key = digest_arrays(*[self.tables[r].along_m for r in self.roles], extra="|".join(parts) + proto)
+        key = digest_arrays(*[self.tables[r].along_m for r in self.seasons], extra="|".join(parts) + proto)
 
         def build(out: Path) -> None:
             jobs = []

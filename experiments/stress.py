@@ -22,7 +22,7 @@ sessions are the demo's render stage (rendered once for all suites and levels; w
 ``--cache DEMO/cache`` not at all), and each stressed query is one more session folder
 in that dataset (``<test>_<suite><level*100>``). The runner's stage cache makes every
 level after the first reuse the GCNs and planners, which depend only on clean sessions.
-Query roles are named ``<test>q`` so their episode seeds are the same at every level.
+Stressed queries get the season code ``<test>q`` so their episode seeds are the same at every level.
 """
 
 from __future__ import annotations
