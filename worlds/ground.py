@@ -75,9 +75,9 @@ def _paint_centre_lines(raster: Raster, lay, mat: np.ndarray, tid: np.ndarray,
             tx, ty = (bx - ax) / seg[k], (by - ay) / seg[k]
             u = (xs - ax) * tx + (ys - ay) * ty
             v = -(xs - ax) * ty + (ys - ay) * tx
-            s = cum[k] + u
-            on = (np.abs(v) <= max(half, 0.55 * raster.res)) & (u >= 0) & (u <= seg[k]) & (s > clear) & (s < total - clear)
-            on &= np.mod(s - clear, dash + gap) < dash
+            along_m = cum[k] + u
+            on = (np.abs(v) <= max(half, 0.55 * raster.res)) & (u >= 0) & (u <= seg[k]) & (along_m > clear) & (along_m < total - clear)
+            on &= np.mod(along_m - clear, dash + gap) < dash
             on &= tid[rs, cs] == ROAD
             mat[rs, cs][on] = code
 

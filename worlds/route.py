@@ -36,17 +36,17 @@ class Route:
         return float(np.hypot(*np.diff(p, axis=0).T).sum())
 
 
-def resample(pts: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Positions (N, 2) and unit tangents (N, 2) at arc lengths ``s`` along polyline ``pts``."""
+def resample(pts: np.ndarray, along_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (N, 2) and unit tangents (N, 2) at along-track distances ``along_m`` (metres) along polyline ``pts``."""
     seg = np.diff(pts, axis=0)
     ll = np.hypot(seg[:, 0], seg[:, 1])
     keep = ll > 1e-9
     seg, ll = seg[keep], ll[keep]
     starts = pts[:-1][keep]
     cum = np.concatenate([[0.0], np.cumsum(ll)])
-    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(ll) - 1)
+    k = np.clip(np.searchsorted(cum, along_m, side="right") - 1, 0, len(ll) - 1)
     t = seg[k] / ll[k, None]
-    return starts[k] + t * (np.clip(s, 0, cum[-1]) - cum[k])[:, None], t
+    return starts[k] + t * (np.clip(along_m, 0, cum[-1]) - cum[k])[:, None], t
 
 
 def _adjacency(nodes, roads):
@@ -152,8 +152,8 @@ def generate_route(nodes: tuple[Node, ...], roads: tuple[Road, ...], config: Wor
     total_len = float(np.hypot(*np.diff(dense, axis=0).T).sum())
     if not config.route_closed:
         total_len = min(total_len, config.route_length)
-    s = np.arange(0.0, np.floor(total_len) + 1e-9, 1.0)
-    xy, _ = resample(dense, s)
+    along_m = np.arange(0.0, np.floor(total_len) + 1e-9, 1.0)
+    xy, _ = resample(dense, along_m)
     return Route(tuple((round(float(a), 3), round(float(b), 3)) for a, b in xy), tuple(ri for ri, _ in steps))
 
 

@@ -2,7 +2,7 @@
 
 All noise is drawn on a fixed 1 m grid along the route from the session's
 ``drift_seed`` and then interpolated, so the track at ``step`` = 0.5 and at
-``step`` = 1 agree wherever their samples coincide, and the same ``s`` is the same
+``step`` = 1 agree wherever their samples coincide, and the same ``along_m`` is the same
 place in every session.
 """
 
@@ -28,14 +28,14 @@ def smooth_noise(n: int, corr: float, rng: np.random.Generator) -> np.ndarray:
 
 
 def nominal_poses(world, step: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(s (N,), xy (N, 2), heading (N,)) along the nominal route every ``step`` metres."""
+    """(along_m (N,), xy (N, 2), heading (N,)) along the nominal route every ``step`` metres."""
     if not (isinstance(step, (int, float)) and np.isfinite(step) and step > 0):
         raise WorldError(f"step: must be a positive number of metres, got {step!r}")
     pts = np.asarray(world.route.points, dtype=np.float64)
     total = float(np.hypot(*np.diff(pts, axis=0).T).sum())
-    s = np.arange(0.0, total + 1e-9, float(step))
-    xy, t = resample(pts, s)
-    return s, xy, np.arctan2(t[:, 1], t[:, 0])
+    along_m = np.arange(0.0, total + 1e-9, float(step))
+    xy, t = resample(pts, along_m)
+    return along_m, xy, np.arctan2(t[:, 1], t[:, 0])
 
 
 def session_track(world, session_name: str, step: float = 1.0) -> Track:
@@ -47,13 +47,13 @@ def session_track(world, session_name: str, step: float = 1.0) -> Track:
         step: spacing of the frames along the nominal route, metres.
 
     Returns:
-        A :class:`worlds.scene.Track`: ``s`` nominal along-route distance; ``xy`` the
+        A :class:`worlds.scene.Track`: ``along_m`` nominal along-track distance, metres; ``xy`` the
         nominal position shifted sideways by the session's slowly varying offset
         (std ``lateral_drift_std``, clipped to ``lateral_drift_max``); heading along the
         drifted path plus jitter; camera height and pitch with jitter.
     """
     spec = world.session(session_name)
-    s, xy, heading = nominal_poses(world, step)
+    along_m, xy, heading = nominal_poses(world, step)
     pts = np.asarray(world.route.points, dtype=np.float64)
     n1 = len(pts) + 2
     rng = np.random.default_rng(spec.drift_seed)
@@ -63,13 +63,13 @@ def session_track(world, session_name: str, step: float = 1.0) -> Track:
     yaw_j = spec.heading_jitter * smooth_noise(n1, 3.0, rng)
     h_j = spec.camera_height_jitter * smooth_noise(n1, 5.0, rng)
     p_j = spec.camera_pitch_jitter * smooth_noise(n1, 3.0, rng)
-    lat_s = np.interp(s, grid, lat)
+    lat_s = np.interp(along_m, grid, lat)
     normal = np.stack([-np.sin(heading), np.cos(heading)], axis=1)
     pos = xy + lat_s[:, None] * normal
-    # The drifted path's own direction: d/ds of (nominal + lateral * normal) ~ heading + d(lat)/ds.
-    dlat = np.interp(s, grid, np.gradient(lat))
-    yaw = heading + np.arctan(dlat) + np.interp(s, grid, yaw_j)
+    # The drifted path's own direction: d/d(along_m) of (nominal + lateral * normal) ~ heading + d(lat)/d(along_m).
+    dlat = np.interp(along_m, grid, np.gradient(lat))
+    yaw = heading + np.arctan(dlat) + np.interp(along_m, grid, yaw_j)
     return Track(
-        along_m=s, xy=pos, heading=np.arctan2(np.sin(yaw), np.cos(yaw)),
-        height=spec.camera_height + np.interp(s, grid, h_j), pitch=spec.camera_pitch + np.interp(s, grid, p_j),
+        along_m=along_m, xy=pos, heading=np.arctan2(np.sin(yaw), np.cos(yaw)),
+        height=spec.camera_height + np.interp(along_m, grid, h_j), pitch=spec.camera_pitch + np.interp(along_m, grid, p_j),
     )  # fmt: skip
