@@ -150,8 +150,8 @@ def _seeds(exp: Experiment) -> dict:
         "root": cfg.seed,
         "gcn": {k: v["seed"] for k, v in sorted(exp.model_info.items())},
         "episodes": {pair_name(p): derive_seed(cfg.seed, "episodes", pair_name(p)) for p in cfg.pairs},
-        "nnql": {f"{m}|{f}|{int(mg)}|{s}": derive_seed(cfg.seed, "nnql", m, f, int(mg), s)
-                 for (m, f, mg, s) in sorted(exp.planners)},  # fmt: skip
+        "nnql": {f"{m}|{f}|{int(mg)}|{season}": derive_seed(cfg.seed, "nnql", m, f, int(mg), season)
+                 for (m, f, mg, season) in sorted(exp.planners)},  # fmt: skip
         "derivation": "np.random.SeedSequence(root, spawn_key=crc32 of each factor name)",
         **({"world": exp.src.meta.get("world_seed")} if "world_seed" in exp.src.meta else {}),
     }

@@ -72,13 +72,13 @@ def session_start_utime(date: str) -> int:
     return int(start.timestamp()) * 1_000_000
 
 
-def frame_utimes(start_utime: int, s: np.ndarray, speed: float = ROBOT_SPEED_MPS) -> np.ndarray:
-    """(N,) int64 frame times: the start plus along-route distance ``s`` (metres) at ``speed`` m/s.
+def frame_utimes(start_utime: int, along_m: np.ndarray, speed: float = ROBOT_SPEED_MPS) -> np.ndarray:
+    """(N,) int64 frame times: the start plus along-track distance ``along_m`` (metres) at ``speed`` m/s.
 
     Raises:
-        ValueError: times that are not strictly increasing (``s`` must increase).
+        ValueError: times that are not strictly increasing (``along_m`` must increase).
     """
-    ut = int(start_utime) + np.round(np.asarray(s, dtype=np.float64) / speed * 1e6).astype(np.int64)
+    ut = int(start_utime) + np.round(np.asarray(along_m, dtype=np.float64) / speed * 1e6).astype(np.int64)
     if ut.size > 1 and np.any(np.diff(ut) <= 0):
         raise ValueError("track s: frame distances must be strictly increasing")
     return ut

@@ -71,26 +71,26 @@ class RouteMap:
     _inv_res: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        s = np.ascontiguousarray(self.along_m, dtype=np.float64)
+        along = np.ascontiguousarray(self.along_m, dtype=np.float64)
         place = np.ascontiguousarray(self.place, dtype=np.int64)
-        if s.ndim != 1 or s.size == 0:
-            raise ValueError(f"RouteMap.along_m: expected a non-empty (M,) array, got shape {s.shape}")
-        if place.shape != s.shape:
-            raise ValueError(f"RouteMap.place: shape {place.shape} does not match s {s.shape}")
-        if not np.all(np.isfinite(s)) or np.any(np.diff(s) < 0):
+        if along.ndim != 1 or along.size == 0:
+            raise ValueError(f"RouteMap.along_m: expected a non-empty (M,) array, got shape {along.shape}")
+        if place.shape != along.shape:
+            raise ValueError(f"RouteMap.place: shape {place.shape} does not match along_m {along.shape}")
+        if not np.all(np.isfinite(along)) or np.any(np.diff(along) < 0):
             raise ValueError("RouteMap.along_m: must be finite and non-decreasing")
         if self.num_classes < 1 or place.min() < 0 or place.max() >= self.num_classes:
             raise ValueError(
                 f"RouteMap.place: values must lie in 0..{self.num_classes - 1}, "
                 f"got {place.min()}..{place.max()}"
             )
-        object.__setattr__(self, "along_m", s)
+        object.__setattr__(self, "along_m", along)
         object.__setattr__(self, "place", place)
         # Nearest-frame class sampled on a uniform grid: one multiply and one gather per
         # lookup instead of a binary search, which is 10x slower on unsorted particles.
-        res = max(self.resolution, (s[-1] - s[0]) / _MAX_LUT)
-        centres = s[0] + (np.arange(int(np.floor((s[-1] - s[0]) / res)) + 1) + 0.5) * res
-        nearest = np.searchsorted(0.5 * (s[1:] + s[:-1]), centres)
+        res = max(self.resolution, (along[-1] - along[0]) / _MAX_LUT)
+        centres = along[0] + (np.arange(int(np.floor((along[-1] - along[0]) / res)) + 1) + 0.5) * res
+        nearest = np.searchsorted(0.5 * (along[1:] + along[:-1]), centres)
         object.__setattr__(self, "_lut", place[nearest].astype(np.int64))
         object.__setattr__(self, "_inv_res", 1.0 / res)
 
