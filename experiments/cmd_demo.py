@@ -82,8 +82,8 @@ def run(args: argparse.Namespace) -> int:
     preset = "quick" if args.quick else (args.preset or "campus-small")
     cfg = resolve_config(preset, args.config, seed=args.seed, episodes_per_pair=args.episodes, workers=args.workers)
     torch.manual_seed(cfg.seed)  # seeded once here; every model also draws from its own derived seed
-    # Graph batches are tiny: intra-op threads cost far more than they gain (measured 3-30x slower
-    # GCN epochs with 2 threads on a loaded 2-core machine); the render workers use the cores instead.
+    # Graph batches are tiny: intra-op threads cost far more than they gain (compare
+    # benchmarks/bench_vpr.py --threads 1 and --threads 2); the render workers use the cores instead.
     torch.set_num_threads(1)
     out: Path = args.out
     if out.exists() and not out.is_dir():

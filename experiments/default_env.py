@@ -146,7 +146,7 @@ def _build_model(spec: DefaultSpec, data: Path, graphs: Path, out: Path, progres
     grid = PlaceGrid.from_poses(ds.poses[:, :2])
     mc = GCNConfig(features="brs", num_classes=grid.num_classes)
     threads = torch.get_num_threads()
-    torch.set_num_threads(1)  # small batches: more threads only contend (5x slower on 2 busy cores)
+    torch.set_num_threads(1)  # small batches: more threads only contend (benchmarks/bench_vpr.py --threads N)
     try:
         res = train_gcn(ds.items, ds.labels(grid), mc, TrainConfig(epochs=spec.epochs), seed=spec.seed,
                         val_items=val.items, val_labels=val.labels(grid), progress=progress)  # fmt: skip

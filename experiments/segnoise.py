@@ -59,7 +59,8 @@ _ALL_SEASONS = {SIDEWALK: {ROAD: 0.15}, ROAD: {SIDEWALK: 0.05}, WALL: {BUILDING:
 #: Confusion probabilities at severity 1, per season: {season: {src trainId: {dst trainId: p}}}.
 #: Winter: snow-covered ground read as terrain or road, bare trees read as sky or clutter.
 #: Autumn: coloured foliage read as terrain. Spring/summer: vegetation/terrain mix-ups.
-#: At severity 1 about 12 % (autumn) to 19 % (winter) of campus-small pixels come out wrong.
+#: The fraction of pixels that come out wrong is measured, not set: ``s3g stress segnoise``
+#: reports it per level (``pixel_error``; see docs/experiments.md).
 DEFAULT_CONFUSION: dict[str, dict[int, dict[int, float]]] = {
     "winter": {**_ALL_SEASONS, SIDEWALK: {TERRAIN: 0.45, ROAD: 0.15}, TERRAIN: {ROAD: 0.3, SIDEWALK: 0.15},
                ROAD: {TERRAIN: 0.25}, VEG: {SKY: 0.45, FENCE: 0.15}},

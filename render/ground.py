@@ -1,7 +1,7 @@
 """Exact ground-plane pixels by ray casting, instead of rasterizing the ground.
 
-Rasterizing a flat ground that covers half the frame costs TinyRenderer about
-48 ms per frame. The ground is the plane z = 0 with a top-down class and colour
+Rasterizing a flat ground that covers half the frame is the costliest part of a
+TinyRenderer frame (``benchmarks/bench_render.py`` breaks frame time down by part). The ground is the plane z = 0 with a top-down class and colour
 raster (:class:`worlds.scene.GroundMap`), so each pixel's ground hit has a closed
 form. With no camera roll the ray of pixel (r, c) is
 ``d = forward + a[c] * right + b[r] * down`` and its height rate

@@ -1,8 +1,9 @@
 """A small, fast, deterministic PNG encoder (filter type 0, zlib level 1).
 
-libpng through OpenCV spends ~7 ms on a 616 x 808 RGB frame even at
-compression 0 (its row filtering); rendered frames are mostly flat colour, so
-unfiltered rows with fast deflate are both smaller and about twice as fast.
+libpng through OpenCV is slow on a 616 x 808 RGB frame even at compression 0
+(its row filtering); rendered frames are mostly flat colour, so unfiltered rows
+with fast deflate are both smaller and faster (``benchmarks/bench_render.py``
+reports the writer's overhead, PNG encoding included).
 The bytes depend only on the pixels (and the zlib library), which keeps the
 dataset byte-identical whatever the worker count. Any PNG reader reads them.
 

@@ -29,8 +29,8 @@ Aggregation and readout are sparse CSR products built by :func:`collate`
 (``adj @ z`` per layer, ``pool @ h`` for the mean), in plain torch: PyTorch
 Geometric is not a dependency here, its ``MessagePassing`` adds Python overhead
 per call that matters at batch 1, and this model needs nothing else from it.
-On one CPU thread the CSR product took 1.0 ms against 4.6 ms for gather +
-``index_add_`` (15k nodes, 50k directed edges, 64 channels: a batch of 1024).
+On one CPU thread the CSR product is faster than gather + ``index_add_`` at
+training batch sizes; ``benchmarks/bench_vpr.py`` times GCN inference and training.
 
 The output is invariant to node order (sums and means only).
 """
@@ -94,8 +94,8 @@ class GCNConfig:
 class GraphBatch:
     """B graphs as one disjoint union, ready for :class:`GCN`.
 
-    Message passing is one sparse CSR product per layer (about 4x faster than
-    gather + ``index_add_`` on CPU at batch 1024). ``adj`` is ``(N, N*S)``:
+    Message passing is one sparse CSR product per layer (faster than gather +
+    ``index_add_`` on CPU, see the module docstring). ``adj`` is ``(N, N*S)``:
     nodes-only (S = 1) it is ``A + I``; edge-aware (S = 1 + 8) row i holds a 1
     at column ``S*i`` (self) and at ``S*j + 1 + r`` for each neighbour j, r the
     code of j relative to i, so ``adj @ z.view(N*S, H)`` sums ``W_0 h_i + sum W_r h_j``

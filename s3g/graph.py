@@ -4,8 +4,9 @@
 It works on horizontal *runs* (maximal row segments of equal trainId) rather than
 on pixels: one vectorised pass over the image finds the runs, and every later step
 (4-connected components of equal category, areas, centroids, first pixels and
-adjacency) is computed on the ~10^4 runs instead of the ~5·10^5 pixels. This is
-what makes it cheaper than a single ``cv2.connectedComponents`` pass.
+adjacency) is computed on the runs instead of the pixels, which are far more. This is
+what makes it cheaper than a single ``cv2.connectedComponents`` pass
+(``benchmarks/bench_graph.py`` measures both).
 
 Example:
     >>> import numpy as np

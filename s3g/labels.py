@@ -115,7 +115,7 @@ def _check_array(a: np.ndarray, what: str) -> None:
 
 
 def _check_values(a: np.ndarray, valid: np.ndarray, what: str) -> None:
-    if valid[a].all():  # a LUT pass is ~4x cheaper than np.bincount on uint8
+    if valid[a].all():  # a LUT pass is cheaper than np.bincount on uint8 (benchmarks/bench_graph.py)
         return
     bad = np.flatnonzero(np.bincount(a.ravel(), minlength=256).astype(bool) & ~valid)
     if bad.size:

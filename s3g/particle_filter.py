@@ -87,7 +87,8 @@ class RouteMap:
         object.__setattr__(self, "along_m", along)
         object.__setattr__(self, "place", place)
         # Nearest-frame class sampled on a uniform grid: one multiply and one gather per
-        # lookup instead of a binary search, which is 10x slower on unsorted particles.
+        # lookup instead of a binary search, which is slower on unsorted particles
+        # (benchmarks/bench_active.py times the filter update).
         res = max(self.resolution, (along[-1] - along[0]) / _MAX_LUT)
         centres = along[0] + (np.arange(int(np.floor((along[-1] - along[0]) / res)) + 1) + 0.5) * res
         nearest = np.searchsorted(0.5 * (along[1:] + along[:-1]), centres)

@@ -55,9 +55,10 @@ _BASELINES = {"knn": KNNClassifier, "nbnn": NBNNClassifier}
 class TrainConfig:
     """Optimizer and schedule. ``epochs`` is the maximum; early stopping may end sooner.
 
-    Defaults were picked on a 249-frame synthetic session (EX -> WI/SP): lr 1e-3 with
-    patience 10 stopped at 13 % training accuracy; lr 5e-3 with patience 20 fits
-    the training session and gave the best cross-season top-1 of the settings tried.
+    Defaults were picked by a small lr/patience sweep on a synthetic EX session,
+    scored cross-season on WI and SP (``s3g train --lr --patience``, then
+    ``s3g classify``): a lower lr with shorter patience stopped before the model fit
+    its training session; these defaults fit it and scored best cross-season.
     """
 
     epochs: int = 200
