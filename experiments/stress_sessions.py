@@ -29,15 +29,15 @@ from pathlib import Path
 import numpy as np
 
 import worlds
+from common.files import atomic_write_text
+from common.seeds import factor_rng
 from render.camera import CameraPose, CameraSpec
 from render.chunks import session_frames
-from render.files import atomic_write_text
 from render.occlusion import render_session
 from worlds.appearance import material_rgba
 from worlds.dynamic import bicycle_pieces, car_pieces, person_pieces
 from worlds.primitives import merge
 from worlds.scene import GroundMap, MeshPart, Scene
-from worlds.seeding import factor_rng
 from worlds.track import nominal_poses
 
 __all__ = ["OccluderSpec", "DriftSpec", "Variant", "occluder_parts", "lead_vehicle_scene", "drifted_poses", "pose_drift",

@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from common.files import atomic_write_bytes
 from render.camera import CameraPose, CameraSpec
-from render.files import atomic_write_bytes, frame_path
+from render.files import frame_path
 from render.nclt import frame_utimes, session_start_utime, world_to_ned
 from render.png import encode_png
 from render.renderer import RenderedFrame, SceneRenderer

@@ -34,6 +34,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from common.files import atomic_write_text, sweep_temp_files
 from render.camera import CameraSpec
 from render.chunks import (
     ChunkTask,
@@ -43,7 +44,7 @@ from render.chunks import (
     render_chunk,
     session_frames,
 )
-from render.files import CAMERA_SUBDIR, atomic_write_text, sweep_temp_files
+from render.files import CAMERA_SUBDIR
 from render.manifest import FORMAT, FORMAT_VERSION, content_sha256, label_map, session_block
 from render.nclt import ROBOT_SPEED_MPS, groundtruth_csv
 

@@ -14,19 +14,12 @@ import hashlib
 import json
 from pathlib import Path
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "TRAIN_ID_NAMES", "label_map", "content_sha256", "sha256_file"]
+from common.trainids import TRAIN_ID_NAMES, VOID
+
+__all__ = ["FORMAT", "FORMAT_VERSION", "label_map", "content_sha256", "sha256_file"]
 
 FORMAT = "s3g-nclt-synthetic"
 FORMAT_VERSION = 1
-
-# Cityscapes trainIds 0..18 (cityscapesScripts helpers/labels.py); 255 = void.
-# `render` may not import `s3g`, so the names are listed here; a test checks that
-# they equal s3g.labels.TRAIN_ID_NAMES.
-TRAIN_ID_NAMES: tuple[str, ...] = (
-    "road", "sidewalk", "building", "wall", "fence", "pole", "traffic light", "traffic sign",
-    "vegetation", "terrain", "sky", "person", "rider", "car", "truck", "bus", "train",
-    "motorcycle", "bicycle",
-)  # fmt: skip
 
 
 def label_map() -> dict:
@@ -36,7 +29,7 @@ def label_map() -> dict:
     return {
         "encoding": "cityscapes_train_id",
         "names": names,
-        "void": 255,
+        "void": VOID,
         "sha256": hashlib.sha256(table.encode()).hexdigest(),
     }
 

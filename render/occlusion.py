@@ -32,9 +32,10 @@ import cv2
 import numpy as np
 from tqdm import tqdm
 
+from common.files import atomic_write_text
 from render.camera import CameraPose, CameraSpec
 from render.chunks import write_frame
-from render.files import CAMERA_SUBDIR, atomic_write_text
+from render.files import CAMERA_SUBDIR
 from render.nclt import groundtruth_csv, world_to_ned
 from render.renderer import RenderedFrame, SceneRenderer
 from worlds.scene import Scene

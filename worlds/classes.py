@@ -1,7 +1,7 @@
 """Cityscapes trainIds used by the worlds, and the season names.
 
-Defined here rather than imported from :mod:`s3g` because the data flow is one way
-(worlds -> render -> s3g): the stack must not be needed to build a world.
+The names and ids come from :mod:`common.trainids`, the one table shared with
+``render`` and ``s3g``; this module picks the classes a world uses.
 
 Example:
     >>> CLASS_IDS["vegetation"], CLASS_NAMES[TERRAIN]
@@ -10,24 +10,23 @@ Example:
 
 from __future__ import annotations
 
+from common.trainids import TRAIN_IDS, VOID
+
 __all__ = [
     "ROAD", "SIDEWALK", "BUILDING", "WALL", "FENCE", "POLE", "TRAFFIC_LIGHT", "TRAFFIC_SIGN",
     "VEGETATION", "TERRAIN", "SKY", "PERSON", "CAR", "BICYCLE", "VOID", "BENCH",
     "CLASS_NAMES", "CLASS_IDS", "SEASONS", "class_id",
 ]  # fmt: skip
 
-ROAD, SIDEWALK, BUILDING, WALL, FENCE, POLE, TRAFFIC_LIGHT, TRAFFIC_SIGN = range(8)
-VEGETATION, TERRAIN, SKY, PERSON = 8, 9, 10, 11
-CAR, BICYCLE = 13, 18
+_USED = ("road", "sidewalk", "building", "wall", "fence", "pole", "traffic light", "traffic sign",
+         "vegetation", "terrain", "sky", "person", "car", "bicycle")  # fmt: skip
+(ROAD, SIDEWALK, BUILDING, WALL, FENCE, POLE, TRAFFIC_LIGHT, TRAFFIC_SIGN,
+ VEGETATION, TERRAIN, SKY, PERSON, CAR, BICYCLE) = (TRAIN_IDS[n] for n in _USED)  # fmt: skip
 #: Cityscapes has no bench class: benches are "static", whose trainId is void (255).
-VOID = 255
 BENCH = VOID
 
-CLASS_NAMES: dict[int, str] = {
-    0: "road", 1: "sidewalk", 2: "building", 3: "wall", 4: "fence", 5: "pole",
-    6: "traffic light", 7: "traffic sign", 8: "vegetation", 9: "terrain", 10: "sky",
-    11: "person", 13: "car", 18: "bicycle", 255: "static",
-}  # fmt: skip
+#: trainId -> name of the classes a world uses.
+CLASS_NAMES: dict[int, str] = {**{TRAIN_IDS[n]: n for n in _USED}, VOID: "static"}
 CLASS_IDS: dict[str, int] = {v: k for k, v in CLASS_NAMES.items()}
 
 SEASONS: tuple[str, ...] = ("winter", "spring", "summer", "autumn")

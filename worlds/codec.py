@@ -7,9 +7,9 @@ shortest round-trip repr (generation already rounds coordinates to millimetres).
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
+from common.files import atomic_write_bytes
 from worlds.config import WorldConfig
 from worlds.errors import WorldError
 from worlds.layout import RECORD_TYPES, Layout
@@ -96,25 +96,10 @@ def world_from_json(text: str, source: str = "<string>"):
     return World(config, seed, layout, route, sessions)
 
 
-def _atomic_write(path: Path, data: bytes) -> None:
-    """Write via a temporary sibling file and ``os.replace`` (normal permissions, umask applies)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        with open(tmp, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
 def save_world(world, path: str | Path) -> Path:
     """Write ``world.to_json()`` to ``path`` atomically; returns the path."""
     path = Path(path)
-    _atomic_write(path, world.to_json().encode())
+    atomic_write_bytes(path, world.to_json().encode())
     return path
 
 

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from common.files import atomic_write_bytes
 from worlds.appearance import ground_palette
-from worlds.codec import _atomic_write
 from worlds.ground import ground_layers, ground_raster
 from worlds.scene_build import build_scene
 
@@ -80,5 +80,5 @@ def export_glb(world, session_name: str, path: str | Path) -> Path:
         add(p.name, p.vertices.astype(np.float64), p.faces, np.round(p.rgba * 255).astype(np.uint8))
     data = trimesh.exchange.gltf.export_glb(tm)
     path = Path(path)
-    _atomic_write(path, data)
+    atomic_write_bytes(path, data)
     return path

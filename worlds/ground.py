@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from common.seeds import factor_rng
 from worlds.appearance import GROUND_MATERIALS, ground_palette
 from worlds.classes import ROAD, SIDEWALK, TERRAIN
 from worlds.fields import Raster, band_field, rect_mask_indices
 from worlds.scene import GroundMap
-from worlds.seeding import factor_rng
 
 __all__ = ["ground_layers", "ground_map", "ground_raster"]
 

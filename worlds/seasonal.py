@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from common.seeds import factor_rng
 from worlds.classes import FENCE, TERRAIN
 from worlds.objects import Piece, crown_blobs, crown_pieces
 from worlds.primitives import mound, place, prism
-from worlds.seeding import factor_rng
 from worlds.siteplan import walk_polyline
 
 __all__ = ["tree_season_pieces", "seasonal_pieces", "crown_keep"]

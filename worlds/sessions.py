@@ -19,9 +19,9 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
+from common.seeds import derive_seed
 from worlds.classes import SEASONS
 from worlds.errors import WorldError
-from worlds.seeding import derive_seed
 
 __all__ = ["SessionSpec", "default_sessions", "make_session", "DEFAULT_SESSIONS", "SEASON_FOLIAGE"]
 

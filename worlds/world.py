@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from common.seeds import factor_rng
 from worlds.buildings import place_buildings
 from worlds.config import WorldConfig
 from worlds.errors import WorldError
@@ -26,7 +27,7 @@ from worlds.furniture import (
 )
 from worlds.layout import Layout
 from worlds.route import Route, generate_route
-from worlds.seeding import check_seed, factor_rng
+from worlds.seeding import check_seed
 from worlds.sessions import SessionSpec, default_sessions
 from worlds.siteplan import SitePlan
 from worlds.streets import generate_streets

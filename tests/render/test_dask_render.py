@@ -11,8 +11,8 @@ import time
 import pytest
 
 import worlds
+from common.files import is_temp_name
 from render import CameraSpec, render_dataset
-from render.files import TMP_MARK
 
 if importlib.util.find_spec("distributed") is None:
     pytest.skip("dask.distributed not installed (pip install -e '.[dask]')", allow_module_level=True)
@@ -104,7 +104,7 @@ def test_local_processes_survive_a_killed_worker(reference, world_json, tmp_path
     assert mid_run, "the render finished before a worker could be killed"
     assert ex.restarts == 1  # the broken pool was replaced and its unfinished chunks ran again
     assert got.content_sha256 == summary.content_sha256
-    assert not any(TMP_MARK in p.name for p in out.rglob("*"))
+    assert not any(is_temp_name(p.name) for p in out.rglob("*"))
     assert _all_files(out) == _all_files(ref)
 
 
@@ -125,7 +125,7 @@ def test_dask_survives_a_killed_worker(reference, world_json, dask2, tmp_path):
     mid_run, got = _kill_mid_run(world_json, out, dask2, busy_worker_pids)
     assert mid_run and in_flight[0] > 0, "the render finished before a worker could be killed"
     assert got.content_sha256 == summary.content_sha256
-    assert not any(TMP_MARK in p.name for p in out.rglob("*"))
+    assert not any(is_temp_name(p.name) for p in out.rglob("*"))
     assert _all_files(out) == _all_files(ref)
     # The nanny restarts the killed worker (a new process).
     deadline = time.monotonic() + 30

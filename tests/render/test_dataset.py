@@ -55,11 +55,12 @@ def test_layout_and_manifest(dataset, world_json):
     assert (root / "world.json").read_text() == world.to_json()
 
 
-def test_label_map_matches_s3g():
-    from render.manifest import TRAIN_ID_NAMES
-    from s3g.labels import TRAIN_ID_NAMES as S3G_NAMES
+def test_label_map_names_the_19_train_ids():
+    from render.manifest import label_map
 
-    assert TRAIN_ID_NAMES == S3G_NAMES
+    names = label_map()["names"]
+    assert [int(k) for k in names] == list(range(19))
+    assert (names["0"], names["8"], names["18"], label_map()["void"]) == ("road", "vegetation", "bicycle", 255)
 
 
 def test_loader_round_trip(dataset, world_json):
@@ -109,7 +110,7 @@ def test_resume_after_crash_gives_same_bytes(dataset, world_json, tmp_path):
         p.unlink()
     images = sorted((copy / "images" / "SU" / "lb3" / "Cam5").glob("*.png"))
     images[0].unlink()
-    stray = images[1].with_name(f".{images[1].name}.tmp-99999")
+    stray = images[1].with_name(f".{images[1].name}.0badc0de.tmp")
     stray.write_bytes(b"half a PNG")
     again = render_dataset(world_json, SESSIONS, copy, camera=CAM, step=STEP, workers=1, depth=True, progress=False)
     assert again.rendered == 4
