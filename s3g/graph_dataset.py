@@ -24,11 +24,8 @@ Place labels are not cached: they come from a :class:`~s3g.places.PlaceGrid`
 from __future__ import annotations
 
 import hashlib
-import importlib
-import inspect
 import json
 import os
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +33,8 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
+from common.files import atomic_open
+from common.source_hash import source_digest
 from s3g.datasets import load_session
 from s3g.encodings import predefined_regions
 from s3g.errors import DatasetError
@@ -154,13 +153,7 @@ def _build_items(frames, merge, executor, chunk_frames: int, bar) -> list[GraphI
 
 
 def _code_version() -> str:
-    h = hashlib.sha256(f"format={CACHE_FORMAT}".encode())
-    for name in _BUILDER_MODULES:
-        try:
-            h.update(inspect.getsource(importlib.import_module(name)).encode())
-        except (ImportError, OSError, TypeError):  # source unavailable: key on the name only
-            h.update(name.encode())
-    return h.hexdigest()[:16]
+    return source_digest(*_BUILDER_MODULES, salt=f"format={CACHE_FORMAT}")
 
 
 def dataset_cache_key(session_data, merge: bool | str) -> str:
@@ -213,15 +206,8 @@ def _unpack(z: dict[str, np.ndarray]) -> list[GraphItem]:
 
 
 def _write_atomic(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_open(path) as fh:
+        np.savez(fh, **arrays)
 
 
 def build_graph_dataset(

@@ -1,6 +1,7 @@
 """Cityscapes label spaces and the 7 S3G categories.
 
-The stack reads Cityscapes *trainIds* (0..18, 255 = void). They are grouped into
+The stack reads Cityscapes *trainIds* (0..18, 255 = void; names, colours and the
+labelId table are :mod:`common.trainids`). They are grouped into
 the paper's 7 categories, in this fixed order used everywhere downstream:
 
 =====  ============
@@ -25,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from common.trainids import CITYSCAPES_PALETTE, LABEL_ID_TO_TRAIN_ID, TRAIN_ID_NAMES, VOID
 from s3g.errors import LabelError
 
 __all__ = [
@@ -47,13 +49,6 @@ __all__ = [
 
 CATEGORIES: tuple[str, ...] = ("sky", "tree", "building", "pole", "road", "traffic sign", "others")
 NUM_CATEGORIES = len(CATEGORIES)
-VOID = 255
-
-TRAIN_ID_NAMES: tuple[str, ...] = (
-    "road", "sidewalk", "building", "wall", "fence", "pole", "traffic light", "traffic sign",
-    "vegetation", "terrain", "sky", "person", "rider", "car", "truck", "bus", "train",
-    "motorcycle", "bicycle",
-)  # fmt: skip
 
 # trainId -> category index; 255 (void) stays 255.
 _SKY, _TREE, _BUILDING, _POLE, _ROAD, _SIGN, _OTHERS = range(7)
@@ -63,30 +58,10 @@ TRAIN_ID_TO_CATEGORY: dict[int, int] = {
     15: _OTHERS, 16: _OTHERS, 17: _OTHERS, 18: _OTHERS,
 }  # fmt: skip
 
-# Official cityscapesScripts (helpers/labels.py) labelId -> trainId. labelId -1
-# (license plate) cannot occur in an 8-bit PNG and is left out.
-LABEL_ID_TO_TRAIN_ID: dict[int, int] = {
-    0: 255, 1: 255, 2: 255, 3: 255, 4: 255, 5: 255, 6: 255, 7: 0, 8: 1, 9: 255, 10: 255,
-    11: 2, 12: 3, 13: 4, 14: 255, 15: 255, 16: 255, 17: 5, 18: 255, 19: 6, 20: 7, 21: 8,
-    22: 9, 23: 10, 24: 11, 25: 12, 26: 13, 27: 14, 28: 15, 29: 255, 30: 255, 31: 16,
-    32: 17, 33: 18,
-}  # fmt: skip
-
-# Official Cityscapes colours per trainId (RGB); void is black.
-CITYSCAPES_PALETTE = np.zeros((256, 3), dtype=np.uint8)
-CITYSCAPES_PALETTE[:19] = [
-    (128, 64, 128), (244, 35, 232), (70, 70, 70), (102, 102, 156), (190, 153, 153),
-    (153, 153, 153), (250, 170, 30), (220, 220, 0), (107, 142, 35), (152, 251, 152),
-    (70, 130, 180), (220, 20, 60), (255, 0, 0), (0, 0, 142), (0, 0, 70), (0, 60, 100),
-    (0, 80, 100), (0, 0, 230), (119, 11, 32),
-]  # fmt: skip
-
-# Colours per category (RGB), chosen from the Cityscapes colour of each group's main class.
+# Colours per category (RGB): the Cityscapes colour of each group's main class
+# (sky, vegetation, building, pole, road, traffic sign, car).
 CATEGORY_PALETTE = np.zeros((256, 3), dtype=np.uint8)
-CATEGORY_PALETTE[:7] = [
-    (70, 130, 180), (107, 142, 35), (70, 70, 70), (153, 153, 153), (128, 64, 128),
-    (220, 220, 0), (0, 0, 142),
-]  # fmt: skip
+CATEGORY_PALETTE[:7] = CITYSCAPES_PALETTE[[10, 8, 2, 5, 0, 7, 13]]
 
 
 def _lut(table: dict[int, int], void: int = VOID) -> tuple[np.ndarray, np.ndarray]:

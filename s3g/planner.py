@@ -77,7 +77,6 @@ benchmarks/bench_active.py).
 from __future__ import annotations
 
 import json
-import os
 import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -85,6 +84,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from common.files import atomic_open
 from s3g.errors import ModelError
 from s3g.state_memory import StateMemory
 
@@ -329,12 +329,8 @@ class NNQL:
             "visits": np.concatenate([m.visits[:n] for m, n in zip(self.memories, ns, strict=True)]),
             "step": np.repeat(np.arange(len(ns), dtype=np.int64), ns),
         }
-        tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-        with open(tmp, "wb") as fh:
+        with atomic_open(path) as fh:
             np.savez(fh, **arrays)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
         return path
 
     @classmethod

@@ -28,8 +28,6 @@ import hashlib
 import importlib.metadata
 import io
 import json
-import os
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,6 +36,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
+from common.files import atomic_write_bytes, atomic_write_json
 from s3g.baselines import KNNClassifier, NBNNClassifier
 from s3g.classifier import as_observations
 from s3g.errors import ModelError
@@ -221,17 +220,6 @@ def train_gcn(
     return TrainResult(GCNClassifier(model), best_epoch, tuple(history))
 
 
-def _atomic_bytes(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _package_version() -> str | None:
     try:
         return importlib.metadata.version("s3g-testbed")
@@ -287,9 +275,8 @@ def save_model(out_dir: str | Path, classifier, grid: PlaceGrid, extra: dict | N
         "versions": {"torch": torch.__version__, "numpy": np.__version__, "s3g": _package_version()},
         **(extra or {}),
     }
-    _atomic_bytes(out / name, data)
-    text = json.dumps(_json_safe(cfg), indent=2, sort_keys=True, allow_nan=False)
-    _atomic_bytes(out / CONFIG_NAME, (text + "\n").encode())
+    atomic_write_bytes(out / name, data)
+    atomic_write_json(out / CONFIG_NAME, _json_safe(cfg))
     return out
 
 
