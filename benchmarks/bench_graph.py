@@ -27,6 +27,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from common.seeds import factor_rng
 from s3g.codec import bit_costs
 from s3g.graph import build_scene_graph
 from s3g.label_io import read_label_png
@@ -105,8 +106,7 @@ def main() -> None:
     args = ap.parse_args()
     cv2.setNumThreads(1)
 
-    seeds = np.random.SeedSequence(args.seed).spawn(args.images)
-    synth = [street_labels(np.random.default_rng(s)) for s in seeds]
+    synth = [street_labels(factor_rng(args.seed, i)) for i in range(args.images)]  # = SeedSequence(seed).spawn
     real = cv2.resize(read_label_png(FRAME), (W, H), interpolation=cv2.INTER_NEAREST)
     for name, images in (("synthetic", synth), ("real frame x nearest", [real])):
         t = {"merge": [], "no-merge": [], "absorb": [], "floor": []}

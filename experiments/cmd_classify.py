@@ -10,13 +10,12 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import torch
 
+from common.files import atomic_write_text
 from s3g.classifier import true_class_rank
 from s3g.graph_dataset import build_graph_dataset
 from s3g.training import load_model
@@ -46,15 +45,7 @@ def _write_csv(path: Path, rows: list[tuple]) -> None:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(CSV_COLUMNS)
     w.writerows(rows)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="ascii") as fh:
-            fh.write(buf.getvalue())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write_text(path, buf.getvalue(), encoding="ascii")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -34,7 +34,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import shutil
 import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -42,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from common.files import atomic_dir, atomic_open, atomic_write_text
 from s3g.env import ActiveLocalizationEnv
 from s3g.episodes import ViewTable
 from s3g.particle_filter import RouteMap
@@ -104,14 +104,7 @@ def _atomic_dir(final: Path, build) -> Path:
     """Build a folder in a temporary sibling, mark it complete, then rename it into place."""
     if _done(final):
         return final
-    tmp = final.with_name(f".{final.name}.tmp{os.getpid()}")
-    shutil.rmtree(tmp, ignore_errors=True)
-    tmp.mkdir(parents=True)
-    build(tmp)
-    (tmp / _MARKER).write_text("ok\n")
-    shutil.rmtree(final, ignore_errors=True)
-    os.replace(tmp, final)
-    return final
+    return atomic_dir(final, build, lambda tmp: atomic_write_text(tmp / _MARKER, "ok\n"))
 
 
 def _build_world(spec: DefaultSpec, out: Path) -> None:
@@ -186,16 +179,13 @@ def default_tables(
     data = cache / "data"
     if not _done(data):  # render_dataset resumes its own partial work
         _build_data(spec, world, data, progress)
-        (data / _MARKER).write_text("ok\n")
+        atomic_write_text(data / _MARKER, "ok\n")
     model = _atomic_dir(cache / "model", lambda out: _build_model(spec, data, cache / "graphs", out, progress))
     table, route = tables_from_dataset(data, map_session, test_session, model, cache_dir=cache / "graphs",
                                        progress=progress)  # fmt: skip
-    tables.parent.mkdir(parents=True, exist_ok=True)
-    tmp = tables.with_name(f".{tables.name}.tmp{os.getpid()}")
-    with open(tmp, "wb") as fh:
+    with atomic_open(tables) as fh:
         np.savez(fh, s=table.along_m, place=table.place, scores=table.scores, route_s=route.along_m,
                  route_place=route.place, num_classes=np.int64(route.num_classes))  # fmt: skip
-    os.replace(tmp, tables)
     return table, route
 
 

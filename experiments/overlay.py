@@ -7,13 +7,12 @@ colour, ringed in white and labelled with their node index.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import cv2
 import numpy as np
 
+from common.files import atomic_write_bytes
 from s3g.graph import SceneGraph
 from s3g.labels import CATEGORY_PALETTE, to_categories
 
@@ -57,7 +56,7 @@ def write_png(path: str | Path, rgb: np.ndarray) -> None:
 
     Raises:
         ValueError: a wrong shape or dtype.
-        OSError: the folder does not exist or is not writable.
+        OSError: the folder cannot be created or written; the message names ``path``.
     """
     path = Path(path)
     if rgb.dtype != np.uint8 or not (rgb.ndim == 2 or (rgb.ndim == 3 and rgb.shape[2] == 3)):
@@ -66,11 +65,4 @@ def write_png(path: str | Path, rgb: np.ndarray) -> None:
     ok, buf = cv2.imencode(".png", img)
     if not ok:
         raise ValueError(f"write_png {path}: PNG encoding failed")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(buf.tobytes())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write_bytes(path, buf.tobytes())

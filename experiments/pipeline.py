@@ -21,8 +21,6 @@ Example:
 
 from __future__ import annotations
 
-import json
-import os
 import shutil
 import sys
 import time
@@ -32,33 +30,12 @@ from typing import Any, TypeVar
 
 from tqdm import tqdm
 
-__all__ = ["Pipeline", "atomic_write_bytes", "atomic_write_text", "atomic_write_json"]
+from common.files import atomic_dir, atomic_write_json
+
+__all__ = ["Pipeline"]
 
 T = TypeVar("T")
 _MARKER = ".complete"
-
-
-def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` via a temporary file in the same folder and ``os.replace``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    with open(tmp, "wb") as fh:
-        fh.write(data)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    return path
-
-
-def atomic_write_text(path: str | Path, text: str) -> Path:
-    """Atomic UTF-8 text write; see :func:`atomic_write_bytes`."""
-    return atomic_write_bytes(path, text.encode("utf-8"))
-
-
-def atomic_write_json(path: str | Path, obj: Any) -> Path:
-    """Atomic, canonical JSON write: sorted keys, 2-space indent, trailing newline."""
-    return atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n")
 
 
 class Pipeline:
@@ -138,16 +115,8 @@ class Pipeline:
         t = time.perf_counter()
         if self.fresh and final.exists():
             shutil.rmtree(final)
-        if atomic:
-            tmp = final.with_name(f".{key}.tmp{os.getpid()}")
-            if tmp.exists():
-                shutil.rmtree(tmp)
-            tmp.mkdir(parents=True)
-            build(tmp)
-            _write_marker(tmp, meta)
-            if final.exists():  # an unfinished entry from a killed run
-                shutil.rmtree(final)
-            os.replace(tmp, final)
+        if atomic:  # replaces an unfinished entry from a killed run
+            atomic_dir(final, build, lambda tmp: _write_marker(tmp, meta))
         else:
             final.mkdir(parents=True, exist_ok=True)
             build(final)

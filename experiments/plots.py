@@ -20,9 +20,10 @@ import cv2  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from common.files import atomic_write_bytes  # noqa: E402
+from common.seeds import derive_seed  # noqa: E402
 from experiments.overlay import draw_overlay  # noqa: E402
-from experiments.pipeline import atomic_write_bytes  # noqa: E402
-from experiments.protocol import derive_seed, make_env  # noqa: E402
+from experiments.protocol import make_env  # noqa: E402
 from s3g.datasets import load_session  # noqa: E402
 from s3g.label_io import read_label_png  # noqa: E402
 
@@ -123,7 +124,7 @@ def plot_planned_moves(exp, path: Path, examples: int = 3, feature: str = "brs")
     m, t = cfg.pairs[0]
     env = make_env(exp.tables[t], exp.eval_scores("gcn", feature, True, True, m, t), exp.tables[m], cfg)
     planner = exp.planners[("gcn", feature, True, m)]
-    seed = derive_seed(cfg.seed, "planned-moves", m, t)
+    seed = derive_seed(cfg.seed, "planned-moves", m, t, bits=32)
     moves = []
     for ep in range(max(20, examples * 5)):
         obs, info = env.reset(seed=seed if ep == 0 else None)

@@ -22,7 +22,6 @@ Everything expensive (classifiers) ran before: a view is a row lookup here.
 
 from __future__ import annotations
 
-import zlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,7 +34,6 @@ from s3g.particle_filter import FilterConfig, RouteMap
 
 __all__ = [
     "SessionTable",
-    "derive_seed",
     "session_table",
     "make_env",
     "filter_config",
@@ -43,20 +41,6 @@ __all__ = [
     "summarize_cell",
     "pair_name",
 ]
-
-
-def derive_seed(root: int, *keys: str | int) -> int:
-    """A 32-bit seed for one factor: ``SeedSequence(root, spawn_key=keys)``.
-
-    String keys are hashed with CRC-32, so the seed of one factor never depends
-    on which other factors exist.
-
-    Example:
-        >>> derive_seed(0, "episodes", "WI-SP") == derive_seed(0, "episodes", "WI-SP")
-        True
-    """
-    key = tuple(int(k) if isinstance(k, int) else zlib.crc32(str(k).encode()) for k in keys)
-    return int(np.random.SeedSequence(int(root), spawn_key=key).generate_state(1)[0])
 
 
 def pair_name(pair: tuple[str, str]) -> str:

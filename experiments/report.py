@@ -15,7 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from experiments.protocol import derive_seed, pair_name, summarize_cell
+from common.seeds import derive_seed
+from experiments.protocol import pair_name, summarize_cell
 from experiments.runner import GCN_SPECS, METHODS, TABLE_A_COMBOS, Experiment
 from experiments.tables import PAPER
 from s3g.classifier import topk_accuracy
@@ -43,7 +44,7 @@ def software_versions() -> dict[str, str]:
 
 def _cell(exp: Experiment, meth: str, f: str, mg: bool, e: bool, pol: str, rng_key: tuple) -> dict:
     per_pair = {pair_name(p): exp.episode_stats(meth, f, mg, e, p, pol) for p in exp.cfg.pairs}
-    rng = np.random.default_rng(derive_seed(exp.cfg.seed, "bootstrap", *rng_key))
+    rng = np.random.default_rng(derive_seed(exp.cfg.seed, "bootstrap", *rng_key, bits=32))
     return summarize_cell(per_pair, rng=rng, cfg=exp.cfg)
 
 
@@ -89,11 +90,11 @@ def build_results(exp: Experiment, *, graph_stats: dict, bit_stats: dict) -> dic
         for name, (f, mg, e) in tb_specs.items():
             st = exp.episode_stats("gcn", f, mg, e, p, passive)
             cells[name] = summarize_cell({pair_name(p): st}, cfg=cfg, rng=np.random.default_rng(
-                derive_seed(cfg.seed, "bootstrap", "table_b", f, pair_name(p))))  # fmt: skip
+                derive_seed(cfg.seed, "bootstrap", "table_b", f, pair_name(p), bits=32)))  # fmt: skip
             per_feat.setdefault(name, {})[pair_name(p)] = st
         rows.append({"pair": pair_name(p), "map": p[0], "test": p[1], "cells": cells})
     mean = {"pair": "mean", "cells": {name: summarize_cell(d, cfg=cfg, rng=np.random.default_rng(
-        derive_seed(cfg.seed, "bootstrap", "table_b", name, "mean"))) for name, d in per_feat.items()}}  # fmt: skip
+        derive_seed(cfg.seed, "bootstrap", "table_b", name, "mean", bits=32))) for name, d in per_feat.items()}}  # fmt: skip
     single = _single_view(exp)
 
     def sv_mean(f: str, mg: bool, e: bool) -> float:
@@ -149,8 +150,8 @@ def _seeds(exp: Experiment) -> dict:
     return {
         "root": cfg.seed,
         "gcn": {k: v["seed"] for k, v in sorted(exp.model_info.items())},
-        "episodes": {pair_name(p): derive_seed(cfg.seed, "episodes", pair_name(p)) for p in cfg.pairs},
-        "nnql": {f"{m}|{f}|{int(mg)}|{s}": derive_seed(cfg.seed, "nnql", m, f, int(mg), s)
+        "episodes": {pair_name(p): derive_seed(cfg.seed, "episodes", pair_name(p), bits=32) for p in cfg.pairs},
+        "nnql": {f"{m}|{f}|{int(mg)}|{s}": derive_seed(cfg.seed, "nnql", m, f, int(mg), s, bits=32)
                  for (m, f, mg, s) in sorted(exp.planners)},  # fmt: skip
         "derivation": "np.random.SeedSequence(root, spawn_key=crc32 of each factor name)",
         **({"world": exp.src.meta.get("world_seed")} if "world_seed" in exp.src.meta else {}),
@@ -303,8 +304,8 @@ def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str]
     """
     from pathlib import Path
 
+    from common.files import atomic_write_json, atomic_write_text
     from experiments import figures, plots
-    from experiments.pipeline import atomic_write_json, atomic_write_text
     from experiments.tables import table_a_markdown, table_b_markdown
 
     out = Path(out_dir)

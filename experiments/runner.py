@@ -14,7 +14,6 @@ The outputs of :meth:`Experiment.run` are plain arrays and dicts;
 
 from __future__ import annotations
 
-import inspect
 import json
 import multiprocessing as mp
 import os
@@ -35,11 +34,12 @@ import s3g.gcn
 import s3g.particle_filter
 import s3g.planner
 import s3g.training
+from common.seeds import derive_seed
+from common.source_hash import source_digest
 from experiments.config import ExperimentConfig
 from experiments.pipeline import Pipeline
 from experiments.protocol import (
     SessionTable,
-    derive_seed,
     make_env,
     pair_name,
     run_episodes,
@@ -153,11 +153,6 @@ def parallel_map(fn, jobs: list, workers: int) -> Iterator:
     return results()
 
 
-def code_version(*modules) -> str:
-    """Hash of modules' source text: part of every cache key, so edited code never reuses stale entries."""
-    return digest_arrays(extra="".join(inspect.getsource(m) for m in modules))
-
-
 class Experiment:
     """One run of the protocol over a data source.
 
@@ -221,10 +216,10 @@ class Experiment:
         for feature, merge, edges in GCN_SPECS:
             mc = GCNConfig(features=feature, edges=edges, num_classes=c, num_layers=cfg.gcn_layers,
                            hidden_channels=cfg.gcn_hidden)  # fmt: skip
-            seed = derive_seed(cfg.seed, "gcn", feature, int(merge), int(edges))
+            seed = derive_seed(cfg.seed, "gcn", feature, int(merge), int(edges), bits=32)
             desc = json.dumps({"model": mc.to_dict(), "train": tc.__dict__, "seed": seed,
                                "grid": self.grid.to_dict()}, sort_keys=True)  # fmt: skip
-            key = digest_arrays(labels, extra=self._dataset_digest(ex, merge) + desc + code_version(s3g.gcn, s3g.training))
+            key = digest_arrays(labels, extra=self._dataset_digest(ex, merge) + desc + source_digest(s3g.gcn, s3g.training))
             job = (list(self.datasets[(ex, merge)].items), labels, mc, tc, seed, self.grid, merge)
             specs.append(((feature, merge, edges), key, job))
         todo = [sp for sp in specs if not self.pipe.is_cached("models", sp[1])]
@@ -278,7 +273,7 @@ class Experiment:
         parts = [self.model_info[k]["key"] for k in sorted(self.model_info)]
         parts += [self._dataset_digest(r, m) for r in self.roles for m in (True, False)]
         key = digest_arrays(extra="|".join(parts) + f"|k={self.cfg.knn_k}|" + json.dumps(self.grid.to_dict())
-                            + code_version(s3g.baselines, s3g.gcn))
+                            + source_digest(s3g.baselines, s3g.gcn))
 
         def build(out: Path) -> None:
             tables: dict[str, np.ndarray] = {}
@@ -324,11 +319,11 @@ class Experiment:
             edges = meth == "gcn"
             sc = self.train_scores(meth, f, mg, edges, m)
             tab = self.tables[m]
-            seed = derive_seed(cfg.seed, "nnql", meth, f, int(mg), m)
+            seed = derive_seed(cfg.seed, "nnql", meth, f, int(mg), m, bits=32)
             desc = json.dumps({"nnql": ncfg.__dict__, "episodes": cfg.nnql_episodes, "seed": seed,
                                "steps": cfg.steps_per_episode, "actions": cfg.n_actions,
                                "particles": cfg.n_particles, "noise": cfg.motion_noise_m}, sort_keys=True)  # fmt: skip
-            key = digest_arrays(sc, tab.along_m, tab.place, extra=desc + code_version(s3g.env, s3g.particle_filter, s3g.planner))
+            key = digest_arrays(sc, tab.along_m, tab.place, extra=desc + source_digest(s3g.env, s3g.particle_filter, s3g.planner))
             specs.append(((meth, f, mg, m), key, (sc, tab.along_m, tab.place, cfg.to_dict(), ncfg.__dict__, seed)))
         todo = [sp for sp in specs if not self.pipe.is_cached("planners", sp[1])]
         for sp in specs:
@@ -365,7 +360,7 @@ class Experiment:
     def policy(self, kind: str, meth: str, feature: str, merge: bool, map_role: str, seed: int):
         """The step policy of one evaluation run."""
         if kind == "random":
-            return RandomStep(np.random.default_rng(derive_seed(seed, "random-step")), self.cfg.n_actions)
+            return RandomStep(np.random.default_rng(derive_seed(seed, "random-step", bits=32)), self.cfg.n_actions)
         if kind == "fixed":
             return FixedStep(self.cfg.fixed_step_m, self.cfg.n_actions)
         return self.planners[(meth, feature, merge, map_role)]
@@ -378,7 +373,7 @@ class Experiment:
         parts = [digest_arrays(self.eval_scores(m, f, mg, e, p[0], p[1]))
                  for (m, f, mg, e, _), p, _ in runs]  # fmt: skip
         parts += [k for _, k in sorted(self.planner_keys.items())]
-        parts.append(code_version(s3g.env, s3g.episodes, s3g.particle_filter, s3g.planner))
+        parts.append(source_digest(s3g.env, s3g.episodes, s3g.particle_filter, s3g.planner))
         proto = cfg.stage_key("seed", "episodes_per_pair", "steps_per_episode", "n_actions", "n_particles",
                               "motion_noise_m", "fixed_step_m", "pairs")  # fmt: skip
         key = digest_arrays(*[self.tables[r].along_m for r in self.roles], extra="|".join(parts) + proto)
@@ -386,7 +381,7 @@ class Experiment:
         def build(out: Path) -> None:
             jobs = []
             for (meth, f, mg, e, _), (m, t), pol in runs:
-                seed = derive_seed(cfg.seed, "episodes", pair_name((m, t)))
+                seed = derive_seed(cfg.seed, "episodes", pair_name((m, t)), bits=32)
                 jobs.append((self.tables[t], self.eval_scores(meth, f, mg, e, m, t), self.tables[m], cfg.to_dict(),
                              self.policy(pol, meth, f, mg, m, seed), seed))  # fmt: skip
             arrays = {}

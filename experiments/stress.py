@@ -38,9 +38,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from common.files import atomic_write_json
+from common.seeds import derive_seed
 from experiments.config import ExperimentConfig
-from experiments.pipeline import Pipeline, atomic_write_json
-from experiments.protocol import derive_seed, pair_name, summarize_cell
+from experiments.pipeline import Pipeline
+from experiments.protocol import pair_name, summarize_cell
 from experiments.runner import METHODS, TABLE_A_COMBOS, DataSource, Experiment
 from experiments.segnoise import PRESETS as SEGNOISE_PRESETS
 
@@ -219,7 +221,7 @@ def _cells(exp: Experiment, ecfg: ExperimentConfig, cfg: StressConfig) -> list[d
         for pol, label in POLICIES:
             per_pair = {pair_name(p): exp.episode_stats(meth, cfg.feature, cfg.merge, meth == "gcn", p, pol)
                         for p in ecfg.pairs}  # fmt: skip
-            rng = np.random.default_rng(derive_seed(ecfg.seed, "stress-bootstrap", meth, pol))
+            rng = np.random.default_rng(derive_seed(ecfg.seed, "stress-bootstrap", meth, pol, bits=32))
             cell = summarize_cell(per_pair, rng=rng, cfg=ecfg)
             out.append({"method": meth, "policy": label, "top1_pct": cell["top1_pct"],
                         "ci_lo_pct": cell["ci95_pct"][0], "ci_hi_pct": cell["ci95_pct"][1],

@@ -27,10 +27,11 @@ import cv2
 import numpy as np
 from tqdm import tqdm
 
+from common.files import atomic_write_bytes, atomic_write_text
+from common.seeds import derive_seed
 from experiments.config import ExperimentConfig
 from experiments.executors import InlineExecutor, LocalProcessExecutor
-from experiments.pipeline import Pipeline, atomic_write_bytes, atomic_write_text
-from experiments.protocol import derive_seed
+from experiments.pipeline import Pipeline
 from experiments.segmenter import label_agreement, load_segmenter
 from experiments.segnoise import SegNoise, apply_segnoise, load_confusion
 from experiments.stress_sessions import Variant, read_drift_csv, render_variant
@@ -60,7 +61,7 @@ def _segnoise_job(args: tuple) -> tuple[str, int, int]:
     for path, ut in zip(paths, utimes, strict=True):
         ids = read_label_png(path)
         # One generator per frame, keyed by session and time, the same at every severity.
-        rng = np.random.default_rng(derive_seed(seed, "segnoise", src, ut))
+        rng = np.random.default_rng(derive_seed(seed, "segnoise", src, ut, bits=32))
         new = apply_segnoise(ids, model, season, rng)
         wrong += int(np.count_nonzero(new != ids))
         total += ids.size

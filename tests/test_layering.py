@@ -1,7 +1,8 @@
 """The data flow is one way: worlds -> render -> s3g -> experiments.
 
 `s3g` must run on real data with no simulator, so it may not import `worlds`
-or `render` (nor pybullet); `worlds` may not import pybullet or torch.
+or `render` (nor pybullet); `worlds` may not import pybullet or torch; `common`
+(shared helpers) imports no other package of the project.
 """
 
 import ast
@@ -14,6 +15,7 @@ FORBIDDEN = {
     "s3g": {"worlds", "render", "experiments", "pybullet"},
     "worlds": {"render", "s3g", "experiments", "pybullet", "torch"},
     "render": {"s3g", "experiments", "torch"},
+    "common": {"worlds", "render", "s3g", "experiments", "pybullet", "torch", "cv2"},
 }
 
 

@@ -9,26 +9,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from common.files import atomic_write_json
 from experiments.config import ConfigError, ExperimentConfig, load_config, resolve_config
-from experiments.pipeline import Pipeline, atomic_write_json
-from experiments.protocol import derive_seed, make_env, run_episodes, session_table, summarize_cell
+from experiments.pipeline import Pipeline
+from experiments.protocol import make_env, run_episodes, session_table, summarize_cell
 from experiments.stats import bootstrap_ci, mean_of_pair_means, t_interval
 from s3g.episodes import EpisodeStats
 from s3g.planner import FixedStep
 
 # ---------------------------------------------------------------- seeds
-
-
-def test_derive_seed_is_keyed_by_factor():
-    a = derive_seed(0, "episodes", "WI-SP")
-    assert a == derive_seed(0, "episodes", "WI-SP")
-    assert a != derive_seed(0, "episodes", "SP-SU")
-    assert a != derive_seed(1, "episodes", "WI-SP")
-    assert derive_seed(0, "a", "b") != derive_seed(0, "b", "a")
-    assert 0 <= a < 2**32
-
-
-# ---------------------------------------------------------------- intervals
 
 
 def test_mean_of_pair_means_hand_case():
