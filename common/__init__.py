@@ -7,7 +7,13 @@ use it without bending the one-way data flow.
 
 from __future__ import annotations
 
-from common.files import atomic_dir, atomic_open, atomic_write_bytes, atomic_write_json, atomic_write_text
+from common.files import (
+    atomic_dir,
+    atomic_open,
+    atomic_write_bytes,
+    atomic_write_json,
+    atomic_write_text,
+)
 from common.seeds import derive_seed, factor_rng, factor_seed
 from common.source_hash import source_digest
 from common.trainids import CITYSCAPES_PALETTE, TRAIN_ID_NAMES, TRAIN_IDS, VOID

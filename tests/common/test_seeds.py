@@ -29,7 +29,9 @@ def test_both_widths_are_one_derivation():
     w0, w1 = (int(w) for w in np.random.SeedSequence(9, spawn_key=(2, 3)).generate_state(2))
     assert derive_seed(9, 2, 3, bits=32) == w0
     assert derive_seed(9, 2, 3) == (w0 << 31) ^ w1
-    assert factor_rng(1, "layout", "streets").integers(1 << 30) == 61360060  # the old worlds.factor_rng
+    assert (
+        factor_rng(1, "layout", "streets").integers(1 << 30) == 61360060
+    )  # the old worlds.factor_rng
 
 
 def test_same_key_same_draws_and_factors_independent():

@@ -2,7 +2,13 @@
 
 import numpy as np
 
-from common.trainids import CITYSCAPES_PALETTE, LABEL_ID_TO_TRAIN_ID, TRAIN_ID_NAMES, TRAIN_IDS, VOID
+from common.trainids import (
+    CITYSCAPES_PALETTE,
+    LABEL_ID_TO_TRAIN_ID,
+    TRAIN_ID_NAMES,
+    TRAIN_IDS,
+    VOID,
+)
 
 
 def test_table_shape():
@@ -24,7 +30,9 @@ def test_s3g_categories_use_the_table():
     # Each category's colour is the Cityscapes colour of one of its trainIds.
     for c in range(len(CATEGORIES)):
         members = [i for i, k in TRAIN_ID_TO_CATEGORY.items() if k == c]
-        assert any((CATEGORY_PALETTE[c] == CITYSCAPES_PALETTE[i]).all() for i in members), CATEGORIES[c]
+        assert any((CATEGORY_PALETTE[c] == CITYSCAPES_PALETTE[i]).all() for i in members), (
+            CATEGORIES[c]
+        )
 
 
 def test_worlds_and_render_use_the_table():
