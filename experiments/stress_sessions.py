@@ -27,9 +27,10 @@ from pathlib import Path
 import numpy as np
 
 import worlds
+from common.files import atomic_write_text
+from common.seeds import factor_rng
 from render.camera import CameraPose, CameraSpec
 from render.chunks import session_frames
-from render.files import atomic_write_text
 from render.occlusion import render_session
 from worlds.occluders import (
     SLOT_M,

@@ -30,11 +30,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from common.seeds import factor_rng
 from worlds.dynamic import bicycle_pieces, car_pieces, person_pieces
 from worlds.objects import Piece
 from worlds.scene import GroundMap, Scene
 from worlds.scene_build import build_scene, mesh_parts
-from worlds.seeding import factor_rng
 from worlds.track import nominal_poses
 
 __all__ = ["SLOT_M", "OccluderSpec", "occluder_pieces", "occluder_parts", "occluded_scene", "lead_vehicle_scene"]
