@@ -1,4 +1,7 @@
-"""World <-> JSON, with a schema version and field-naming validation.
+"""The :class:`World` container and its JSON form, with a schema version and field-naming validation.
+
+The container lives with its codec so that ``World.to_json`` needs no lazy import
+(the generator in :mod:`worlds.world` imports this module, never the reverse).
 
 The text is deterministic: sorted keys, compact separators, floats as Python's
 shortest round-trip repr (generation already rounds coordinates to millimetres).
@@ -8,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 from worlds.config import WorldConfig
@@ -17,10 +21,46 @@ from worlds.records import decode, encode
 from worlds.route import Route
 from worlds.sessions import SessionSpec
 
-__all__ = ["world_to_json", "world_from_json", "save_world", "load_world", "SCHEMA", "SCHEMA_VERSION"]
+__all__ = ["World", "world_to_json", "world_from_json", "save_world", "load_world", "SCHEMA", "SCHEMA_VERSION"]
 
 SCHEMA = "s3g-world"
 SCHEMA_VERSION = 1
+
+
+@dataclass(frozen=True)
+class World:
+    """A generated campus: config, root seed, static layout, nominal route and sessions."""
+
+    config: WorldConfig
+    seed: int
+    layout: Layout
+    route: Route
+    sessions: tuple[SessionSpec, ...]
+
+    def __post_init__(self) -> None:
+        names = [s.name for s in self.sessions]
+        if len(set(names)) != len(names):
+            raise WorldError(f"sessions: duplicate session names in {names}")
+
+    @property
+    def session_names(self) -> tuple[str, ...]:
+        return tuple(s.name for s in self.sessions)
+
+    def session(self, name: str) -> SessionSpec:
+        """The session called ``name``; unknown names raise :class:`WorldError`."""
+        for s in self.sessions:
+            if s.name == name:
+                return s
+        raise WorldError(f"session: unknown session {name!r} (world has {list(self.session_names)})")
+
+    def to_json(self) -> str:
+        """Deterministic JSON text (sorted keys, schema version) of the whole world."""
+        return world_to_json(self)
+
+    @staticmethod
+    def from_json(text: str, source: str = "<string>") -> World:
+        """Parse and validate :meth:`to_json` output; bad input raises WorldError naming ``source``."""
+        return world_from_json(text, source)
 
 
 def world_to_json(world) -> str:
@@ -54,8 +94,6 @@ def world_from_json(text: str, source: str = "<string>"):
             fields, classes or seasons, negative or non-finite sizes; the message
             names ``source`` and the field.
     """
-    from worlds.world import World
-
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as exc:

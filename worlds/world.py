@@ -1,4 +1,4 @@
-"""The :class:`World` container and its generator.
+"""The world generator (the :class:`World` container itself lives in :mod:`worlds.codec`).
 
 Example:
     >>> w = generate_world(WorldConfig.preset("tiny"), seed=0)
@@ -11,9 +11,9 @@ Example:
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 
 from worlds.buildings import place_buildings
+from worlds.codec import SCHEMA_VERSION, World
 from worlds.config import WorldConfig
 from worlds.errors import WorldError
 from worlds.furniture import (
@@ -25,7 +25,7 @@ from worlds.furniture import (
     place_trees,
 )
 from worlds.layout import Layout
-from worlds.route import Route, generate_route
+from worlds.route import generate_route
 from worlds.seeding import check_seed, factor_rng
 from worlds.sessions import SessionSpec, default_sessions
 from worlds.siteplan import SitePlan
@@ -33,49 +33,8 @@ from worlds.streets import generate_streets
 
 __all__ = ["World", "generate_world", "generate_layout", "with_session", "SCHEMA_VERSION", "GENERATOR_VERSION"]
 
-SCHEMA_VERSION = 1
 #: Bumped whenever the same (config, seed) generates different worlds or scenes; include it in cache keys.
 GENERATOR_VERSION = 3
-
-
-@dataclass(frozen=True)
-class World:
-    """A generated campus: config, root seed, static layout, nominal route and sessions."""
-
-    config: WorldConfig
-    seed: int
-    layout: Layout
-    route: Route
-    sessions: tuple[SessionSpec, ...]
-
-    def __post_init__(self) -> None:
-        names = [s.name for s in self.sessions]
-        if len(set(names)) != len(names):
-            raise WorldError(f"sessions: duplicate session names in {names}")
-
-    @property
-    def session_names(self) -> tuple[str, ...]:
-        return tuple(s.name for s in self.sessions)
-
-    def session(self, name: str) -> SessionSpec:
-        """The session called ``name``; unknown names raise :class:`WorldError`."""
-        for s in self.sessions:
-            if s.name == name:
-                return s
-        raise WorldError(f"session: unknown session {name!r} (world has {list(self.session_names)})")
-
-    def to_json(self) -> str:
-        """Deterministic JSON text (sorted keys, schema version) of the whole world."""
-        from worlds.codec import world_to_json
-
-        return world_to_json(self)
-
-    @staticmethod
-    def from_json(text: str, source: str = "<string>") -> World:
-        """Parse and validate :meth:`to_json` output; bad input raises WorldError naming ``source``."""
-        from worlds.codec import world_from_json
-
-        return world_from_json(text, source)
 
 
 def with_session(world: World, spec: SessionSpec) -> World:
