@@ -40,7 +40,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import cv2  # noqa: E402
 
 import worlds  # noqa: E402
-from experiments.cmd_render import parse_size  # noqa: E402
+from experiments.cli.render import parse_size  # noqa: E402
 from experiments.executors import DaskExecutor, LocalProcessExecutor  # noqa: E402
 from render import CameraSpec, render_dataset  # noqa: E402
 from render.camera import NCLT_CAM5_FOCAL_HALF  # noqa: E402

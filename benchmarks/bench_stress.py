@@ -49,9 +49,10 @@ def main() -> None:
     cv2.setNumThreads(1)
     torch.set_num_threads(1)
 
-    from experiments.cmd_stress import parse_pairs
-    from experiments.config import ExperimentConfig
-    from experiments.stress import StressConfig, parse_levels, run_stress
+    from experiments.cli.stress import parse_pairs
+    from experiments.run.config import ExperimentConfig
+    from experiments.stress.levels import StressConfig, parse_levels
+    from experiments.stress.sweep import run_stress
 
     cache = args.cache or Path(tempfile.mkdtemp(prefix="bench-stress-"))
     if args.seed_from is not None:

@@ -40,7 +40,7 @@ __all__ = ["ENV_ID", "ENTRY_POINT", "ActiveLocalizationEnv", "register"]
 
 ENV_ID = "s3g/ActiveLocalization-v0"
 #: A string, so that ``import s3g`` never imports ``experiments`` (nor the simulator).
-ENTRY_POINT = "experiments.default_env:make_env"
+ENTRY_POINT = "experiments.run.default_env:make_env"
 
 
 class ActiveLocalizationEnv(gym.Env):

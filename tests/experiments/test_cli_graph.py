@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from experiments.cli import main
-from experiments.overlay import draw_overlay, write_png
+from experiments.report.overlay import draw_overlay, write_png
 from s3g.graph import build_scene_graph
 from s3g.labels import CATEGORY_PALETTE
 

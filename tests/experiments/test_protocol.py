@@ -9,10 +9,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from experiments.config import ConfigError, ExperimentConfig, load_config, resolve_config
-from experiments.pipeline import Pipeline, atomic_write_json
-from experiments.protocol import derive_seed, make_env, run_episodes, session_table, summarize_cell
-from experiments.stats import bootstrap_ci, mean_of_pair_means, t_interval
+from experiments.run.config import ConfigError, ExperimentConfig, load_config, resolve_config
+from experiments.run.pipeline import Pipeline, atomic_write_json
+from experiments.run.protocol import (
+    derive_seed,
+    make_env,
+    run_episodes,
+    session_table,
+    summarize_cell,
+)
+from experiments.run.stats import bootstrap_ci, mean_of_pair_means, t_interval
 from s3g.episodes import EpisodeStats
 from s3g.planner import FixedStep
 

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from experiments.segnoise import (
+from experiments.stress.segnoise import (
     DEFAULT_CONFUSION,
     PRESETS,
     SegNoise,

@@ -16,9 +16,15 @@ import torch
 
 import worlds
 from experiments.cli import main
-from experiments.segmenter import SegmenterError, label_agreement, load_segmenter
-from experiments.stress import StressConfig, StressError, drift_at, occluders_at, parse_levels
-from experiments.stress_sessions import (
+from experiments.stress.levels import (
+    StressConfig,
+    StressError,
+    drift_at,
+    occluders_at,
+    parse_levels,
+)
+from experiments.stress.segmenter import SegmenterError, label_agreement, load_segmenter
+from experiments.stress.sessions import (
     DriftSpec,
     Variant,
     drift_csv_path,

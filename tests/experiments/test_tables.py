@@ -7,8 +7,8 @@ import re
 
 import pytest
 
-from experiments.report import expectations
-from experiments.tables import (
+from experiments.report.results import expectations
+from experiments.report.tables import (
     BLANK_IN_PAPER,
     NOT_RETRIEVED,
     format_cell,

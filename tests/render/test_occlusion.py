@@ -7,7 +7,7 @@ import pytest
 from render_scenes import SKY, box_part, ground_map
 
 import worlds
-from experiments.stress_sessions import OccluderSpec, occluder_parts
+from experiments.stress.sessions import OccluderSpec, occluder_parts
 from render.camera import CameraPose, CameraSpec
 from render.chunks import session_frames
 from render.occlusion import (
@@ -114,7 +114,7 @@ def test_bad_log(tmp_path):
 
 
 def test_lead_vehicle_composite_equals_the_car_in_the_world(tmp_path):
-    from experiments.stress_sessions import lead_vehicle_scene
+    from experiments.stress.sessions import lead_vehicle_scene
 
     static = _wall_and_car()
     wall_only = Scene(static.parts[:1], static.ground, static.sky_rgb, static.light_dir)

@@ -219,7 +219,7 @@ def test_embedded_default_pipeline_small(tmp_path):
     """The no-dataset path end to end on a tiny world: build, cache, reuse."""
     import time
 
-    from experiments.default_env import DefaultSpec
+    from experiments.run.default_env import DefaultSpec
 
     spec = DefaultSpec(world_preset="tiny", route_length=100.0, sessions=("EX", "WI"), val_session="WI", epochs=2)
     kw = dict(spec=spec, map_session="EX", test_session="WI", cache_dir=tmp_path, progress=False)
@@ -250,7 +250,7 @@ def test_import_s3g_registers_without_importing_the_simulator():
     code = (
         "import sys, gymnasium, s3g\n"
         "assert s3g.ENV_ID in gymnasium.registry\n"
-        "assert gymnasium.registry[s3g.ENV_ID].entry_point == 'experiments.default_env:make_env'\n"
+        "assert gymnasium.registry[s3g.ENV_ID].entry_point == 'experiments.run.default_env:make_env'\n"
         "bad = {'experiments', 'worlds', 'render', 'pybullet'} & set(sys.modules)\n"
         "assert not bad, bad\n"
     )

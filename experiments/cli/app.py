@@ -1,6 +1,6 @@
 """The ``s3g`` command line: one argparse program with a subcommand per job.
 
-Each subcommand lives in its own module ``experiments/cmd_<name>.py`` exposing
+Each subcommand lives in its own module ``experiments/cli/<name>.py`` exposing
 ``add_parser(subparsers)``; the parser it adds sets ``func(args) -> int``.
 Bad input (any ``ValueError`` or ``OSError`` raised by the packages) becomes one
 line on stderr and exit code 2, never a traceback.
@@ -31,9 +31,9 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     names = (first,) if first in _COMMANDS else _COMMANDS
     for name in names:
         try:
-            mod = importlib.import_module(f"experiments.cmd_{name}")
+            mod = importlib.import_module(f"experiments.cli.{name}")
         except ModuleNotFoundError as exc:
-            if exc.name != f"experiments.cmd_{name}":
+            if exc.name != f"experiments.cli.{name}":
                 raise
             continue
         mod.add_parser(sub)

@@ -2,28 +2,22 @@
 
 It works on any NCLT-layout dataset (synthetic renders or real NCLT) through
 :class:`DataSource`, which maps the protocol's session roles (EX, WI, SP, SU,
-AU) to session folders. Each stage is cached by :class:`experiments.pipeline.Pipeline`
+AU) to session folders. Each stage is cached by :class:`experiments.run.pipeline.Pipeline`
 under a content key (hashes of its input arrays plus the settings it uses), so a
 second run reuses everything and a changed input or setting rebuilds only what
 depends on it.
 
 The outputs of :meth:`Experiment.run` are plain arrays and dicts;
-:mod:`experiments.report` turns them into ``results.json``, tables, plots and
+:mod:`experiments.report.results` turns them into ``results.json``, tables, plots and
 ``report.md``.
 """
 
 from __future__ import annotations
 
-import inspect
 import json
-import multiprocessing as mp
 import os
 import shutil
-import tempfile
 import time
-from collections.abc import Iterator
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -35,25 +29,34 @@ import s3g.gcn
 import s3g.particle_filter
 import s3g.planner
 import s3g.training
-from experiments.config import ExperimentConfig
-from experiments.pipeline import Pipeline
-from experiments.protocol import (
+from experiments.run.config import ExperimentConfig
+from experiments.run.jobs import (
+    _cached_only,
+    _episodes_job,
+    _gcn_job,
+    _nnql_job,
+    _write_files,
+    code_version,
+    parallel_map,
+    score_key,
+)
+from experiments.run.pipeline import Pipeline
+from experiments.run.protocol import (
     SessionTable,
     derive_seed,
-    make_env,
     pair_name,
-    run_episodes,
     session_table,
 )
-from experiments.scoring import digest_arrays, fit_baseline, predict_all
+from experiments.run.scoring import digest_arrays, fit_baseline, predict_all
+from experiments.run.source import DataSource
 from s3g.episodes import EpisodeStats
 from s3g.gcn import GCNConfig
 from s3g.graph_dataset import GraphDataset, build_graph_dataset
 from s3g.places import PlaceGrid
 from s3g.planner import NNQL, FixedStep, NNQLConfig, RandomStep
-from s3g.training import TrainConfig, load_model, save_model, train_gcn
+from s3g.training import TrainConfig, load_model
 
-__all__ = ["DataSource", "Experiment", "GCN_SPECS", "TABLE_A_COMBOS", "METHODS", "POLICIES"]
+__all__ = ["Experiment", "GCN_SPECS", "TABLE_A_COMBOS", "METHODS", "POLICIES"]
 
 METHODS = ("gcn", "knn", "nbnn")
 #: (feature, merge) of every Table A column.
@@ -67,95 +70,6 @@ GCN_SPECS = (
 )  # fmt: skip
 #: Policies evaluated: passive random step, passive fixed step, and the NNQL planner.
 POLICIES = ("random", "fixed", "nnql")
-
-
-@dataclass(frozen=True)
-class DataSource:
-    """Where the sessions are.
-
-    Attributes:
-        kind: ``"synthetic"`` or ``"nclt"``.
-        root: dataset root (NCLT layout).
-        labels_root: label folder mirroring ``images/``; None = ``root/labels``.
-        sessions: role (EX, WI, ...) -> session folder name.
-        meta: JSON-ready description (world preset, seeds, paths...).
-    """
-
-    kind: str
-    root: Path
-    labels_root: Path | None
-    sessions: dict[str, str]
-    meta: dict = field(default_factory=dict)
-
-
-def score_key(method: str, feature: str, merge: bool, edges: bool, db: str, query: str) -> str:
-    """Name of a score table: ``method|feature|merge|edges|db|query`` (db ``-`` for the GCN)."""
-    return f"{method}|{feature}|{int(merge)}|{int(edges)}|{db}|{query}"
-
-
-def _cached_only(out: Path) -> None:
-    raise RuntimeError(f"cache entry {out} vanished while the run was using it")
-
-
-def _gcn_job(args: tuple) -> dict[str, bytes]:
-    """Train one GCN (a worker-process job); returns its model folder as file name -> bytes."""
-    import torch
-
-    items, labels, mc, tc, seed, grid, merge = args
-    torch.set_num_threads(1)
-    res = train_gcn(items, labels, mc, tc, seed=seed, progress=False)
-    with tempfile.TemporaryDirectory() as d:
-        save_model(d, res.classifier, grid, extra={
-            "merge": merge, "seed": seed, "best_epoch": res.best_epoch,
-            "history": [{k: (None if v != v else v) for k, v in h.items()} for h in res.history],
-        })  # fmt: skip
-        return {p.name: p.read_bytes() for p in sorted(Path(d).iterdir())}
-
-
-def _episodes_job(args: tuple) -> EpisodeStats:
-    """One evaluation run (a worker-process job): N episodes of a policy on one pair."""
-    test, scores, route, cfg_dict, policy, seed = args
-    cfg = ExperimentConfig.from_dict(cfg_dict)
-    return run_episodes(make_env(test, scores, route, cfg), policy, cfg.episodes_per_pair, seed)
-
-
-def _write_files(out: Path, files: dict[str, bytes]) -> None:
-    for name, data in files.items():
-        (out / name).write_bytes(data)
-
-
-def _nnql_job(args: tuple) -> bytes:
-    """Train one NNQL planner (a worker-process job); returns its saved ``.npz`` bytes."""
-    sc, s, place, cfg_dict, ncfg_dict, seed = args
-    cfg = ExperimentConfig.from_dict(cfg_dict)
-    tab = SessionTable("map", np.zeros(len(s), np.int64), np.zeros((len(s), 2)), s, place)
-    planner = NNQL(sc.shape[1], cfg.n_actions, NNQLConfig(**ncfg_dict))
-    planner.learn(make_env(tab, sc, tab, cfg), cfg.nnql_episodes, np.random.default_rng(seed), progress=False)
-    with tempfile.TemporaryDirectory() as d:
-        return planner.save(Path(d) / "nnql.npz").read_bytes()
-
-
-def parallel_map(fn, jobs: list, workers: int) -> Iterator:
-    """``map(fn, jobs)`` in order, over up to ``workers`` spawned processes (in-process for one).
-
-    Children get one BLAS/OpenMP thread each: the jobs are small and the cores are the workers.
-    """
-    if workers <= 1 or len(jobs) <= 1:
-        return map(fn, jobs)
-    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(var, "1")
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"))
-
-    def results() -> Iterator:
-        with pool:
-            yield from pool.map(fn, jobs)
-
-    return results()
-
-
-def code_version(*modules) -> str:
-    """Hash of modules' source text: part of every cache key, so edited code never reuses stale entries."""
-    return digest_arrays(extra="".join(inspect.getsource(m) for m in modules))
 
 
 class Experiment:

@@ -15,12 +15,12 @@ from typing import Any
 
 import numpy as np
 
-from experiments.protocol import derive_seed, pair_name, summarize_cell
-from experiments.runner import GCN_SPECS, METHODS, TABLE_A_COMBOS, Experiment
-from experiments.tables import PAPER
+from experiments.report.tables import PAPER
+from experiments.run.experiment import GCN_SPECS, METHODS, TABLE_A_COMBOS, Experiment
+from experiments.run.protocol import derive_seed, pair_name, summarize_cell
 from s3g.classifier import topk_accuracy
 
-__all__ = ["SCHEMA_VERSION", "build_results", "software_versions", "expectations", "report_markdown"]
+__all__ = ["SCHEMA_VERSION", "build_results", "software_versions", "expectations", "report_markdown", "write_outputs"]
 
 SCHEMA_VERSION = 1
 _PASSIVE_DESC = {
@@ -303,9 +303,9 @@ def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str]
     """
     from pathlib import Path
 
-    from experiments import figures, plots
-    from experiments.pipeline import atomic_write_json, atomic_write_text
-    from experiments.tables import table_a_markdown, table_b_markdown
+    from experiments.report import figures, plots
+    from experiments.report.tables import table_a_markdown, table_b_markdown
+    from experiments.run.pipeline import atomic_write_json, atomic_write_text
 
     out = Path(out_dir)
     (out / "plots").mkdir(parents=True, exist_ok=True)

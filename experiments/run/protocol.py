@@ -15,7 +15,7 @@ Protocol (documented in ``docs/experiments.md``):
   VPR+VP moves by the NNQL planner trained on the map season. Both share the
   filter and, per pair, the same episode seed, hence the same start frames.
 - A cell's value is the mean over pairs of the pair's mean episode score, with a
-  stratified bootstrap 95 % CI (:mod:`experiments.stats`).
+  stratified bootstrap 95 % CI (:mod:`experiments.run.stats`).
 
 Everything expensive (classifiers) ran before: a view is a row lookup here.
 """
@@ -27,8 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from experiments.config import ExperimentConfig
-from experiments.stats import bootstrap_ci, mean_of_pair_means, t_interval
+from experiments.run.config import ExperimentConfig
+from experiments.run.stats import bootstrap_ci, mean_of_pair_means, t_interval
 from s3g.env import ActiveLocalizationEnv
 from s3g.episodes import EpisodeStats, ViewTable, along_track, evaluate
 from s3g.particle_filter import FilterConfig, RouteMap

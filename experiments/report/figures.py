@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from experiments.scoring import fit_baseline, time_classifier, time_graph_build
+from experiments.run.scoring import fit_baseline, time_classifier, time_graph_build
 from s3g.codec import bit_costs
 from s3g.datasets import load_session
 from s3g.label_io import read_label_png

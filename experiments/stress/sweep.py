@@ -3,7 +3,7 @@
 One sweep takes a suite and levels in [0, 1] (0 = clean, 1 = the suite's heaviest
 setting) and, for every level, builds the query sessions of every (map, test)
 pair, evaluates them with the cross-season runner
-(:class:`experiments.runner.Experiment`) and keeps top-1 of GCN, kNN and NBNN,
+(:class:`experiments.run.experiment.Experiment`) and keeps top-1 of GCN, kNN and NBNN,
 with (NNQL planner) and without (passive random step) viewpoint planning.
 
 - ``occlusion``: ``level * occ_density`` occluders per 100 m, their clearance to
@@ -12,9 +12,9 @@ with (NNQL planner) and without (passive random step) viewpoint planning.
 - ``drift``: the query follows the map session's path shifted by ``level`` times
   (``drift_lateral`` m, ``drift_heading_deg``, ``drift_height`` m, ``drift_pitch_deg``);
   ``drift_factor`` sweeps one of them alone. Measured: the mean logged drift.
-- ``segnoise``: :mod:`experiments.segnoise` at severity ``level`` on the queries'
+- ``segnoise``: :mod:`experiments.stress.segnoise` at severity ``level`` on the queries'
   cached ground-truth labels (nothing is re-rendered); with a user segmenter
-  (:mod:`experiments.segmenter`) one more row runs it on the queries' rendered RGB.
+  (:mod:`experiments.stress.segmenter`) one more row runs it on the queries' rendered RGB.
   Measured: the fraction of query pixels whose label differs from the ground truth.
 
 Everything is cached in one stage cache, laid out as ``s3g demo``'s: the clean
@@ -27,155 +27,24 @@ Query roles are named ``<test>q`` so their episode seeds are the same at every l
 
 from __future__ import annotations
 
-import dataclasses
-import json
 import os
 import sys
 import time
-from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from experiments.config import ExperimentConfig
-from experiments.pipeline import Pipeline, atomic_write_json
-from experiments.protocol import derive_seed, pair_name, summarize_cell
-from experiments.runner import METHODS, TABLE_A_COMBOS, DataSource, Experiment
-from experiments.segnoise import PRESETS as SEGNOISE_PRESETS
+from experiments.run.config import ExperimentConfig
+from experiments.run.experiment import METHODS, TABLE_A_COMBOS, Experiment
+from experiments.run.pipeline import Pipeline, atomic_write_json
+from experiments.run.protocol import derive_seed, pair_name, summarize_cell
+from experiments.run.source import DataSource
+from experiments.stress.levels import StressConfig, StressError
 
-if TYPE_CHECKING:
-    from experiments.stress_sessions import DriftSpec, OccluderSpec
+__all__ = ["StressExperiment", "run_stress", "POLICIES"]
 
-__all__ = ["SUITES", "LEVEL_NAMES", "StressConfig", "StressError", "StressExperiment", "parse_levels", "occluders_at", "drift_at",
-           "run_stress", "POLICIES"]  # fmt: skip
-
-SUITES = ("occlusion", "drift", "segnoise")
-#: Named levels per suite.
-LEVEL_NAMES: dict[str, dict[str, float]] = {
-    "occlusion": {"none": 0.0, "light": 0.25, "moderate": 0.5, "heavy": 0.75, "extreme": 1.0},
-    "drift": {"none": 0.0, "small": 0.25, "medium": 0.5, "large": 0.75, "extreme": 1.0},
-    "segnoise": dict(SEGNOISE_PRESETS),
-}
-DRIFT_FACTORS = ("all", "lateral", "heading", "height", "pitch")
 #: (policy in the runner, label): without and with viewpoint planning.
 POLICIES = (("random", "VPR"), ("nnql", "VPR+VP"))
-
-
-class StressError(ValueError):
-    """A bad stress setting: unknown suite, bad levels, pairs or factor."""
-
-
-@dataclass(frozen=True)
-class StressConfig:
-    """One stress sweep.
-
-    Attributes:
-        suite: ``occlusion``, ``drift`` or ``segnoise``.
-        levels: sorted levels in [0, 1].
-        pairs: (map season, test season) pairs; the test sessions are stressed.
-        feature, merge: the graph features and region merging of the curves (Table A's column).
-        occ_density: occluders per 100 m of route at level 1.
-        occ_gap_far, occ_gap_near: clearance to the camera's drift band at levels 0+ and 1, metres.
-        lead_vehicle: add a car driving ahead of the camera at every level > 0, its gap shrinking
-            from ``lead_gap_far`` to ``lead_gap_near`` metres.
-        drift_factor: ``all`` or one of ``lateral``, ``heading``, ``height``, ``pitch``.
-        drift_lateral, drift_heading_deg, drift_height, drift_pitch_deg: drift at level 1.
-        confusion: optional JSON confusion matrix for the segnoise model.
-        segmenter: optional TorchScript file or ``module:function`` run on the queries' RGB.
-        workers: render processes (0 = one per CPU core).
-        max_frames: cap on the frames of each stressed query (0 = the whole route; for smoke runs).
-    """
-
-    suite: str
-    levels: tuple[float, ...] = (0.0, 0.25, 0.5, 0.75, 1.0)
-    pairs: tuple[tuple[str, str], ...] = (("SU", "AU"),)
-    feature: str = "brs"
-    merge: bool = True
-    occ_density: float = 60.0
-    occ_gap_far: float = 3.0
-    occ_gap_near: float = 0.3
-    lead_vehicle: bool = False
-    lead_gap_far: float = 20.0
-    lead_gap_near: float = 4.0
-    drift_factor: str = "all"
-    drift_lateral: float = 3.0
-    drift_heading_deg: float = 20.0
-    drift_height: float = -0.5
-    drift_pitch_deg: float = -5.0
-    confusion: str | None = None
-    segmenter: str | None = None
-    workers: int = 0
-    max_frames: int = 0
-
-    def __post_init__(self) -> None:
-        if self.suite not in SUITES:
-            raise StressError(f"suite: unknown suite {self.suite!r} (expected one of {list(SUITES)})")
-        lv = self.levels
-        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in lv):
-            lv = tuple(float(v) for v in lv)
-            object.__setattr__(self, "levels", lv)
-        if not lv or any(not (isinstance(v, float) and 0.0 <= v <= 1.0) for v in lv) or list(lv) != sorted(set(lv)):
-            raise StressError(f"levels: expected distinct increasing numbers in [0, 1], got {list(lv)}")
-        tests = [t for _, t in self.pairs]
-        if not self.pairs or any(m == t for m, t in self.pairs) or len(set(tests)) != len(tests):
-            raise StressError(f"pairs: expected (map, test) pairs of different sessions, each test session once, "
-                              f"got {[f'{m}:{t}' for m, t in self.pairs]}")
-        if self.drift_factor not in DRIFT_FACTORS:
-            raise StressError(f"drift factor: unknown {self.drift_factor!r} (expected one of {list(DRIFT_FACTORS)})")
-        if not (self.occ_density >= 0 and 0 <= self.occ_gap_near <= self.occ_gap_far):
-            raise StressError("occlusion: expected occ_density >= 0 and 0 <= occ_gap_near <= occ_gap_far")
-        if not 1.0 <= self.lead_gap_near <= self.lead_gap_far:
-            raise StressError("occlusion: expected 1 <= lead_gap_near <= lead_gap_far metres")
-
-    def to_dict(self) -> dict:
-        return json.loads(json.dumps(dataclasses.asdict(self)))
-
-
-def parse_levels(suite: str, text: str) -> tuple[float, ...]:
-    """Levels from ``"0,0.25,1"`` or names (``"none,heavy"``); sorted and de-duplicated.
-
-    Raises:
-        StressError: an unknown suite, a value outside [0, 1], an unknown name or an empty list.
-    """
-    if suite not in SUITES:
-        raise StressError(f"suite: unknown suite {suite!r} (expected one of {list(SUITES)})")
-    names = LEVEL_NAMES[suite]
-    out = []
-    for tok in [t.strip() for t in str(text).split(",") if t.strip()]:
-        if tok in names:
-            out.append(names[tok])
-            continue
-        try:
-            v = float(tok)
-        except ValueError:
-            raise StressError(f"--levels: {tok!r} is neither a number in [0, 1] nor one of {list(names)}") from None
-        if not 0.0 <= v <= 1.0:
-            raise StressError(f"--levels: {tok!r} is outside [0, 1]")
-        out.append(v)
-    if not out:
-        raise StressError(f"--levels: no levels in {text!r}")
-    return tuple(sorted(set(out)))
-
-
-def occluders_at(cfg: StressConfig, level: float) -> OccluderSpec:
-    """Occluders of ``level``: density grows and the clearance shrinks linearly."""
-    from experiments.stress_sessions import OccluderSpec  # imports pybullet: only when needed
-
-    lead = cfg.lead_gap_far + (cfg.lead_gap_near - cfg.lead_gap_far) * level if cfg.lead_vehicle and level > 0 else None
-    return OccluderSpec(density=cfg.occ_density * level,
-                        gap=cfg.occ_gap_far + (cfg.occ_gap_near - cfg.occ_gap_far) * level, lead_gap=lead)  # fmt: skip
-
-
-def drift_at(cfg: StressConfig, level: float) -> DriftSpec:
-    """Drift of ``level`` (only ``cfg.drift_factor``'s component unless it is ``all``)."""
-    from experiments.stress_sessions import DriftSpec
-
-    on = {k: cfg.drift_factor in ("all", k) for k in DRIFT_FACTORS[1:]}
-    return DriftSpec(
-        lateral=level * cfg.drift_lateral * on["lateral"], heading=float(np.radians(level * cfg.drift_heading_deg)) * on["heading"],
-        height=level * cfg.drift_height * on["height"], pitch=float(np.radians(level * cfg.drift_pitch_deg)) * on["pitch"],
-    )  # fmt: skip
 
 
 def _experiment_config(base: ExperimentConfig, cfg: StressConfig) -> ExperimentConfig:
@@ -246,8 +115,8 @@ def run_stress(cfg: StressConfig, base: ExperimentConfig, out: str | Path, *, ca
         The JSON-ready results (also written to ``out/stress_<suite>.json``), plus ``data_root``
         and wall-clock ``timings`` (written to ``out/stress_<suite>_run.json``).
     """
-    from experiments.stress_data import StressData
-    from experiments.stress_report import write_outputs
+    from experiments.stress.data import StressData
+    from experiments.stress.report import write_outputs
 
     out = Path(out)
     cache = Path(cache) if cache is not None else out / "cache"

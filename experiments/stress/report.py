@@ -24,7 +24,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from experiments.pipeline import atomic_write_bytes, atomic_write_text  # noqa: E402
+from experiments.run.pipeline import atomic_write_bytes, atomic_write_text  # noqa: E402
 
 __all__ = ["write_outputs", "breaking_level", "MEASURES"]
 

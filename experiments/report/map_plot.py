@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Polygon  # noqa: E402
 
-from experiments.pipeline import atomic_write_bytes  # noqa: E402
+from experiments.run.pipeline import atomic_write_bytes  # noqa: E402
 
 __all__ = ["plot_world_map", "SESSION_COLOURS"]
 

@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     graph = build_scene_graph(train_ids, merge=merge)
     text = json.dumps(graph_to_json(graph))
     if args.overlay is not None:
-        from experiments.overlay import draw_overlay, write_png
+        from experiments.report.overlay import draw_overlay, write_png
 
         write_png(args.overlay, draw_overlay(train_ids, graph))
     sys.stdout.write(text + "\n")

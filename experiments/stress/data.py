@@ -27,13 +27,15 @@ import cv2
 import numpy as np
 from tqdm import tqdm
 
-from experiments.config import ExperimentConfig
 from experiments.executors import InlineExecutor, LocalProcessExecutor
-from experiments.pipeline import Pipeline, atomic_write_bytes, atomic_write_text
-from experiments.protocol import derive_seed
-from experiments.segmenter import label_agreement, load_segmenter
-from experiments.segnoise import SegNoise, apply_segnoise, load_confusion
-from experiments.stress_sessions import Variant, read_drift_csv, render_variant
+from experiments.run.config import ExperimentConfig
+from experiments.run.pipeline import Pipeline, atomic_write_bytes, atomic_write_text
+from experiments.run.protocol import derive_seed
+from experiments.run.source import render_world
+from experiments.stress.levels import drift_at, occluders_at
+from experiments.stress.segmenter import label_agreement, load_segmenter
+from experiments.stress.segnoise import SegNoise, apply_segnoise, load_confusion
+from experiments.stress.sessions import Variant, read_drift_csv, render_variant
 from render.camera import NCLT_CAM5_FOCAL_HALF, CameraSpec
 from render.occlusion import occlusion_csv_path, read_occlusion_csv
 from render.png import encode_png
@@ -72,7 +74,7 @@ class StressData:
     """Builds and caches the sessions of a sweep.
 
     The clean sessions are the ``s3g demo`` render stage of ``pipe``
-    (:func:`experiments.cmd_demo.render_world`): with the demo's cache, a sweep
+    (:func:`experiments.run.source.render_world`): with the demo's cache, a sweep
     renders no clean frame and its GCNs and planners are the demo's.
 
     Args:
@@ -103,8 +105,6 @@ class StressData:
 
     def prepare_clean(self) -> None:
         """Render (or find) the clean sessions of ``base.sessions``, shared by every suite and level."""
-        from experiments.cmd_demo import render_world
-
         cfg = dataclasses.replace(self.base, workers=self.workers)
         self._world, self.root, _ = render_world(cfg, self.pipe, executor=self.executor)
         self.world_path = self.root / "world.json"
@@ -155,8 +155,6 @@ class StressData:
 
     def queries(self, cfg, levels: list[float]) -> dict[float, dict[str, tuple[str, dict]]]:
         """Per level, per test session: (folder name, measured level dict); builds what is missing."""
-        from experiments.stress import drift_at, occluders_at
-
         self.world()
         tests = [t for _, t in cfg.pairs]
         out: dict[float, dict[str, tuple[str, dict]]] = {lv: {} for lv in levels}

@@ -53,7 +53,7 @@ def world_summary(world, tracks: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from experiments.map_plot import plot_world_map
+    from experiments.report.map_plot import plot_world_map
     from worlds import WorldConfig, generate_world, load_config, session_track
     from worlds.codec import save_world
     from worlds.gltf import export_glb

@@ -1,7 +1,7 @@
 """Factory behind the ``s3g/ActiveLocalization-v0`` entry point, and the embedded default.
 
 ``s3g`` registers the environment with the string entry point
-``"experiments.default_env:make_env"`` so that ``import s3g`` never imports the
+``"experiments.run.default_env:make_env"`` so that ``import s3g`` never imports the
 simulator side. :func:`make_env`:
 
 - with ``table=`` and ``route=`` builds :class:`s3g.env.ActiveLocalizationEnv`

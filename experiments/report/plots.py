@@ -20,9 +20,9 @@ import cv2  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from experiments.overlay import draw_overlay  # noqa: E402
-from experiments.pipeline import atomic_write_bytes  # noqa: E402
-from experiments.protocol import derive_seed, make_env  # noqa: E402
+from experiments.report.overlay import draw_overlay  # noqa: E402
+from experiments.run.pipeline import atomic_write_bytes  # noqa: E402
+from experiments.run.protocol import derive_seed, make_env  # noqa: E402
 from s3g.datasets import load_session  # noqa: E402
 from s3g.label_io import read_label_png  # noqa: E402
 

@@ -13,15 +13,14 @@ Outputs in ``--out``: ``results.json``, ``timings.json``, ``table_a.md``,
 from __future__ import annotations
 
 import argparse
-import hashlib
-import os
 from pathlib import Path
 
-from experiments.config import ExperimentConfig, resolve_config
-from experiments.pipeline import Pipeline
-from experiments.runner import DataSource, Experiment
+from experiments.run.config import resolve_config
+from experiments.run.experiment import Experiment
+from experiments.run.pipeline import Pipeline
+from experiments.run.source import DataSource, render_world
 
-__all__ = ["add_parser", "run", "render_world"]
+__all__ = ["add_parser", "run"]
 
 
 def add_parser(sub) -> None:
@@ -42,41 +41,12 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run)
 
 
-def render_world(cfg: ExperimentConfig, pipe: Pipeline, executor=None):
-    """Generate the world and render its sessions (both cached). Returns ``(world, dataset_root, world_key)``.
-
-    ``executor`` (see :mod:`experiments.executors`) runs the render chunks; None: ``cfg.workers`` local processes.
-    """
-    from render import CameraSpec, render_dataset
-    from render.camera import NCLT_CAM5_FOCAL_HALF
-    from worlds import WorldConfig, generate_world, save_world
-
-    pipe.header("world", f"preset {cfg.world_preset}, seed {cfg.seed}")
-    world = generate_world(WorldConfig.preset(cfg.world_preset), cfg.seed)
-    text = world.to_json()
-    wkey = hashlib.sha256(text.encode()).hexdigest()[:16]
-    wdir = pipe.stage("world", wkey, lambda out: save_world(world, out / "world.json"), meta={"preset": cfg.world_preset})
-    w, h = cfg.render_size
-    # Keep the field of view of NCLT Cam5 at any size: the focal length scales with the width.
-    camera = CameraSpec(width=w, height=h, focal_px=NCLT_CAM5_FOCAL_HALF * w / 616)
-    rkey = cfg.stage_key("render_size", "render_step_m", "sessions", extra=wkey)
-    pipe.header("render", f"{len(cfg.sessions)} sessions at {w}x{h}, every {cfg.render_step_m} m")
-    workers = cfg.workers or os.cpu_count() or 1
-
-    def build(out: Path) -> None:
-        render_dataset(wdir / "world.json", list(cfg.sessions), out / "data", camera=camera,
-                       step=cfg.render_step_m, workers=workers, progress=pipe.progress, executor=executor)  # fmt: skip
-
-    rdir = pipe.stage("render", rkey, build, atomic=False, meta={"world": wkey, "size": [w, h]})
-    return world, rdir / "data", wkey
-
-
 def run(args: argparse.Namespace) -> int:
     """Run the demo end to end."""
     import torch
 
-    from experiments.map_plot import plot_world_map
-    from experiments.report import write_outputs
+    from experiments.report.map_plot import plot_world_map
+    from experiments.report.results import write_outputs
     from worlds import session_track
 
     preset = "quick" if args.quick else (args.preset or "campus-small")

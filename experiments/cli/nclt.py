@@ -17,9 +17,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from experiments.config import resolve_config
-from experiments.pipeline import Pipeline
-from experiments.runner import DataSource, Experiment
+from experiments.run.config import resolve_config
+from experiments.run.experiment import DataSource, Experiment
+from experiments.run.pipeline import Pipeline
 from s3g.datasets import CAMERA_SUBDIR, groundtruth_path, load_session
 from s3g.errors import DatasetError
 
@@ -87,7 +87,7 @@ def check_sessions(root: Path, labels: Path, sessions: list[str]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, run the protocol, write the outputs."""
-    from experiments.report import write_outputs
+    from experiments.report.results import write_outputs
 
     cfg = resolve_config(args.preset, args.config, episodes_per_pair=args.episodes, seed=args.seed)
     dates = [s.strip() for s in args.sessions.split(",") if s.strip()]
@@ -102,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
     import torch
 
     torch.manual_seed(cfg.seed)  # seeded once here; every model also draws from its own derived seed
-    torch.set_num_threads(1)  # tiny graph batches: threads cost more than they gain (see cmd_demo)
+    torch.set_num_threads(1)  # tiny graph batches: threads cost more than they gain (see experiments.cli.demo)
     out = args.out
     meta = {"root": str(args.root.resolve()), "labels": str(args.labels.resolve())}
     src = DataSource("nclt", args.root, args.labels, dict(zip(cfg.sessions, dates, strict=True)), meta)

@@ -31,8 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from experiments.config import resolve_config
 from experiments.executors import SCHEDULER_HELP
+from experiments.run.config import resolve_config
 
 __all__ = ["add_parser", "run", "parse_pairs"]
 
@@ -68,7 +68,7 @@ def add_parser(sub) -> None:
 
 def parse_pairs(text: str) -> tuple[tuple[str, str], ...]:
     """``"WI:SP,SU:AU"`` -> ``(("WI", "SP"), ("SU", "AU"))``."""
-    from experiments.stress import StressError
+    from experiments.stress.levels import StressError
 
     out = []
     for tok in [t.strip() for t in text.split(",") if t.strip()]:
@@ -83,7 +83,7 @@ def parse_pairs(text: str) -> tuple[tuple[str, str], ...]:
 
 def _check_segmenter(spec: str, size: tuple[int, int]) -> None:
     """Load the segmenter and run it once on a blank frame, so that a bad one fails before any rendering."""
-    from experiments.segmenter import load_segmenter
+    from experiments.stress.segmenter import load_segmenter
 
     seg = load_segmenter(spec)
     seg(np.zeros((size[1], size[0], 3), np.uint8), where=f"a blank {size[0]}x{size[1]} test frame")
@@ -94,7 +94,8 @@ def run(args: argparse.Namespace) -> int:
     import torch
 
     from experiments.executors import check_shared_folder, make_executor
-    from experiments.stress import SUITES, StressConfig, StressError, parse_levels, run_stress
+    from experiments.stress.levels import SUITES, StressConfig, StressError, parse_levels
+    from experiments.stress.sweep import run_stress
 
     if args.suite not in SUITES:
         raise StressError(f"unknown suite {args.suite!r} (expected one of {', '.join(SUITES)})")
@@ -114,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
         if s not in ("EX", "WI", "SP", "SU", "AU"):
             raise StressError(f"--pairs: unknown session {s!r} (expected EX, WI, SP, SU or AU)")
     if cfg.confusion:
-        from experiments.segnoise import load_confusion
+        from experiments.stress.segnoise import load_confusion
 
         load_confusion(cfg.confusion)
     if cfg.segmenter:

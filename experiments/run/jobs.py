@@ -1,0 +1,101 @@
+"""The runner's worker-process jobs and the process pool that maps them.
+
+Each job takes one picklable tuple and returns bytes or plain data, so that
+:class:`experiments.run.experiment.Experiment` can run it in a spawned process and
+write its result into the stage cache in the parent.
+"""
+
+from __future__ import annotations
+
+import inspect
+import multiprocessing as mp
+import os
+import tempfile
+from collections.abc import Iterator
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from experiments.run.config import ExperimentConfig
+from experiments.run.protocol import (
+    SessionTable,
+    make_env,
+    run_episodes,
+)
+from experiments.run.scoring import digest_arrays
+from s3g.episodes import EpisodeStats
+from s3g.planner import NNQL, NNQLConfig
+from s3g.training import save_model, train_gcn
+
+__all__ = ["score_key", "parallel_map", "code_version"]
+
+
+def score_key(method: str, feature: str, merge: bool, edges: bool, db: str, query: str) -> str:
+    """Name of a score table: ``method|feature|merge|edges|db|query`` (db ``-`` for the GCN)."""
+    return f"{method}|{feature}|{int(merge)}|{int(edges)}|{db}|{query}"
+
+
+def _cached_only(out: Path) -> None:
+    raise RuntimeError(f"cache entry {out} vanished while the run was using it")
+
+
+def _gcn_job(args: tuple) -> dict[str, bytes]:
+    """Train one GCN (a worker-process job); returns its model folder as file name -> bytes."""
+    import torch
+
+    items, labels, mc, tc, seed, grid, merge = args
+    torch.set_num_threads(1)
+    res = train_gcn(items, labels, mc, tc, seed=seed, progress=False)
+    with tempfile.TemporaryDirectory() as d:
+        save_model(d, res.classifier, grid, extra={
+            "merge": merge, "seed": seed, "best_epoch": res.best_epoch,
+            "history": [{k: (None if v != v else v) for k, v in h.items()} for h in res.history],
+        })  # fmt: skip
+        return {p.name: p.read_bytes() for p in sorted(Path(d).iterdir())}
+
+
+def _episodes_job(args: tuple) -> EpisodeStats:
+    """One evaluation run (a worker-process job): N episodes of a policy on one pair."""
+    test, scores, route, cfg_dict, policy, seed = args
+    cfg = ExperimentConfig.from_dict(cfg_dict)
+    return run_episodes(make_env(test, scores, route, cfg), policy, cfg.episodes_per_pair, seed)
+
+
+def _write_files(out: Path, files: dict[str, bytes]) -> None:
+    for name, data in files.items():
+        (out / name).write_bytes(data)
+
+
+def _nnql_job(args: tuple) -> bytes:
+    """Train one NNQL planner (a worker-process job); returns its saved ``.npz`` bytes."""
+    sc, s, place, cfg_dict, ncfg_dict, seed = args
+    cfg = ExperimentConfig.from_dict(cfg_dict)
+    tab = SessionTable("map", np.zeros(len(s), np.int64), np.zeros((len(s), 2)), s, place)
+    planner = NNQL(sc.shape[1], cfg.n_actions, NNQLConfig(**ncfg_dict))
+    planner.learn(make_env(tab, sc, tab, cfg), cfg.nnql_episodes, np.random.default_rng(seed), progress=False)
+    with tempfile.TemporaryDirectory() as d:
+        return planner.save(Path(d) / "nnql.npz").read_bytes()
+
+
+def parallel_map(fn, jobs: list, workers: int) -> Iterator:
+    """``map(fn, jobs)`` in order, over up to ``workers`` spawned processes (in-process for one).
+
+    Children get one BLAS/OpenMP thread each: the jobs are small and the cores are the workers.
+    """
+    if workers <= 1 or len(jobs) <= 1:
+        return map(fn, jobs)
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"))
+
+    def results() -> Iterator:
+        with pool:
+            yield from pool.map(fn, jobs)
+
+    return results()
+
+
+def code_version(*modules) -> str:
+    """Hash of modules' source text: part of every cache key, so edited code never reuses stale entries."""
+    return digest_arrays(extra="".join(inspect.getsource(m) for m in modules))
