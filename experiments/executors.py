@@ -74,7 +74,8 @@ class ExecutorError(ValueError):
 
 
 class WorkerLostError(RuntimeError):
-    """Worker processes kept dying: the job gave up after the allowed restarts."""
+    """Worker processes kept dying: the job gave up after the allowed restarts (local pool) or
+    resubmissions (Dask ``KilledWorker``). The ``s3g`` CLI prints it as one line, exit code 2."""
 
 
 @runtime_checkable
@@ -291,9 +292,13 @@ class DaskExecutor(_Base):
             for f in ac:
                 i = index.pop(f.key)
                 live.pop(f.key)
-                if f.status == "error" and isinstance(f.exception(), dd.KilledWorker) and tries[i] < self.max_resubmits:
+                killed = f.status == "error" and isinstance(f.exception(), dd.KilledWorker)
+                if killed and tries[i] < self.max_resubmits:
                     tries[i] += 1
                     queue.appendleft(i)
+                elif killed:
+                    raise WorkerLostError(f"Dask workers died running task {i} ({tries[i] + 1} submissions; "
+                                          f"out of memory? see the workers' logs)")  # fmt: skip
                 else:
                     result = f.result()  # raises the task's exception with its remote traceback
                     f.release()

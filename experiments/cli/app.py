@@ -2,8 +2,9 @@
 
 Each subcommand lives in its own module ``experiments/cli/<name>.py`` exposing
 ``add_parser(subparsers)``; the parser it adds sets ``func(args) -> int``.
-Bad input (any ``ValueError`` or ``OSError`` raised by the packages) becomes one
-line on stderr and exit code 2, never a traceback.
+Bad input (any ``ValueError`` or ``OSError`` raised by the packages) and lost
+worker processes (:class:`experiments.executors.WorkerLostError`, or a pool's
+``BrokenProcessPool``) become one line on stderr and exit code 2, never a traceback.
 """
 
 from __future__ import annotations
@@ -51,9 +52,25 @@ def main(argv: list[str] | None = None) -> int:
         print("s3g: interrupted", file=sys.stderr)
         return 130
     except (ValueError, OSError) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        print(f"s3g {args.command}: error: {msg}", file=sys.stderr)
-        return 2
+        return _error(args.command, exc)
+    except RuntimeError as exc:
+        # Imported here: both modules cost start-up time, and `s3g graph` needs neither.
+        from concurrent.futures.process import BrokenProcessPool
+
+        from experiments.executors import WorkerLostError
+
+        if isinstance(exc, BrokenProcessPool):  # a pool outside the executors
+            return _error(args.command, f"a worker process died ({exc})")
+        if isinstance(exc, WorkerLostError):
+            return _error(args.command, exc)
+        raise
+
+
+def _error(command: str, exc: BaseException | str) -> int:
+    """Print the first line of ``exc`` as ``s3g COMMAND: error: ...``; the exit code (2)."""
+    msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    print(f"s3g {command}: error: {msg}", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":

@@ -13,10 +13,12 @@ import os
 import tempfile
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import numpy as np
 
+from experiments.executors import WorkerLostError
 from experiments.run.config import ExperimentConfig
 from experiments.run.protocol import (
     SessionTable,
@@ -91,7 +93,11 @@ def parallel_map(fn, jobs: list, workers: int) -> Iterator:
 
     def results() -> Iterator:
         with pool:
-            yield from pool.map(fn, jobs)
+            try:
+                yield from pool.map(fn, jobs)
+            except BrokenProcessPool:
+                raise WorkerLostError(f"a worker process died running {fn.__name__} "
+                                      f"(out of memory? see the kernel log)") from None  # fmt: skip
 
     return results()
 

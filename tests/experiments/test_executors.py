@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -114,6 +115,28 @@ def test_local_gives_up_after_max_restarts():
     with LocalProcessExecutor(1, max_restarts=1) as ex:
         with pytest.raises(WorkerLostError, match="died 2 times"):
             list(ex.map_unordered(tasks.always_die, range(2)))
+
+
+def test_cli_reports_lost_workers_in_one_line(tmp_path):
+    # `s3g render` on 2 local workers whose every chunk kills its process: one stderr line, exit 2.
+    code = f"""
+import sys
+from pathlib import Path
+import executor_tasks, worlds
+import render.dataset
+from experiments.cli import main
+render.dataset.render_chunk = executor_tasks.always_die
+w = Path({str(tmp_path)!r})
+(w / "world.json").write_text(worlds.generate_world(worlds.WorldConfig.preset("tiny"), seed=0).to_json())
+sys.exit(main(["render", "--world", str(w / "world.json"), "--sessions", "WI", "--out", str(w / "D"),
+               "--size", "32x40", "--step", "6", "--workers", "2", "--no-progress"]))
+"""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(ROOT / "tests" / "experiments")])}
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 2, out.stderr
+    assert "Traceback" not in out.stderr
+    lines = [ln for ln in out.stderr.strip().splitlines() if not ln.startswith("pybullet build time")]  # its banner
+    assert len(lines) == 1 and lines[0].startswith("s3g render: error: worker processes died 4 times"), out.stderr
 
 
 def test_default_path_does_not_import_dask(tmp_path):
