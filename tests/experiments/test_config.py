@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 import pytest
+from experiments.run.config import ConfigError, ExperimentConfig, load_config, resolve_config
 
-from experiments.config import ConfigError, ExperimentConfig, load_config, resolve_config
 from s3g.env import EnvConfig
 from s3g.gcn import GCNConfig
 from s3g.particle_filter import FilterConfig

@@ -28,7 +28,6 @@ import numpy as np
 
 import worlds
 from common.files import atomic_write_text
-from common.seeds import factor_rng
 from render.camera import CameraPose, CameraSpec
 from render.chunks import session_frames
 from render.occlusion import render_session

@@ -22,8 +22,8 @@ import numpy as np  # noqa: E402
 
 from common.files import atomic_write_bytes  # noqa: E402
 from common.seeds import derive_seed  # noqa: E402
-from experiments.overlay import draw_overlay  # noqa: E402
-from experiments.protocol import make_env  # noqa: E402
+from experiments.report.overlay import draw_overlay  # noqa: E402
+from experiments.run.protocol import make_env  # noqa: E402
 from s3g.datasets import load_session  # noqa: E402
 from s3g.label_io import read_label_png  # noqa: E402
 
