@@ -109,8 +109,10 @@ def bench_nnql(classes: int, states: int) -> None:
     rng = np.random.default_rng(1)
     t0 = time.perf_counter()
     x = filter_states(classes, states + 200, seed=2)
-    print(f"NNQL decision, C={classes}, {states:,} stored states from filter rollouts "
-          f"({time.perf_counter() - t0:.0f} s to collect), random actions and values:")
+    print(
+        f"NNQL decision, C={classes}, {states:,} stored states from filter rollouts "
+        f"({time.perf_counter() - t0:.0f} s to collect), random actions and values:"
+    )
     agent = NNQL(classes, 10)
     agent.memory.set_all(x[:states], rng.integers(10, size=states), rng.random(states))
     queries = x[states:]
@@ -143,8 +145,14 @@ def compare_policies(train_env, test_env, classes: int, episodes: int, seed: int
 def bench_policies(classes: int, episodes: int, seed: int) -> None:
     map_table, route = toy_tables(classes, seed=seed)
     test_table, _ = toy_tables(classes, seed=seed + 1, offset=0.2)
-    compare_policies(ActiveLocalizationEnv(map_table, route), ActiveLocalizationEnv(test_table, route),
-                     classes, episodes, seed, n_eval=300)  # fmt: skip
+    compare_policies(
+        ActiveLocalizationEnv(map_table, route),
+        ActiveLocalizationEnv(test_table, route),
+        classes,
+        episodes,
+        seed,
+        n_eval=300,
+    )
 
 
 def bench_real(args) -> None:

@@ -36,8 +36,19 @@ from s3g.labels import to_categories
 H, W = 616, 808
 FRAME = Path(__file__).resolve().parents[1] / "tests/data/frankfurt_000000_000294_gtFine_labelTrainIds.png"
 SKY, BUILDING, ROAD, SIDEWALK, VEG, POLE, LIGHT, SIGN, CAR, PERSON, TERRAIN, FENCE = (
-    10, 2, 0, 1, 8, 5, 6, 7, 13, 11, 9, 4,
-)  # fmt: skip
+    10,
+    2,
+    0,
+    1,
+    8,
+    5,
+    6,
+    7,
+    13,
+    11,
+    9,
+    4,
+)
 
 
 def street_labels(rng: np.random.Generator, height: int = H, width: int = W) -> np.ndarray:
@@ -114,7 +125,9 @@ def main() -> None:
         bits = {"merge": [], "no-merge": []}
         for img in images:
             mask = (to_categories(img) == 2).view(np.uint8)
-            t["floor"].append(_median_ms(lambda m=mask: cv2.connectedComponents(m, connectivity=4, ltype=cv2.CV_32S), args.repeats))  # fmt: skip
+            t["floor"].append(
+                _median_ms(lambda m=mask: cv2.connectedComponents(m, connectivity=4, ltype=cv2.CV_32S), args.repeats)
+            )
             for key, merge in (("merge", True), ("no-merge", False), ("absorb", "absorb")):
                 t[key].append(_median_ms(lambda i=img, m=merge: build_scene_graph(i, merge=m), args.repeats))
             for key, merge in (("merge", True), ("no-merge", False)):
@@ -134,10 +147,12 @@ def main() -> None:
             ent = np.mean([[c.entropy_nodes, c.entropy_topology, c.entropy_edges] for c in b], axis=0)
             pay = np.mean([c.payload_bits for c in b])
             cont = np.mean([c.container_bytes for c in b])
-            print(f"bits/S2G {key:8s} ({n[0]:.1f} nodes, {n[1]:.1f} edges): "
-                  f"fixed nodes {fixed[0]:.1f} + topology {fixed[1]:.1f} + edges {fixed[2]:.1f}; "
-                  f"entropy nodes {ent[0]:.1f} + topology {ent[1]:.1f} + edges {ent[2]:.1f} = {ent.sum():.1f}; "
-                  f"payload {pay:.1f} bits, container {cont:.1f} bytes")  # fmt: skip
+            print(
+                f"bits/S2G {key:8s} ({n[0]:.1f} nodes, {n[1]:.1f} edges): "
+                f"fixed nodes {fixed[0]:.1f} + topology {fixed[1]:.1f} + edges {fixed[2]:.1f}; "
+                f"entropy nodes {ent[0]:.1f} + topology {ent[1]:.1f} + edges {ent[2]:.1f} = {ent.sum():.1f}; "
+                f"payload {pay:.1f} bits, container {cont:.1f} bytes"
+            )
 
 
 if __name__ == "__main__":

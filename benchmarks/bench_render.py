@@ -66,23 +66,32 @@ def bench_size(scene, poses, camera: CameraSpec, out: Path) -> None:
         for _ in range(2):
             best["bare"] = min(best["bare"], _time(lambda it: bare_r.camera_image(it[1]), items))
             best["render"] = min(best["render"], _time(lambda it: r.render(it[1], want_depth=False), items))
-            best["writer"] = min(best["writer"], _time(
-                lambda it: write_frame(out, "SU", 1_000_000 + it[0], r.render(it[1], want_depth=False), False), items))
+            best["writer"] = min(
+                best["writer"],
+                _time(
+                    lambda it: write_frame(out, "SU", 1_000_000 + it[0], r.render(it[1], want_depth=False), False),
+                    items,
+                ),
+            )
     w, h = camera.width, camera.height
-    print(f"  {w}x{h}: bare getCameraImage {1 / best['bare']:6.1f} fps ({best['bare'] * 1e3:6.1f} ms) | "
-          f"render {1 / best['render']:6.1f} fps ({best['render'] * 1e3:6.1f} ms) | "
-          f"writer {1 / best['writer']:6.1f} fps ({best['writer'] * 1e3:6.1f} ms) | "
-          f"writer overhead {100 * (best['writer'] / best['bare'] - 1):+5.1f} % vs bare")
+    print(
+        f"  {w}x{h}: bare getCameraImage {1 / best['bare']:6.1f} fps ({best['bare'] * 1e3:6.1f} ms) | "
+        f"render {1 / best['render']:6.1f} fps ({best['render'] * 1e3:6.1f} ms) | "
+        f"writer {1 / best['writer']:6.1f} fps ({best['writer'] * 1e3:6.1f} ms) | "
+        f"writer overhead {100 * (best['writer'] / best['bare'] - 1):+5.1f} % vs bare"
+    )
 
 
 def class_breakdown(scene, poses, camera: CameraSpec) -> None:
     with SceneRenderer(scene, camera, cull=False) as r:
         tids = np.array([p.train_id for p in scene.parts if len(p.faces)])
         rgba = r._rgba
+
         def show(mask):
             for i, uid in enumerate(r._bodies):
                 a = rgba[i] if mask[i] else rgba[i][:3] + [0.0]
                 pb.changeVisualShape(uid, -1, rgbaColor=a, physicsClientId=r._cid)
+
         show(np.zeros(len(tids), bool))
         empty = _time(lambda p: r.camera_image(p), poses)
         print(f"  empty frame {empty * 1e3:.1f} ms; extra ms per frame with only this class visible:")
@@ -90,8 +99,7 @@ def class_breakdown(scene, poses, camera: CameraSpec) -> None:
         for t in np.unique(tids):
             show(tids == t)
             faces = sum(len(p.faces) for p in scene.parts if p.train_id == t)
-            parts.append(f"{int(t)}: {(_time(lambda p: r.camera_image(p), poses) - empty) * 1e3:.1f} ms"
-                         f" ({faces} tris)")
+            parts.append(f"{int(t)}: {(_time(lambda p: r.camera_image(p), poses) - empty) * 1e3:.1f} ms ({faces} tris)")
         print("    " + ", ".join(parts))
 
 
@@ -116,8 +124,9 @@ def bench_workers(world, n_frames: int, camera: CameraSpec, tmp: Path) -> None:
         (root / "world.json").write_text(world.to_json())
 
         def task(i: int, r: Path = root) -> ChunkTask:
-            return ChunkTask(str(r), "bench", "SU", i, i + 4, camera, 1.0,
-                             utimes=tuple(int(t) for t in frames.utimes[i:i + 4]))  # fmt: skip
+            return ChunkTask(
+                str(r), "bench", "SU", i, i + 4, camera, 1.0, utimes=tuple(int(t) for t in frames.utimes[i : i + 4])
+            )
 
         # Each worker warms up on its own chunk near the end of the route.
         warm = [task(len(frames.utimes) - 4 * (k + 1)) for k in range(workers)]
@@ -149,8 +158,10 @@ def main() -> None:
     world, preset = _world(args.preset)
     t = time.perf_counter()
     scene = worlds.build_scene(world, "SU")
-    print(f"preset {preset}, session SU: {len(scene.parts)} parts, {sum(len(p.faces) for p in scene.parts)} "
-          f"triangles, ground raster {scene.ground.train_id.shape} ({time.perf_counter() - t:.1f} s to build)")
+    print(
+        f"preset {preset}, session SU: {len(scene.parts)} parts, {sum(len(p.faces) for p in scene.parts)} "
+        f"triangles, ground raster {scene.ground.train_id.shape} ({time.perf_counter() - t:.1f} s to build)"
+    )
     full = CameraSpec()
     frames = session_frames(world, "SU", 1.0, full)
     # Runs of 8 consecutive frames at spread-out places: what a chunk renders.

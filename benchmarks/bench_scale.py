@@ -67,13 +67,15 @@ def _tree_cpu() -> float:
     return total
 
 
-def _time_render(world_json: Path, session: str, camera: CameraSpec, step: float, chunk: int, executor,
-                 scratch: Path) -> tuple[float, float, int, str]:  # fmt: skip
+def _time_render(
+    world_json: Path, session: str, camera: CameraSpec, step: float, chunk: int, executor, scratch: Path
+) -> tuple[float, float, int, str]:
     """(wall s, CPU s of the process tree, frames, content hash) of one render into a fresh folder."""
     out = Path(tempfile.mkdtemp(dir=scratch))
     c, t = _tree_cpu(), time.perf_counter()
-    s = render_dataset(world_json, [session], out, camera=camera, step=step, chunk_frames=chunk,
-                       executor=executor, progress=False)  # fmt: skip
+    s = render_dataset(
+        world_json, [session], out, camera=camera, step=step, chunk_frames=chunk, executor=executor, progress=False
+    )
     dt, dc = time.perf_counter() - t, _tree_cpu() - c
     shutil.rmtree(out, ignore_errors=True)
     return dt, dc, s.frames[session], s.content_sha256
@@ -114,11 +116,15 @@ def main() -> None:
         world_json = scratch / "world.json"
         world_json.write_text(world.to_json())
         step = _step_for(world, args.session, args.frames)
-        print(f"{args.preset} {args.session}, {w}x{h}, step {step:.2f} m, chunks of {args.chunk} frames, "
-              f"{os.cpu_count()} CPU cores, load average {os.getloadavg()[0]:.1f} at start")  # fmt: skip
-        print(f"{'workers':>7} {'local f/s':>16} {'dask f/s':>16} {'overhead':>9} {'start local':>12} "
-              f"{'start dask':>11} {'cpu ms/frame local':>18} {'dask':>6} {'cpu overhead':>12} {'task local':>11} "
-              f"{'task dask':>10} {'dask/chunk':>11} {'load':>5}")  # fmt: skip
+        print(
+            f"{args.preset} {args.session}, {w}x{h}, step {step:.2f} m, chunks of {args.chunk} frames, "
+            f"{os.cpu_count()} CPU cores, load average {os.getloadavg()[0]:.1f} at start"
+        )
+        print(
+            f"{'workers':>7} {'local f/s':>16} {'dask f/s':>16} {'overhead':>9} {'start local':>12} "
+            f"{'start dask':>11} {'cpu ms/frame local':>18} {'dask':>6} {'cpu overhead':>12} {'task local':>11} "
+            f"{'task dask':>10} {'dask/chunk':>11} {'load':>5}"
+        )
         print(f"{'':>7} {'best (median)':>16} {'best (median)':>16} {'(wall)':>9}")
         for n in [int(x) for x in args.workers.split(",") if x.strip()]:
             local = LocalProcessExecutor(n)
@@ -133,8 +139,9 @@ def main() -> None:
                 for r in range(args.repeats):
                     order = [("local", local), ("dask", dask)] if r % 2 == 0 else [("dask", dask), ("local", local)]
                     for name, ex in order:
-                        dt, dc, frames, digest = _time_render(world_json, args.session, camera, step, args.chunk,
-                                                              ex, scratch)  # fmt: skip
+                        dt, dc, frames, digest = _time_render(
+                            world_json, args.session, camera, step, args.chunk, ex, scratch
+                        )
                         times[name].append(dt)
                         cpu[name].append(dc)
                         hashes.add(digest)
@@ -151,9 +158,12 @@ def main() -> None:
             fps = {k: f"{frames / best[k]:.2f} ({frames / med[k]:.2f})" for k in best}
             cpf = {k: statistics.median(v) / frames * 1000 for k, v in cpu.items()}
             cpu_over = (cpf["dask"] / cpf["local"] - 1) * 100
-            print(f"{n:>7} {fps['local']:>16} {fps['dask']:>16} {over:>+8.1f}% {start_local:>11.2f}s "
-                  f"{start_dask:>10.2f}s {cpf['local']:>18.1f} {cpf['dask']:>6.1f} {cpu_over:>+11.1f}% {task_local:>9.2f}ms {task_dask:>8.2f}ms {share:>10.2f}% "
-                  f"{os.getloadavg()[0]:>5.1f}  {same}, {frames} frames, {chunk_s:.2f} s/chunk")  # fmt: skip
+            print(
+                f"{n:>7} {fps['local']:>16} {fps['dask']:>16} {over:>+8.1f}% {start_local:>11.2f}s "
+                f"{start_dask:>10.2f}s {cpf['local']:>18.1f} {cpf['dask']:>6.1f} {cpu_over:>+11.1f}% "
+                f"{task_local:>9.2f}ms {task_dask:>8.2f}ms {share:>10.2f}% "
+                f"{os.getloadavg()[0]:>5.1f}  {same}, {frames} frames, {chunk_s:.2f} s/chunk"
+            )
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
 

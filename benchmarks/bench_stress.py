@@ -62,29 +62,43 @@ def main() -> None:
     t_all = time.perf_counter()
     report = []
     for suite in args.suites.split(","):
-        cfg = StressConfig(suite=suite, levels=parse_levels(suite, args.levels), pairs=parse_pairs(args.pairs),
-                           workers=args.workers, max_frames=args.frames)  # fmt: skip
+        cfg = StressConfig(
+            suite=suite,
+            levels=parse_levels(suite, args.levels),
+            pairs=parse_pairs(args.pairs),
+            workers=args.workers,
+            max_frames=args.frames,
+        )
         t = time.perf_counter()
         res = run_stress(cfg, base, out, cache=cache, progress=False)
         wall = time.perf_counter() - t
         tm = res["timings"]
         report.append((suite, wall, tm, len(cfg.levels)))
-        print(f"{suite:9s}: {wall:7.1f} s  (clean {tm['clean_s']:.1f} s, stressed queries {tm['queries_s']:.1f} s, "
-              f"evaluation {sum(tm['eval_s']):.1f} s over {len(tm['eval_s'])} levels: "
-              f"{', '.join(f'{x:.0f}' for x in tm['eval_s'])} s)  load {os.getloadavg()[0]:.1f}", flush=True)  # fmt: skip
+        print(
+            f"{suite:9s}: {wall:7.1f} s  (clean {tm['clean_s']:.1f} s, stressed queries {tm['queries_s']:.1f} s, "
+            f"evaluation {sum(tm['eval_s']):.1f} s over {len(tm['eval_s'])} levels: "
+            f"{', '.join(f'{x:.0f}' for x in tm['eval_s'])} s)  load {os.getloadavg()[0]:.1f}",
+            flush=True,
+        )
     total = time.perf_counter() - t_all
-    print(f"total    : {total:7.1f} s for {len(report)} suites x {report[0][3]} levels on {args.preset} "
-          f"({args.workers} render workers)")  # fmt: skip
+    print(
+        f"total    : {total:7.1f} s for {len(report)} suites x {report[0][3]} levels on {args.preset} "
+        f"({args.workers} render workers)"
+    )
     if args.frames or report[0][3] != 5:
         frames = _route_frames(base)
         scale = frames / args.frames if args.frames else 1.0
         est = 0.0
         for suite, _, tm, n in report:
             sc = scale if suite != "segnoise" else 1.0  # segnoise labels are never capped
-            per_level = sum(tm["eval_s"][1:]) / max(1, len(tm["eval_s"]) - 1) if len(tm["eval_s"]) > 1 else sum(tm["eval_s"])
+            per_level = (
+                sum(tm["eval_s"][1:]) / max(1, len(tm["eval_s"]) - 1) if len(tm["eval_s"]) > 1 else sum(tm["eval_s"])
+            )
             est += tm["queries_s"] * sc * (5 / n) + (tm["eval_s"][0] if tm["eval_s"] else 0.0) + per_level * 4
-        print(f"EXTRAPOLATED full sweep (5 levels, {frames} frames per query; render time scaled x{scale:.1f}, "
-              f"evaluation per level from the measured ones): {est:.0f} s, plus the clean stages above")  # fmt: skip
+        print(
+            f"EXTRAPOLATED full sweep (5 levels, {frames} frames per query; render time scaled x{scale:.1f}, "
+            f"evaluation per level from the measured ones): {est:.0f} s, plus the clean stages above"
+        )
     print(f"outputs in {out}; cache {cache}")
     if args.cache is None:
         shutil.rmtree(cache, ignore_errors=True)

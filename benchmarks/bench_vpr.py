@@ -25,8 +25,18 @@ def random_graph(rng: np.random.Generator, lo: int, hi: int) -> SceneGraph:
     cat, bearing, rng_ = rng.integers(0, 7, n), rng.integers(0, 9, n), rng.integers(0, 3, n)
     pairs = {(min(a, b), max(a, b)) for a, b in rng.integers(0, n, (2 * n, 2)) if a != b}
     ei = np.array(sorted(pairs), dtype=np.int64).reshape(-1, 2).T.copy()
-    return SceneGraph(808, 616, cat, rng.integers(100, 10**5, n), rng.random((n, 2)) * 600, bearing, rng_,
-                      cat * 27 + bearing * 3 + rng_, ei, rng.integers(0, 8, ei.shape[1]))  # fmt: skip
+    return SceneGraph(
+        808,
+        616,
+        cat,
+        rng.integers(100, 10**5, n),
+        rng.random((n, 2)) * 600,
+        bearing,
+        rng_,
+        cat * 27 + bearing * 3 + rng_,
+        ei,
+        rng.integers(0, 8, ei.shape[1]),
+    )
 
 
 def best_of(fn, repeats: int) -> float:
@@ -62,7 +72,9 @@ def main() -> None:
             reps = 300 if bs == 1 else 30
             t_model = best_of(lambda gb=gb, clf=clf: clf.predict_scores(gb), reps) / bs * 1e6
             t_all = best_of(lambda batch=batch, clf=clf: clf.predict_scores(batch), reps) / bs * 1e6
-            print(f"  {feats:4s} edges={edges_on!s:5s} batch {bs:4d}: model {t_model:7.1f} µs, + collate {t_all:7.1f} µs")
+            print(
+                f"  {feats:4s} edges={edges_on!s:5s} batch {bs:4d}: model {t_model:7.1f} µs, + collate {t_all:7.1f} µs"
+            )
 
     labels = rng.integers(0, 100, args.map)
     queries = [random_graph(rng, *args.nodes) for _ in range(256)]
@@ -86,8 +98,16 @@ def main() -> None:
     for feats, edges_on in [("brs", False), ("brs", False), ("brs", True)]:  # first run warms up
         cfg = GCNConfig(features=feats, edges=edges_on, num_classes=100)
         t0 = time.perf_counter()
-        res = train_gcn(graphs[:n_train], labels[:n_train], cfg, tc, seed=0, val_items=graphs[n_train : n_train + 256],
-                        val_labels=labels[n_train : n_train + 256], progress=False)  # fmt: skip
+        res = train_gcn(
+            graphs[:n_train],
+            labels[:n_train],
+            cfg,
+            tc,
+            seed=0,
+            val_items=graphs[n_train : n_train + 256],
+            val_labels=labels[n_train : n_train + 256],
+            progress=False,
+        )
         dt = time.perf_counter() - t0
         seen = n_train * len(res.history)
         print(f"training {feats} edges={edges_on}: {seen / dt:.0f} graphs/s (batch 64, incl. collate and validation)")

@@ -39,13 +39,19 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as d:
             t_glb, _ = _best(lambda w=world, d=d: export_glb(w, "SU", Path(d) / "w.glb"), 1)
         n_sess = len(world.session_names)
-        print(f"{name:13s} generate_world (layout + route + {n_sess} sessions): {t_gen:6.3f} s"
-              f"   [target <= 5 s for campus]")  # fmt: skip
-        print(f"{'':13s} to_json {t_json * 1e3:7.1f} ms ({len(text) / 1e3:.0f} kB), "
-              f"session_track x{n_sess} {t_track * 1e3:7.1f} ms, build_scene x{n_sess} {t_scene:6.3f} s, "
-              f"export_glb {t_glb:6.3f} s")  # fmt: skip
-        print(f"{'':13s} route {world.route.length:.0f} m; parts per scene {min(parts)}-{max(parts)}, "
-              f"triangles {min(tris) / 1e3:.0f}k-{max(tris) / 1e3:.0f}k")  # fmt: skip
+        print(
+            f"{name:13s} generate_world (layout + route + {n_sess} sessions): {t_gen:6.3f} s"
+            f"   [target <= 5 s for campus]"
+        )
+        print(
+            f"{'':13s} to_json {t_json * 1e3:7.1f} ms ({len(text) / 1e3:.0f} kB), "
+            f"session_track x{n_sess} {t_track * 1e3:7.1f} ms, build_scene x{n_sess} {t_scene:6.3f} s, "
+            f"export_glb {t_glb:6.3f} s"
+        )
+        print(
+            f"{'':13s} route {world.route.length:.0f} m; parts per scene {min(parts)}-{max(parts)}, "
+            f"triangles {min(tris) / 1e3:.0f}k-{max(tris) / 1e3:.0f}k"
+        )
         print(f"{'':13s} generate_world + {n_sess} x (build_scene + session_track): {t_gen + t_scene + t_track:6.3f} s")
 
 

@@ -75,9 +75,7 @@ def atomic_open(path: str | Path) -> Iterator[IO[bytes]]:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
-        tmp, fd = _make_temp(
-            path, lambda p: os.open(p, flags, 0o666)
-        )  # the umask applies, as with open()
+        tmp, fd = _make_temp(path, lambda p: os.open(p, flags, 0o666))  # the umask applies, as with open()
         with os.fdopen(fd, "wb") as fh:
             yield fh
             fh.flush()
@@ -111,14 +109,10 @@ def atomic_write_json(path: str | Path, obj: Any) -> Path:
     Raises:
         ValueError: ``obj`` holds NaN or infinity.
     """
-    return atomic_write_text(
-        path, json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n"
-    )
+    return atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=True, allow_nan=False) + "\n")
 
 
-def atomic_dir(
-    final: str | Path, build: Callable[[Path], Any], finish: Callable[[Path], Any] | None = None
-) -> Path:
+def atomic_dir(final: str | Path, build: Callable[[Path], Any], finish: Callable[[Path], Any] | None = None) -> Path:
     """Build a folder in a temporary sibling, then rename it over ``final``; returns ``final``.
 
     Args:

@@ -10,7 +10,18 @@ from render.dataset import DatasetError, DatasetSummary, render_dataset
 from render.renderer import SKY_TRAIN_ID, RenderedFrame, RenderError, SceneRenderer, egl_available
 
 __all__ = [
-    "CameraError", "CameraPose", "CameraSpec", "ChunkResult", "ChunkTask", "render_chunk",
-    "DatasetError", "DatasetSummary", "render_dataset", "SKY_TRAIN_ID", "RenderedFrame",
-    "RenderError", "SceneRenderer", "egl_available",
-]  # fmt: skip
+    "CameraError",
+    "CameraPose",
+    "CameraSpec",
+    "ChunkResult",
+    "ChunkTask",
+    "render_chunk",
+    "DatasetError",
+    "DatasetSummary",
+    "render_dataset",
+    "SKY_TRAIN_ID",
+    "RenderedFrame",
+    "RenderError",
+    "SceneRenderer",
+    "egl_available",
+]

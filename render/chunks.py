@@ -21,8 +21,16 @@ from render.nclt import frame_utimes, session_start_utime, world_to_ned
 from render.png import encode_png
 from render.renderer import RenderedFrame, SceneRenderer
 
-__all__ = ["ChunkTask", "ChunkResult", "SessionFrames", "session_frames", "render_chunk", "frame_files", "load_world",
-           "encode_depth_mm"]  # fmt: skip
+__all__ = [
+    "ChunkTask",
+    "ChunkResult",
+    "SessionFrames",
+    "session_frames",
+    "render_chunk",
+    "frame_files",
+    "load_world",
+    "encode_depth_mm",
+]
 
 
 @dataclass(frozen=True)
@@ -165,9 +173,10 @@ def render_chunk(task: ChunkTask) -> ChunkResult:
     if len(task.utimes) != task.stop - task.start:
         raise ValueError(f"chunk {task.session}[{task.start}:{task.stop}]: {len(task.utimes)} utimes given")
     pending = [
-        i for i, ut in zip(range(task.start, task.stop), task.utimes, strict=True)
+        i
+        for i, ut in zip(range(task.start, task.stop), task.utimes, strict=True)
         if not all(p.is_file() for p in frame_files(root, task.session, ut, task.depth))
-    ]  # fmt: skip
+    ]
     if pending:
         renderer, frames = _session_state(task)
         if [int(frames.utimes[i]) for i in range(task.start, task.stop)] != list(task.utimes):

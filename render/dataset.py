@@ -76,17 +76,26 @@ class DatasetSummary:
 
 def _settings(camera: CameraSpec, step: float, depth: bool, egl: bool) -> dict:
     cam = dataclasses.asdict(camera)
-    cam.update(model="pinhole", fx=camera.focal_px, fy=camera.focal_px, cx=camera.cx, cy=camera.cy,
-               source="NCLT Ladybug3 Cam5 at half scale (rotated 90 deg cw: 1232x1616, f 399.4 px)")  # fmt: skip
+    cam.update(
+        model="pinhole",
+        fx=camera.focal_px,
+        fy=camera.focal_px,
+        cx=camera.cx,
+        cy=camera.cy,
+        source="NCLT Ladybug3 Cam5 at half scale (rotated 90 deg cw: 1232x1616, f 399.4 px)",
+    )
     return {
         "camera": cam,
         "render": {
-            "step_m": float(step), "robot_speed_mps": ROBOT_SPEED_MPS, "depth": bool(depth),
+            "step_m": float(step),
+            "robot_speed_mps": ROBOT_SPEED_MPS,
+            "depth": bool(depth),
             "depth_unit": "mm, z-depth along the optical axis, 0 = sky",
-            "renderer": "egl" if egl else "tinyrenderer", "ground": "exact ray-plane intersection",
+            "renderer": "egl" if egl else "tinyrenderer",
+            "ground": "exact ray-plane intersection",
             "pose": "camera centre, NED (x north, y east, z down), yaw = -heading",
         },
-    }  # fmt: skip
+    }
 
 
 def _prepare_root(out: Path, world_text: str, settings: dict) -> dict:
@@ -109,8 +118,10 @@ def _prepare_root(out: Path, world_text: str, settings: dict) -> dict:
             raise DatasetError(f"{mpath}: not valid JSON; delete it to re-create it") from None
         for key in ("camera", "render"):
             if old.get(key) != settings[key]:
-                raise DatasetError(f"output folder {out}: {mpath.name} was rendered with other {key} settings "
-                                   f"({json.dumps(old.get(key), sort_keys=True)[:120]})")  # fmt: skip
+                raise DatasetError(
+                    f"output folder {out}: {mpath.name} was rendered with other {key} settings "
+                    f"({json.dumps(old.get(key), sort_keys=True)[:120]})"
+                )
     try:
         atomic_write_text(wpath, world_text)
     except OSError as exc:
@@ -220,14 +231,26 @@ def render_dataset(
             missing = sum(not all(p.is_file() for p in frame_files(out, name, t, depth)) for t in ut[s0:s1])
             done += (s1 - s0) - missing
             if missing:
-                tasks.append(ChunkTask(str(out.resolve()), digest, name, s0, s1, camera, float(step), depth, egl, tuple(ut[s0:s1])))
+                tasks.append(
+                    ChunkTask(
+                        str(out.resolve()), digest, name, s0, s1, camera, float(step), depth, egl, tuple(ut[s0:s1])
+                    )
+                )
         all_frames[name] = (n, ut)
         blocks[name] = session_block(world.session(name), n, ut[0] if ut else 0, ut[-1] if ut else 0)
 
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     total = sum(n for n, _ in all_frames.values())
-    with tqdm(total=total, initial=done, unit="frame", desc="render", disable=not progress, file=sys.stderr,
-              dynamic_ncols=True, smoothing=0.1) as bar:  # fmt: skip
+    with tqdm(
+        total=total,
+        initial=done,
+        unit="frame",
+        desc="render",
+        disable=not progress,
+        file=sys.stderr,
+        dynamic_ncols=True,
+        smoothing=0.1,
+    ) as bar:
         rendered = _run(tasks, max(1, workers), bar, executor)
     sweep_temp_files(out)  # temp files of workers killed mid-write (their chunks ran again)
 
@@ -243,8 +266,12 @@ def render_dataset(
     manifest = {
         "format": FORMAT,
         "format_version": FORMAT_VERSION,
-        "world": {"seed": int(world.seed), "preset": getattr(world.config, "name", None),
-                  "config": world.config.to_dict(), "world_json_sha256": digest},  # fmt: skip
+        "world": {
+            "seed": int(world.seed),
+            "preset": getattr(world.config, "name", None),
+            "config": world.config.to_dict(),
+            "world_json_sha256": digest,
+        },
         "sessions": {k: blocks[k] for k in sorted(blocks)},
         **settings,
         "label_map": label_map(),

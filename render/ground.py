@@ -1,9 +1,10 @@
 """Exact ground-plane pixels by ray casting, instead of rasterizing the ground.
 
 Rasterizing a flat ground that covers half the frame is the costliest part of a
-TinyRenderer frame (``benchmarks/bench_render.py`` breaks frame time down by part). The ground is the plane z = 0 with a top-down class and colour
-raster (:class:`worlds.scene.GroundMap`), so each pixel's ground hit has a closed
-form. With no camera roll the ray of pixel (r, c) is
+TinyRenderer frame (``benchmarks/bench_render.py`` breaks frame time down by part).
+The ground is the plane z = 0 with a top-down class and colour raster
+(:class:`worlds.scene.GroundMap`), so each pixel's ground hit has a closed form.
+With no camera roll the ray of pixel (r, c) is
 ``d = forward + a[c] * right + b[r] * down`` and its height rate
 ``d_z = sin(pitch) - b[r] cos(pitch)`` depends on the row only; the hit distance
 ``t[r] = h / -d_z`` is also the pixel's z-depth. The ground point is
@@ -108,14 +109,19 @@ class GroundCaster:
         inv = 1.0 / self._res
         # Hit = C + fwd * (ch, sh) + t * a * (sh, -ch): raster row from x, column from y.
         a = self._a32[None, :]
-        rows = np.floor(((((pose.x - self._x0) + fwd * ch) * inv).astype(np.float32))[:, None]
-                        + ((t * sh) * inv).astype(np.float32)[:, None] * a)  # fmt: skip
-        cols = np.floor(((((pose.y - self._y0) + fwd * sh) * inv).astype(np.float32))[:, None]
-                        + ((-t * ch) * inv).astype(np.float32)[:, None] * a)  # fmt: skip
+        rows = np.floor(
+            ((((pose.x - self._x0) + fwd * ch) * inv).astype(np.float32))[:, None]
+            + ((t * sh) * inv).astype(np.float32)[:, None] * a
+        )
+        cols = np.floor(
+            ((((pose.y - self._y0) + fwd * sh) * inv).astype(np.float32))[:, None]
+            + ((-t * ch) * inv).astype(np.float32)[:, None] * a
+        )
         # Far beyond the raster the float maps would overflow remap's int16 range: clamp
         # to one cell outside, which is still outside.
         np.clip(rows, -1, self._raster.shape[0], out=rows)
         np.clip(cols, -1, self._raster.shape[1], out=cols)
-        packed = cv2.remap(self._raster, cols, rows, cv2.INTER_NEAREST,
-                           borderMode=cv2.BORDER_CONSTANT, borderValue=self._border)  # fmt: skip
+        packed = cv2.remap(
+            self._raster, cols, rows, cv2.INTER_NEAREST, borderMode=cv2.BORDER_CONSTANT, borderValue=self._border
+        )
         return GroundBand(row0, packed, t)

@@ -40,8 +40,18 @@ from render.nclt import groundtruth_csv, world_to_ned
 from render.renderer import RenderedFrame, SceneRenderer
 from worlds.scene import Scene
 
-__all__ = ["OCCLUDER_TRAIN_IDS", "LANDMARK_TRAIN_IDS", "OcclusionError", "without_occluders", "occlusion_counts",
-           "occlusion_csv_path", "write_occlusion_csv", "read_occlusion_csv", "render_session", "composite_follow"]  # fmt: skip
+__all__ = [
+    "OCCLUDER_TRAIN_IDS",
+    "LANDMARK_TRAIN_IDS",
+    "OcclusionError",
+    "without_occluders",
+    "occlusion_counts",
+    "occlusion_csv_path",
+    "write_occlusion_csv",
+    "read_occlusion_csv",
+    "render_session",
+    "composite_follow",
+]
 
 #: Dynamic classes: person, rider, car, truck, bus, train, motorcycle, bicycle.
 OCCLUDER_TRAIN_IDS: frozenset[int] = frozenset(range(11, 19))
@@ -90,8 +100,9 @@ def occlusion_csv_path(root: str | Path, session: str) -> Path:
     return Path(root) / "stress" / f"occlusion_{session}.csv"
 
 
-def write_occlusion_csv(path: str | Path, utimes: Sequence[int], landmark_px: Sequence[int],
-                        hidden_px: Sequence[int]) -> Path:  # fmt: skip
+def write_occlusion_csv(
+    path: str | Path, utimes: Sequence[int], landmark_px: Sequence[int], hidden_px: Sequence[int]
+) -> Path:
     """Write the log atomically: header ``utime,ratio,landmark_px,hidden_px``, one row per frame."""
     if not len(utimes) == len(landmark_px) == len(hidden_px):
         raise OcclusionError("occlusion log: utimes, landmark_px and hidden_px differ in length")
@@ -123,15 +134,22 @@ def read_occlusion_csv(path: str | Path) -> dict[str, np.ndarray]:
                 raise ValueError
             vals = [int(parts[0]), float(parts[1]), int(parts[2]), int(parts[3])]
         except ValueError:
-            raise OcclusionError(f"{path}: line {i}: expected utime,ratio,landmark_px,hidden_px, got {line!r}") from None
+            raise OcclusionError(
+                f"{path}: line {i}: expected utime,ratio,landmark_px,hidden_px, got {line!r}"
+            ) from None
         for c, v in zip(cols, vals, strict=True):
             c.append(v)
-    return {"utime": np.array(cols[0], np.int64), "ratio": np.array(cols[1], np.float64),
-            "landmark_px": np.array(cols[2], np.int64), "hidden_px": np.array(cols[3], np.int64)}  # fmt: skip
+    return {
+        "utime": np.array(cols[0], np.int64),
+        "ratio": np.array(cols[1], np.float64),
+        "landmark_px": np.array(cols[2], np.int64),
+        "hidden_px": np.array(cols[3], np.int64),
+    }
 
 
-def composite_follow(frame: RenderedFrame, near: RenderedFrame,
-                     occluders: frozenset[int] = OCCLUDER_TRAIN_IDS) -> RenderedFrame:  # fmt: skip
+def composite_follow(
+    frame: RenderedFrame, near: RenderedFrame, occluders: frozenset[int] = OCCLUDER_TRAIN_IDS
+) -> RenderedFrame:
     """``frame`` with the occluder pixels of ``near`` that lie in front of it (both rendered with depth)."""
     tid = near.train_id
     mask = _lut(occluders)[tid] & ((frame.depth <= 0) | (near.depth < frame.depth))
@@ -190,8 +208,15 @@ def render_session(
     atomic_write_text(gt, groundtruth_csv([int(t) for t in utimes], ned))
     clean_scene = without_occluders(scene) if measure_occlusion else None
     n_lm, n_hid = [], []
-    bar = tqdm(total=len(poses), desc=f"render {session}", unit="frame", disable=not progress, file=sys.stderr,
-               dynamic_ncols=True, leave=False)  # fmt: skip
+    bar = tqdm(
+        total=len(poses),
+        desc=f"render {session}",
+        unit="frame",
+        disable=not progress,
+        file=sys.stderr,
+        dynamic_ncols=True,
+        leave=False,
+    )
     static_clean = clean_scene is not None and len(clean_scene.parts) == len(scene.parts)
     clean_r: SceneRenderer | None = None  # built on first need: loading a campus takes seconds
     follow_r = SceneRenderer(follow, camera) if follow is not None else None

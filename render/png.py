@@ -55,5 +55,9 @@ def encode_png(img: np.ndarray, level: int = 1) -> bytes:
     raw[:, 0] = 0  # filter type None on every row
     raw[:, 1:] = row
     ihdr = struct.pack(">IIBBBBB", w, h, depth_bits, colour, 0, 0, 0)
-    return (_SIGNATURE + _chunk(b"IHDR", ihdr) + _chunk(b"IDAT", zlib.compress(memoryview(raw), level))
-            + _chunk(b"IEND", b""))  # fmt: skip
+    return (
+        _SIGNATURE
+        + _chunk(b"IHDR", ihdr)
+        + _chunk(b"IDAT", zlib.compress(memoryview(raw), level))
+        + _chunk(b"IEND", b"")
+    )

@@ -106,9 +106,14 @@ class SceneRenderer:
     """
 
     def __init__(
-        self, scene: Scene, camera: CameraSpec | None = None, *, egl: bool = False,
-        shadows: bool = False, cull: bool = True,
-    ) -> None:  # fmt: skip
+        self,
+        scene: Scene,
+        camera: CameraSpec | None = None,
+        *,
+        egl: bool = False,
+        shadows: bool = False,
+        cull: bool = True,
+    ) -> None:
         self.scene = scene
         self.camera = camera or CameraSpec()
         self.egl = egl
@@ -154,14 +159,20 @@ class SceneRenderer:
                 vs = pb.createVisualShape(pb.GEOM_MESH, fileName=str(obj), rgbaColor=rgba, physicsClientId=cid)
             else:
                 vs = pb.createVisualShape(
-                    pb.GEOM_MESH, vertices=arr.vertices.tolist(), indices=arr.indices.tolist(),
-                    normals=arr.normals.tolist(), uvs=arr.uvs.tolist(), rgbaColor=rgba, physicsClientId=cid,
-                )  # fmt: skip
+                    pb.GEOM_MESH,
+                    vertices=arr.vertices.tolist(),
+                    indices=arr.indices.tolist(),
+                    normals=arr.normals.tolist(),
+                    uvs=arr.uvs.tolist(),
+                    rgbaColor=rgba,
+                    physicsClientId=cid,
+                )
             uid = pb.createMultiBody(baseMass=0, baseVisualShapeIndex=vs, physicsClientId=cid)
             pb.changeVisualShape(uid, -1, rgbaColor=rgba, physicsClientId=cid)
             if part.texture is not None:
-                pb.changeVisualShape(uid, -1, textureUniqueId=self._texture_id(part.texture, textures),
-                                     physicsClientId=cid)  # fmt: skip
+                pb.changeVisualShape(
+                    uid, -1, textureUniqueId=self._texture_id(part.texture, textures), physicsClientId=cid
+                )
             if uid != len(lut):
                 raise RenderError(f"pybullet gave body id {uid}, expected {len(lut)}")
             lut.append(int(part.train_id))
@@ -190,10 +201,13 @@ class SceneRenderer:
         hx, hy = (cam.width / 2 + 1) / cam.focal_px, (cam.height / 2 + 1) / cam.focal_px
         nx, ny = 1 / math.hypot(1, hx), 1 / math.hypot(1, hy)
         outside = (
-            (z + r < cam.near) | (z - r > cam.far)
-            | ((x - hx * z) * nx > r) | ((-x - hx * z) * nx > r)
-            | ((y - hy * z) * ny > r) | ((-y - hy * z) * ny > r)
-        )  # fmt: skip
+            (z + r < cam.near)
+            | (z - r > cam.far)
+            | ((x - hx * z) * nx > r)
+            | ((-x - hx * z) * nx > r)
+            | ((y - hy * z) * ny > r)
+            | ((-y - hy * z) * ny > r)
+        )
         for i in np.flatnonzero(outside != self._hidden):
             rgba = self._rgba[i][:3] + [0.0] if outside[i] else self._rgba[i]
             pb.changeVisualShape(self._bodies[i], -1, rgbaColor=rgba, physicsClientId=self._cid)
@@ -203,15 +217,26 @@ class SceneRenderer:
         """The raw ``getCameraImage`` call: (rgba (H,W,4) uint8, zbuf (H,W) float32, seg (H,W) int32)."""
         cam = self.camera
         _, _, rgba, zbuf, seg = pb.getCameraImage(
-            cam.width, cam.height, pose.view_matrix(), self._proj,
-            lightDirection=self._light, lightColor=[1, 1, 1], shadow=int(self.shadows),
-            lightAmbientCoeff=AMBIENT, lightDiffuseCoeff=DIFFUSE, lightSpecularCoeff=SPECULAR,
+            cam.width,
+            cam.height,
+            pose.view_matrix(),
+            self._proj,
+            lightDirection=self._light,
+            lightColor=[1, 1, 1],
+            shadow=int(self.shadows),
+            lightAmbientCoeff=AMBIENT,
+            lightDiffuseCoeff=DIFFUSE,
+            lightSpecularCoeff=SPECULAR,
             renderer=pb.ER_BULLET_HARDWARE_OPENGL if self.egl else pb.ER_TINY_RENDERER,
-            flags=flags, physicsClientId=self._cid,
-        )  # fmt: skip
+            flags=flags,
+            physicsClientId=self._cid,
+        )
         shape = (cam.height, cam.width)
-        return (np.asarray(rgba, np.uint8).reshape(shape + (4,)), np.asarray(zbuf, np.float32).reshape(shape),
-                np.asarray(seg, np.int32).reshape(shape))  # fmt: skip
+        return (
+            np.asarray(rgba, np.uint8).reshape(shape + (4,)),
+            np.asarray(zbuf, np.float32).reshape(shape),
+            np.asarray(seg, np.int32).reshape(shape),
+        )
 
     def render(self, pose: CameraPose, *, want_depth: bool = True) -> RenderedFrame:
         """Render one frame at ``pose`` (camera height above the ground plane)."""

@@ -95,9 +95,7 @@ class Encoder:
         self.pending += 1
         self._emit(0 if self.low < _QUARTER else 1)
         bits = self.bits + [0] * (-len(self.bits) % 8)
-        return bytes(
-            int("".join(map(str, bits[k : k + 8])), 2) for k in range(0, len(bits), 8)
-        )
+        return bytes(int("".join(map(str, bits[k : k + 8])), 2) for k in range(0, len(bits), 8))
 
 
 class Decoder:

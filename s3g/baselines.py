@@ -186,7 +186,9 @@ class NBNNClassifier:
             self._set_grid_nodes(np.asarray(arrays["nodes"], np.float64), np.asarray(arrays["node_class"], np.int64))
         else:
             self.table = np.asarray(arrays["table"], np.float64)
-        if self.prior.shape != (self.num_classes,) or (self.table is not None and self.table.shape[1] != self.num_classes):
+        if self.prior.shape != (self.num_classes,) or (
+            self.table is not None and self.table.shape[1] != self.num_classes
+        ):
             raise ValueError(f"NBNNClassifier.from_state: arrays do not fit num_classes={self.num_classes}")
         return self
 
@@ -205,8 +207,9 @@ class NBNNClassifier:
         return _value_keys(idx, self.features), np.array([o.graph.num_nodes for o in obs], np.int64)
 
     @classmethod
-    def fit(cls, items: Sequence, labels: np.ndarray, num_classes: int, features: str = "brs",
-            temperature: float = 0.1) -> NBNNClassifier:  # fmt: skip
+    def fit(
+        cls, items: Sequence, labels: np.ndarray, num_classes: int, features: str = "brs", temperature: float = 0.1
+    ) -> NBNNClassifier:
         """Build from map observations and their labels."""
         self = cls(features, num_classes, temperature)
         obs = as_observations(items)

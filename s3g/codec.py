@@ -151,15 +151,21 @@ class BitCosts:
     def as_dict(self) -> dict:
         """JSON-ready dict: fixed and entropy parts with totals, payload and container size."""
         return {
-            "fixed": {"nodes": self.fixed_nodes, "topology": self.fixed_topology,
-                      "edges": self.fixed_edges, "total": self.fixed_total},
-            "entropy": {"nodes": round(self.entropy_nodes, 2),
-                        "topology": round(self.entropy_topology, 2),
-                        "edges": round(self.entropy_edges, 2),
-                        "total": round(self.entropy_total, 2)},
+            "fixed": {
+                "nodes": self.fixed_nodes,
+                "topology": self.fixed_topology,
+                "edges": self.fixed_edges,
+                "total": self.fixed_total,
+            },
+            "entropy": {
+                "nodes": round(self.entropy_nodes, 2),
+                "topology": round(self.entropy_topology, 2),
+                "edges": round(self.entropy_edges, 2),
+                "total": round(self.entropy_total, 2),
+            },
             "payload_bits": self.payload_bits,
             "container_bytes": self.container_bytes,
-        }  # fmt: skip
+        }
 
 
 def _validate(d: GraphDescriptor) -> None:
@@ -276,8 +282,11 @@ def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None) -> bytes:
     payload = enc.finish()
     body = (
         bytes([MAGIC, (VERSION << 1) | int(strict)])
-        + _varint(d.width) + _varint(d.height) + _varint(len(payload)) + payload
-    )  # fmt: skip
+        + _varint(d.width)
+        + _varint(d.height)
+        + _varint(len(payload))
+        + payload
+    )
     return body + struct.pack(">I", zlib.crc32(body))
 
 

@@ -101,9 +101,7 @@ def groundtruth_path(root: str | Path, session: str) -> Path:
     return Path(root) / "ground_truth" / f"groundtruth_{session}.csv"
 
 
-def parse_groundtruth_lines(
-    lines: Iterable[str], source: str = "<lines>"
-) -> tuple[np.ndarray, np.ndarray, int]:
+def parse_groundtruth_lines(lines: Iterable[str], source: str = "<lines>") -> tuple[np.ndarray, np.ndarray, int]:
     """Parse NCLT ground-truth CSV lines.
 
     Returns:

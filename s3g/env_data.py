@@ -89,7 +89,12 @@ def make_from_dataset(
     ``env_kwargs`` go to the env (``filter_config``, ``config``, ``horizon``, ``num_actions``, ``step_m``).
     """
     table, route = tables_from_dataset(
-        root, map_session, test_session, model_dir,
-        labels_root=labels_root, cache_dir=cache_dir, progress=progress,
-    )  # fmt: skip
+        root,
+        map_session,
+        test_session,
+        model_dir,
+        labels_root=labels_root,
+        cache_dir=cache_dir,
+        progress=progress,
+    )
     return ActiveLocalizationEnv(table, route, **env_kwargs)

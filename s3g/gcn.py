@@ -134,9 +134,11 @@ def _csr(rows: np.ndarray, cols: np.ndarray, vals: np.ndarray, shape: tuple[int,
     with warnings.catch_warnings():  # "sparse CSR support is in beta": the product we use is stable
         warnings.simplefilter("ignore", UserWarning)
         return torch.sparse_csr_tensor(
-            torch.from_numpy(crow), torch.from_numpy(cols[order]),
-            torch.from_numpy(vals[order].astype(np.float32)), size=shape,
-        )  # fmt: skip
+            torch.from_numpy(crow),
+            torch.from_numpy(cols[order]),
+            torch.from_numpy(vals[order].astype(np.float32)),
+            size=shape,
+        )
 
 
 def _cat(arrays: list, shape: tuple, dtype) -> np.ndarray:

@@ -42,8 +42,16 @@ from s3g.graph import SceneGraph, build_scene_graph
 from s3g.label_io import read_label_png
 from s3g.places import PlaceGrid
 
-__all__ = ["GraphItem", "GraphDataset", "GraphChunkTask", "build_graph_dataset", "build_graph_chunk",
-           "dataset_cache_key", "CACHE_FORMAT", "GRAPH_CHUNK_FRAMES"]  # fmt: skip
+__all__ = [
+    "GraphItem",
+    "GraphDataset",
+    "GraphChunkTask",
+    "build_graph_dataset",
+    "build_graph_chunk",
+    "dataset_cache_key",
+    "CACHE_FORMAT",
+    "GRAPH_CHUNK_FRAMES",
+]
 
 CACHE_FORMAT = 1
 #: Frames per executor task: at 616x808 a frame takes tens of ms, so a chunk is a second or more.
@@ -136,18 +144,20 @@ def _build_items(frames, merge, executor, chunk_frames: int, bar) -> list[GraphI
     if executor is None:
         items = []
         for f in frames:
-            (graph, regions), = build_graph_chunk(GraphChunkTask((str(f.label_path),), merge))
+            ((graph, regions),) = build_graph_chunk(GraphChunkTask((str(f.label_path),), merge))
             items.append(GraphItem(f.utime, f.pose, graph, regions))
             bar.update(1)
         return items
     if chunk_frames < 1:
         raise ValueError(f"chunk_frames: expected >= 1, got {chunk_frames}")
     starts = list(range(0, len(frames), chunk_frames))
-    tasks = [GraphChunkTask(tuple(str(Path(f.label_path).resolve()) for f in frames[s:s + chunk_frames]), merge)
-             for s in starts]  # fmt: skip
+    tasks = [
+        GraphChunkTask(tuple(str(Path(f.label_path).resolve()) for f in frames[s : s + chunk_frames]), merge)
+        for s in starts
+    ]
     built: list = [None] * len(frames)
     for k, chunk in executor.map_unordered(build_graph_chunk, tasks):
-        built[starts[k]:starts[k] + len(chunk)] = chunk
+        built[starts[k] : starts[k] + len(chunk)] = chunk
         bar.update(len(chunk))
     return [GraphItem(f.utime, f.pose, g, r) for f, (g, r) in zip(frames, built, strict=True)]
 
@@ -160,7 +170,9 @@ def dataset_cache_key(session_data, merge: bool | str) -> str:
     """SHA-256 hex key of a loaded session's inputs plus the builder config and code version."""
     h = hashlib.sha256()
     folder = str(session_data.frames[0].label_path.parent.resolve()) if session_data.frames else ""
-    h.update(json.dumps({"session": session_data.name, "merge": merge, "code": _code_version(), "labels": folder}).encode())
+    h.update(
+        json.dumps({"session": session_data.name, "merge": merge, "code": _code_version(), "labels": folder}).encode()
+    )
     for f in session_data.frames:
         st = os.stat(f.label_path)
         h.update(f"{f.utime}|{f.label_path.name}|{st.st_size}|{st.st_mtime_ns}|".encode())
@@ -253,8 +265,7 @@ def build_graph_dataset(
                 return GraphDataset(session, merge, tuple(_unpack(arrays)), path)
             except (OSError, KeyError, ValueError) as exc:
                 raise DatasetError(f"{path}: corrupt graph cache ({exc}); delete it to rebuild") from None
-    with tqdm(total=len(data.frames), desc=f"graphs {session}", unit="img", disable=not progress,
-              leave=False) as bar:  # fmt: skip
+    with tqdm(total=len(data.frames), desc=f"graphs {session}", unit="img", disable=not progress, leave=False) as bar:
         items = _build_items(list(data.frames), merge, executor, chunk_frames, bar)
     if path is not None:
         try:

@@ -53,10 +53,26 @@ NUM_CATEGORIES = len(CATEGORIES)
 # trainId -> category index; 255 (void) stays 255.
 _SKY, _TREE, _BUILDING, _POLE, _ROAD, _SIGN, _OTHERS = range(7)
 TRAIN_ID_TO_CATEGORY: dict[int, int] = {
-    0: _ROAD, 1: _ROAD, 2: _BUILDING, 3: _OTHERS, 4: _OTHERS, 5: _POLE, 6: _SIGN, 7: _SIGN,
-    8: _TREE, 9: _OTHERS, 10: _SKY, 11: _OTHERS, 12: _OTHERS, 13: _OTHERS, 14: _OTHERS,
-    15: _OTHERS, 16: _OTHERS, 17: _OTHERS, 18: _OTHERS,
-}  # fmt: skip
+    0: _ROAD,
+    1: _ROAD,
+    2: _BUILDING,
+    3: _OTHERS,
+    4: _OTHERS,
+    5: _POLE,
+    6: _SIGN,
+    7: _SIGN,
+    8: _TREE,
+    9: _OTHERS,
+    10: _SKY,
+    11: _OTHERS,
+    12: _OTHERS,
+    13: _OTHERS,
+    14: _OTHERS,
+    15: _OTHERS,
+    16: _OTHERS,
+    17: _OTHERS,
+    18: _OTHERS,
+}
 
 # Colours per category (RGB): the Cityscapes colour of each group's main class
 # (sky, vegetation, building, pole, road, traffic sign, car).

@@ -81,8 +81,7 @@ class RouteMap:
             raise ValueError("RouteMap.along_m: must be finite and non-decreasing")
         if self.num_classes < 1 or place.min() < 0 or place.max() >= self.num_classes:
             raise ValueError(
-                f"RouteMap.place: values must lie in 0..{self.num_classes - 1}, "
-                f"got {place.min()}..{place.max()}"
+                f"RouteMap.place: values must lie in 0..{self.num_classes - 1}, got {place.min()}..{place.max()}"
             )
         object.__setattr__(self, "along_m", along)
         object.__setattr__(self, "place", place)
@@ -137,9 +136,7 @@ class FilterConfig:
         if self.motion_noise_std < 0 or self.motion_noise_frac < 0:
             raise ValueError("FilterConfig.motion_noise_std/frac: must be >= 0")
         if not 0.0 <= self.resample_threshold <= 1.0:
-            raise ValueError(
-                f"FilterConfig.resample_threshold: must lie in [0, 1], got {self.resample_threshold}"
-            )
+            raise ValueError(f"FilterConfig.resample_threshold: must lie in [0, 1], got {self.resample_threshold}")
 
 
 def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -217,8 +214,7 @@ class ParticleFilter:
         meas = np.asarray(measurement, dtype=np.float64)
         if meas.shape != (self.route.num_classes,):
             raise ValueError(
-                f"ParticleFilter.update: measurement shape {meas.shape}, "
-                f"expected ({self.route.num_classes},)"
+                f"ParticleFilter.update: measurement shape {meas.shape}, expected ({self.route.num_classes},)"
             )
         np.take(meas, self.place, out=self._buf)
         if self.config.mode == "additive":

@@ -117,8 +117,12 @@ class PlaceGrid:
         """
         try:
             return cls(
-                float(d["x_min"]), float(d["x_max"]), float(d["y_min"]), float(d["y_max"]),
-                int(d["nx"]), int(d["ny"]),
-            )  # fmt: skip
+                float(d["x_min"]),
+                float(d["x_max"]),
+                float(d["y_min"]),
+                float(d["y_max"]),
+                int(d["nx"]),
+                int(d["ny"]),
+            )
         except (KeyError, TypeError, ValueError) as exc:
             raise ModelError(f"place grid config: invalid or missing field ({exc}) in {d!r}") from None

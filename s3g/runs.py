@@ -96,9 +96,7 @@ def label_regions(train_ids: np.ndarray) -> Regions:
     b = np.concatenate([h_b, v_b])
     pair_len = np.concatenate([np.ones(h_a.size, dtype=np.int64), v_len])
     same = cat[a] == cat[b]
-    links = coo_matrix(
-        (np.ones(int(same.sum()), dtype=np.int8), (a[same], b[same])), shape=(num_runs, num_runs)
-    )
+    links = coo_matrix((np.ones(int(same.sum()), dtype=np.int8), (a[same], b[same])), shape=(num_runs, num_runs))
     num_regions, region = connected_components(links, directed=False)
 
     area = np.bincount(region, weights=length, minlength=num_regions).astype(np.int64)

@@ -61,9 +61,7 @@ class StateMemory:
     def __len__(self) -> int:
         return self.n
 
-    def set_all(
-        self, x: np.ndarray, action: np.ndarray, q: np.ndarray, visits: np.ndarray | None = None
-    ) -> None:
+    def set_all(self, x: np.ndarray, action: np.ndarray, q: np.ndarray, visits: np.ndarray | None = None) -> None:
         """Replace the contents with ``x`` (n, D), ``action`` (n,), ``q`` (n,) and ``visits`` (n,)."""
         x = np.array(x, dtype=np.float32, order="C").reshape(-1, self.dim)
         action = np.asarray(action, dtype=np.int64)
@@ -194,9 +192,7 @@ class StateMemory:
             found += np.bincount(self.act[g_rows], minlength=self.num_actions)
             # The union's k nearest lie among the previous k nearest and this group.
             keep = idx >= 0
-            idx, dd = self._select(
-                np.concatenate([idx[keep], g_rows]), np.concatenate([dd[keep], g_d2]), k
-            )
+            idx, dd = self._select(np.concatenate([idx[keep], g_rows]), np.concatenate([dd[keep], g_d2]), k)
             nxt = lb[order[j + 1]] if j + 1 < order.size else np.inf
             kth = np.where(need > 0, dd[np.arange(self.num_actions), np.maximum(need - 1, 0)], -np.inf)
             if np.all((found == self.counts) | ((found >= need) & (kth <= nxt))):

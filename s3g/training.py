@@ -74,7 +74,9 @@ class TrainConfig:
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"TrainConfig.{name}: must be >= 1, got {getattr(self, name)}")
         if self.lr <= 0 or self.weight_decay < 0 or self.val_gap < 0 or not 0 <= self.val_fraction < 1:
-            raise ValueError(f"TrainConfig: need lr > 0, weight_decay >= 0, val_gap >= 0, 0 <= val_fraction < 1; got {self}")
+            raise ValueError(
+                f"TrainConfig: need lr > 0, weight_decay >= 0, val_gap >= 0, 0 <= val_fraction < 1; got {self}"
+            )
 
 
 @dataclass(frozen=True)
@@ -299,7 +301,9 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError, ValueError) as exc:
         raise ModelError(f"{cfg_path}: invalid model config ({type(exc).__name__}: {exc})") from None
     if cfg.get("format") != MODEL_FORMAT or method not in ("gcn", *_BASELINES):
-        raise ModelError(f"{cfg_path}: format {cfg.get('format')!r} method {method!r}; expected {MODEL_FORMAT}, gcn|knn|nbnn")
+        raise ModelError(
+            f"{cfg_path}: format {cfg.get('format')!r} method {method!r}; expected {MODEL_FORMAT}, gcn|knn|nbnn"
+        )
     grid = PlaceGrid.from_dict(cfg.get("grid", {}))
     w_path = d / (WEIGHTS_NAME if method == "gcn" else MAP_NAME)
     if not w_path.is_file():

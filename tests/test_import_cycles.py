@@ -127,8 +127,7 @@ def strongly_connected_components(graph: Mapping[str, Iterable[str]]) -> list[li
 
 def cycles(graph: Mapping[str, Iterable[str]]) -> list[list[str]]:
     """The components that hold a cycle: more than one module, or a module importing itself."""
-    return [c for c in strongly_connected_components(graph)
-            if len(c) > 1 or c[0] in set(graph.get(c[0], ()))]  # fmt: skip
+    return [c for c in strongly_connected_components(graph) if len(c) > 1 or c[0] in set(graph.get(c[0], ()))]
 
 
 def test_cycle_finder_on_hand_made_graphs():
@@ -150,8 +149,13 @@ def test_module_graph_resolves_relative_and_submodule_imports(tmp_path):
     (pkg / "sub" / "b.py").write_text("from .. import a\nfrom pkg.sub import c\n")
     (pkg / "sub" / "c.py").write_text("import pkg\n")
     g = module_graph(tmp_path, ["pkg"])
-    assert g == {"pkg": {"pkg.a"}, "pkg.a": {"pkg.sub.b"}, "pkg.sub": set(),
-                 "pkg.sub.b": {"pkg.a", "pkg.sub.c"}, "pkg.sub.c": {"pkg"}}  # fmt: skip
+    assert g == {
+        "pkg": {"pkg.a"},
+        "pkg.a": {"pkg.sub.b"},
+        "pkg.sub": set(),
+        "pkg.sub.b": {"pkg.a", "pkg.sub.c"},
+        "pkg.sub.c": {"pkg"},
+    }
     assert cycles(g) == [["pkg", "pkg.a", "pkg.sub.b", "pkg.sub.c"]]
 
 

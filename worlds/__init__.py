@@ -20,7 +20,24 @@ from worlds.track import nominal_poses, session_track
 from worlds.world import GENERATOR_VERSION, World, generate_world, with_session
 
 __all__ = [
-    "GroundMap", "MeshPart", "Scene", "Track", "WorldConfig", "load_config", "WorldError", "World",
-    "generate_world", "with_session", "SessionSpec", "default_sessions", "make_session", "build_scene",
-    "session_track", "nominal_poses", "GENERATOR_VERSION", "save_world", "load_world", "export_glb",
-]  # fmt: skip
+    "GroundMap",
+    "MeshPart",
+    "Scene",
+    "Track",
+    "WorldConfig",
+    "load_config",
+    "WorldError",
+    "World",
+    "generate_world",
+    "with_session",
+    "SessionSpec",
+    "default_sessions",
+    "make_session",
+    "build_scene",
+    "session_track",
+    "nominal_poses",
+    "GENERATOR_VERSION",
+    "save_world",
+    "load_world",
+    "export_glb",
+]

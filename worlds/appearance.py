@@ -9,29 +9,72 @@ from worlds.sessions import SessionSpec
 __all__ = ["material_rgba", "ground_palette", "sky_rgb", "light_dir", "GROUND_MATERIALS"]
 
 _BASE = {
-    "wall0": (150, 90, 70), "wall1": (175, 172, 165), "wall2": (120, 135, 150), "wall3": (200, 185, 150),
-    "roof": (85, 80, 78), "trunk": (90, 70, 50), "crown": (70, 120, 45), "conifer": (35, 75, 40),
-    "metal": (120, 122, 125), "wood": (110, 85, 60), "lamp": (220, 220, 200), "tl_head": (40, 40, 35),
-    "sign_red": (200, 30, 30), "sign_white": (235, 235, 230), "sign_blue": (30, 70, 160),
-    "wall": (160, 150, 140), "fence": (95, 100, 95), "bench": (140, 100, 60), "bench_leg": (60, 60, 60),
-    "snow": (240, 244, 250), "leaves": (170, 100, 40), "construction": (240, 120, 20),
-    "car0": (180, 30, 30), "car1": (40, 60, 140), "car2": (200, 200, 205), "car3": (30, 30, 32),
-    "tyre": (25, 25, 25), "person0": (60, 60, 110), "person1": (150, 50, 50), "person2": (70, 110, 70),
-    "skin": (215, 175, 145), "bicycle": (30, 100, 160),
-}  # fmt: skip
+    "wall0": (150, 90, 70),
+    "wall1": (175, 172, 165),
+    "wall2": (120, 135, 150),
+    "wall3": (200, 185, 150),
+    "roof": (85, 80, 78),
+    "trunk": (90, 70, 50),
+    "crown": (70, 120, 45),
+    "conifer": (35, 75, 40),
+    "metal": (120, 122, 125),
+    "wood": (110, 85, 60),
+    "lamp": (220, 220, 200),
+    "tl_head": (40, 40, 35),
+    "sign_red": (200, 30, 30),
+    "sign_white": (235, 235, 230),
+    "sign_blue": (30, 70, 160),
+    "wall": (160, 150, 140),
+    "fence": (95, 100, 95),
+    "bench": (140, 100, 60),
+    "bench_leg": (60, 60, 60),
+    "snow": (240, 244, 250),
+    "leaves": (170, 100, 40),
+    "construction": (240, 120, 20),
+    "car0": (180, 30, 30),
+    "car1": (40, 60, 140),
+    "car2": (200, 200, 205),
+    "car3": (30, 30, 32),
+    "tyre": (25, 25, 25),
+    "person0": (60, 60, 110),
+    "person1": (150, 50, 50),
+    "person2": (70, 110, 70),
+    "skin": (215, 175, 145),
+    "bicycle": (30, 100, 160),
+}
 _CROWN = {"winter": (70, 120, 45), "spring": (125, 175, 70), "summer": (60, 115, 40), "autumn": (190, 110, 35)}
 
 #: Ground material index -> name (index is what the material raster stores).
 GROUND_MATERIALS = ("asphalt", "concrete", "grass", "dirt", "gravel", "flowerbed", "marking")
 _GROUND = {
     "asphalt": {"winter": (75, 75, 80), "spring": (95, 95, 98), "summer": (105, 103, 100), "autumn": (90, 90, 92)},
-    "concrete": {"winter": (205, 208, 212), "spring": (175, 172, 165), "summer": (185, 182, 172), "autumn": (170, 166, 158)},
+    "concrete": {
+        "winter": (205, 208, 212),
+        "spring": (175, 172, 165),
+        "summer": (185, 182, 172),
+        "autumn": (170, 166, 158),
+    },
     "grass": {"winter": (235, 238, 242), "spring": (120, 150, 70), "summer": (85, 135, 50), "autumn": (140, 130, 65)},
     "dirt": {"winter": (225, 225, 228), "spring": (120, 95, 70), "summer": (130, 105, 75), "autumn": (110, 85, 60)},
-    "gravel": {"winter": (220, 222, 226), "spring": (160, 150, 135), "summer": (170, 160, 140), "autumn": (150, 140, 128)},
-    "marking": {"winter": (200, 195, 150), "spring": (230, 215, 120), "summer": (235, 215, 110), "autumn": (225, 205, 115)},
-    "flowerbed": {"winter": (228, 228, 232), "spring": (170, 90, 140), "summer": (200, 60, 70), "autumn": (120, 80, 50)},
-}  # fmt: skip
+    "gravel": {
+        "winter": (220, 222, 226),
+        "spring": (160, 150, 135),
+        "summer": (170, 160, 140),
+        "autumn": (150, 140, 128),
+    },
+    "marking": {
+        "winter": (200, 195, 150),
+        "spring": (230, 215, 120),
+        "summer": (235, 215, 110),
+        "autumn": (225, 205, 115),
+    },
+    "flowerbed": {
+        "winter": (228, 228, 232),
+        "spring": (170, 90, 140),
+        "summer": (200, 60, 70),
+        "autumn": (120, 80, 50),
+    },
+}
 _SKY = {"winter": (200, 205, 212), "spring": (150, 185, 225), "summer": (110, 160, 228), "autumn": (165, 180, 200)}
 
 

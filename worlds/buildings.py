@@ -22,8 +22,12 @@ def _footprint(kind: str, w: float, d: float, rng: np.random.Generator):
     """
     if kind == "courtyard":
         b = min(rng.uniform(7.0, 10.0), d / 3, w / 3)
-        return [(0.0, b / 2, w / 2, b / 2), (0.0, d - b / 2, w / 2, b / 2),
-                (-(w - b) / 2, d / 2, b / 2, d / 2 - b), ((w - b) / 2, d / 2, b / 2, d / 2 - b)]  # fmt: skip
+        return [
+            (0.0, b / 2, w / 2, b / 2),
+            (0.0, d - b / 2, w / 2, b / 2),
+            (-(w - b) / 2, d / 2, b / 2, d / 2 - b),
+            ((w - b) / 2, d / 2, b / 2, d / 2 - b),
+        ]
     main = [(0.0, d / 2, w / 2, d / 2)]
     if kind == "l_shape":
         w2 = rng.uniform(0.35, 0.55) * w
@@ -33,8 +37,9 @@ def _footprint(kind: str, w: float, d: float, rng: np.random.Generator):
     return main
 
 
-def place_buildings(roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig,
-                    rng: np.random.Generator) -> tuple[list[Building], list[Sidewalk]]:
+def place_buildings(
+    roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig, rng: np.random.Generator
+) -> tuple[list[Building], list[Sidewalk]]:
     """Place buildings facing the streets; each gets a paved entrance path to its sidewalk.
 
     Returns:
@@ -55,8 +60,13 @@ def place_buildings(roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig
                     continue
                 m = n * side
                 roll = rng.random()
-                kind = ("courtyard" if roll < config.courtyard_fraction else
-                        "l_shape" if roll < config.courtyard_fraction + config.l_shape_fraction else "rect")  # fmt: skip
+                kind = (
+                    "courtyard"
+                    if roll < config.courtyard_fraction
+                    else "l_shape"
+                    if roll < config.courtyard_fraction + config.l_shape_fraction
+                    else "rect"
+                )
                 w = rng.uniform(config.building_min_frontage, config.building_max_frontage)
                 d = rng.uniform(config.building_min_depth, config.building_max_depth)
                 if kind == "courtyard":
@@ -84,12 +94,20 @@ def place_buildings(roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig
                     shape = [(u * k, v * k, hu * k, hv * k) for u, v, hu, hv in shape]
                 if ok:
                     plan.mark_rects(rects, building=True)
-                    h = config.building_min_height + (config.building_max_height - config.building_min_height) * rng.beta(1.6, 4.0)
+                    h = config.building_min_height + (
+                        config.building_max_height - config.building_min_height
+                    ) * rng.beta(1.6, 4.0)
                     gabled = kind == "rect" and h < 15.0 and rng.random() < config.gabled_fraction
                     roof_h = min(w, d) * rng.uniform(0.2, 0.35) if gabled else 0.4
-                    buildings.append(Building(
-                        tuple(tuple(_r3(v) for v in r) for r in rects), _r3(h), "gabled" if gabled else "flat",
-                        _r3(roof_h), int(rng.integers(4))))  # fmt: skip
+                    buildings.append(
+                        Building(
+                            tuple(tuple(_r3(v) for v in r) for r in rects),
+                            _r3(h),
+                            "gabled" if gabled else "flat",
+                            _r3(roof_h),
+                            int(rng.integers(4)),
+                        )
+                    )
                     door = centre_u + m * (road.width / 2 + road.sidewalk_width - 0.2)
                     entry = centre_u + m * front
                     path = np.array([door, entry])

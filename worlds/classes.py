@@ -13,15 +13,60 @@ from __future__ import annotations
 from common.trainids import TRAIN_IDS, VOID
 
 __all__ = [
-    "ROAD", "SIDEWALK", "BUILDING", "WALL", "FENCE", "POLE", "TRAFFIC_LIGHT", "TRAFFIC_SIGN",
-    "VEGETATION", "TERRAIN", "SKY", "PERSON", "CAR", "BICYCLE", "VOID", "BENCH",
-    "CLASS_NAMES", "CLASS_IDS", "SEASONS", "class_id",
-]  # fmt: skip
+    "ROAD",
+    "SIDEWALK",
+    "BUILDING",
+    "WALL",
+    "FENCE",
+    "POLE",
+    "TRAFFIC_LIGHT",
+    "TRAFFIC_SIGN",
+    "VEGETATION",
+    "TERRAIN",
+    "SKY",
+    "PERSON",
+    "CAR",
+    "BICYCLE",
+    "VOID",
+    "BENCH",
+    "CLASS_NAMES",
+    "CLASS_IDS",
+    "SEASONS",
+    "class_id",
+]
 
-_USED = ("road", "sidewalk", "building", "wall", "fence", "pole", "traffic light", "traffic sign",
-         "vegetation", "terrain", "sky", "person", "car", "bicycle")  # fmt: skip
-(ROAD, SIDEWALK, BUILDING, WALL, FENCE, POLE, TRAFFIC_LIGHT, TRAFFIC_SIGN,
- VEGETATION, TERRAIN, SKY, PERSON, CAR, BICYCLE) = (TRAIN_IDS[n] for n in _USED)  # fmt: skip
+_USED = (
+    "road",
+    "sidewalk",
+    "building",
+    "wall",
+    "fence",
+    "pole",
+    "traffic light",
+    "traffic sign",
+    "vegetation",
+    "terrain",
+    "sky",
+    "person",
+    "car",
+    "bicycle",
+)
+(
+    ROAD,
+    SIDEWALK,
+    BUILDING,
+    WALL,
+    FENCE,
+    POLE,
+    TRAFFIC_LIGHT,
+    TRAFFIC_SIGN,
+    VEGETATION,
+    TERRAIN,
+    SKY,
+    PERSON,
+    CAR,
+    BICYCLE,
+) = (TRAIN_IDS[n] for n in _USED)
 #: Cityscapes has no bench class: benches are "static", whose trainId is void (255).
 BENCH = VOID
 

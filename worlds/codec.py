@@ -97,7 +97,9 @@ def world_from_json(text: str, source: str = "<string>"):
     try:
         doc = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise WorldError(f"{source}: truncated or invalid JSON (line {exc.lineno}, column {exc.colno}): {exc.msg}") from None
+        raise WorldError(
+            f"{source}: truncated or invalid JSON (line {exc.lineno}, column {exc.colno}): {exc.msg}"
+        ) from None
     if not isinstance(doc, dict):
         raise WorldError(f"{source}: expected a JSON object, got {type(doc).__name__}")
     if doc.get("schema") != SCHEMA:
@@ -129,8 +131,9 @@ def world_from_json(text: str, source: str = "<string>"):
     route = decode(Route, doc.get("route"), source, "route")
     if len(route.points) < 2:
         raise WorldError(f"{source}: route.points: needs at least 2 points, got {len(route.points)}")
-    sessions = tuple(decode(SessionSpec, s, source, f"sessions[{i}]")
-                     for i, s in enumerate(_list(doc, "sessions", source, "")))  # fmt: skip
+    sessions = tuple(
+        decode(SessionSpec, s, source, f"sessions[{i}]") for i, s in enumerate(_list(doc, "sessions", source, ""))
+    )
     return World(config, seed, layout, route, sessions)
 
 

@@ -26,15 +26,38 @@ from worlds.records import decode
 __all__ = ["WorldConfig", "PRESETS", "load_config"]
 
 _POSITIVE = (
-    "size_x", "size_y", "block_size", "border", "road_width", "main_road_width", "sidewalk_width",
-    "building_min_frontage", "building_max_frontage", "building_min_depth", "building_max_depth",
-    "building_min_height", "building_max_height", "building_gap", "tree_spacing", "street_light_spacing",
-    "utility_pole_spacing", "route_length", "ground_resolution", "mesh_tile",
-)  # fmt: skip
+    "size_x",
+    "size_y",
+    "block_size",
+    "border",
+    "road_width",
+    "main_road_width",
+    "sidewalk_width",
+    "building_min_frontage",
+    "building_max_frontage",
+    "building_min_depth",
+    "building_max_depth",
+    "building_min_height",
+    "building_max_height",
+    "building_gap",
+    "tree_spacing",
+    "street_light_spacing",
+    "utility_pole_spacing",
+    "route_length",
+    "ground_resolution",
+    "mesh_tile",
+)
 _FRACTIONS = (
-    "edge_drop_fraction", "curve_fraction", "evergreen_fraction", "tree_row_fraction", "wall_fraction",
-    "fence_fraction", "courtyard_fraction", "l_shape_fraction", "gabled_fraction",
-)  # fmt: skip
+    "edge_drop_fraction",
+    "curve_fraction",
+    "evergreen_fraction",
+    "tree_row_fraction",
+    "wall_fraction",
+    "fence_fraction",
+    "courtyard_fraction",
+    "l_shape_fraction",
+    "gabled_fraction",
+)
 
 
 @dataclass(frozen=True)
@@ -98,18 +121,29 @@ class WorldConfig:
         for name in _FRACTIONS:
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise WorldError(f"config: {name}: must be in [0, 1], got {getattr(self, name)!r}")
-        for name in ("node_jitter", "building_min_setback", "park_clusters_per_hectare", "benches_per_100m",
-                     "terrain_patches_per_hectare"):  # fmt: skip
+        for name in (
+            "node_jitter",
+            "building_min_setback",
+            "park_clusters_per_hectare",
+            "benches_per_100m",
+            "terrain_patches_per_hectare",
+        ):
             if getattr(self, name) < 0:
                 raise WorldError(f"config: {name}: must be >= 0, got {getattr(self, name)!r}")
-        for lo, hi in (("building_min_frontage", "building_max_frontage"), ("building_min_depth", "building_max_depth"),
-                       ("building_min_height", "building_max_height"), ("building_min_setback", "building_max_setback")):  # fmt: skip
+        for lo, hi in (
+            ("building_min_frontage", "building_max_frontage"),
+            ("building_min_depth", "building_max_depth"),
+            ("building_min_height", "building_max_height"),
+            ("building_min_setback", "building_max_setback"),
+        ):
             if getattr(self, lo) > getattr(self, hi):
                 raise WorldError(f"config: {lo}: {getattr(self, lo)!r} exceeds {hi} {getattr(self, hi)!r}")
         inner = min(self.size_x, self.size_y) - 2 * self.border
         if inner < 20.0:
-            raise WorldError(f"config: border: {self.border!r} leaves less than 20 m of street grid in "
-                             f"{self.size_x!r} x {self.size_y!r}")  # fmt: skip
+            raise WorldError(
+                f"config: border: {self.border!r} leaves less than 20 m of street grid in "
+                f"{self.size_x!r} x {self.size_y!r}"
+            )
         if self.ground_resolution > 1.0:
             raise WorldError(f"config: ground_resolution: must be <= 1 m, got {self.ground_resolution!r}")
 
@@ -128,17 +162,35 @@ class WorldConfig:
 
 PRESETS: dict[str, WorldConfig] = {
     "tiny": WorldConfig(
-        name="tiny", size_x=110.0, size_y=90.0, block_size=50.0, border=25.0, node_jitter=0.0,
-        diagonal_count=0, dead_end_count=1, edge_drop_fraction=0.0, park_clusters_per_hectare=1.0,
-        route_length=100.0, route_closed=False,
+        name="tiny",
+        size_x=110.0,
+        size_y=90.0,
+        block_size=50.0,
+        border=25.0,
+        node_jitter=0.0,
+        diagonal_count=0,
+        dead_end_count=1,
+        edge_drop_fraction=0.0,
+        park_clusters_per_hectare=1.0,
+        route_length=100.0,
+        route_closed=False,
     ),
     "campus-small": WorldConfig(),
     "campus": WorldConfig(
-        name="campus", size_x=480.0, size_y=480.0, block_size=82.0, border=35.0, node_jitter=7.0,
-        diagonal_count=2, dead_end_count=4, edge_drop_fraction=0.15, building_max_frontage=40.0,
-        building_max_depth=26.0, route_length=3200.0,
+        name="campus",
+        size_x=480.0,
+        size_y=480.0,
+        block_size=82.0,
+        border=35.0,
+        node_jitter=7.0,
+        diagonal_count=2,
+        dead_end_count=4,
+        edge_drop_fraction=0.15,
+        building_max_frontage=40.0,
+        building_max_depth=26.0,
+        route_length=3200.0,
     ),
-}  # fmt: skip
+}
 
 
 def load_config(path: str | Path) -> WorldConfig:

@@ -52,8 +52,12 @@ def segment_distance(px, py, ax: float, ay: float, bx: float, by: float) -> np.n
     return np.hypot(px - (ax + t * dx), py - (ay + t * dy))
 
 
-def band_field(raster: Raster, polylines: Iterable[tuple[np.ndarray, float]],
-               disks: Iterable[tuple[float, float, float]] = (), cutoff: float = 10.0) -> np.ndarray:
+def band_field(
+    raster: Raster,
+    polylines: Iterable[tuple[np.ndarray, float]],
+    disks: Iterable[tuple[float, float, float]] = (),
+    cutoff: float = 10.0,
+) -> np.ndarray:
     """Signed distance to the nearest band edge, clipped to ``cutoff``.
 
     Args:

@@ -71,22 +71,39 @@ def place_poles(roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig, rn
             m = side * n
             q = p + m * (road.width / 2 + 0.45)
             if plan.disk_ok(q[0], q[1], 0.3, min_kerb=0.2):
-                poles.append(Pole(_r3(q[0]), _r3(q[1]), "street_light", _r3(rng.uniform(6.5, 8.0)), 0.1,
-                                  _r3(np.arctan2(-m[1], -m[0]))))  # fmt: skip
+                poles.append(
+                    Pole(
+                        _r3(q[0]),
+                        _r3(q[1]),
+                        "street_light",
+                        _r3(rng.uniform(6.5, 8.0)),
+                        0.1,
+                        _r3(np.arctan2(-m[1], -m[0])),
+                    )
+                )
                 plan.mark_disk(q[0], q[1], 0.4)
             side = -side
         if road.kind == "main":
             for _, p, _t, n in walk_polyline(pts, config.utility_pole_spacing, rng.uniform(5.0, 20.0), 5.0):
                 q = p - n * (road.width / 2 + road.sidewalk_width + 0.7)
                 if plan.disk_ok(q[0], q[1], 0.35, min_outer=0.2, avoid_built=1.0):
-                    poles.append(Pole(_r3(q[0]), _r3(q[1]), "utility", _r3(rng.uniform(9.0, 11.0)), 0.14,
-                                      _r3(np.arctan2(n[1], n[0]))))  # fmt: skip
+                    poles.append(
+                        Pole(
+                            _r3(q[0]),
+                            _r3(q[1]),
+                            "utility",
+                            _r3(rng.uniform(9.0, 11.0)),
+                            0.14,
+                            _r3(np.arctan2(n[1], n[0])),
+                        )
+                    )
                     plan.mark_disk(q[0], q[1], 0.5)
     return poles
 
 
-def place_signs(nodes: tuple[Node, ...], roads: tuple[Road, ...], plan: SitePlan,
-                rng: np.random.Generator) -> list[Sign]:
+def place_signs(
+    nodes: tuple[Node, ...], roads: tuple[Road, ...], plan: SitePlan, rng: np.random.Generator
+) -> list[Sign]:
     """Traffic lights or stop/yield signs on the approaches to junctions, plus a few mid-block signs."""
     signs: list[Sign] = []
     incident: dict[int, list[tuple[Road, bool]]] = {}
@@ -111,9 +128,17 @@ def place_signs(nodes: tuple[Node, ...], roads: tuple[Road, ...], plan: SitePlan
                 if kind == "traffic_light" or rng.random() < 0.8:
                     if plan.disk_ok(q[0], q[1], 0.3, min_kerb=0.2):
                         yaw = float(np.arctan2(t[1], t[0]))  # faces the oncoming traffic
-                        signs.append(Sign(_r3(q[0]), _r3(q[1]), kind, _r3(3.4 if kind == "traffic_light" else 2.4),
-                                          _r3(0.75 if kind == "stop" else 0.8), _r3(yaw),
-                                          "traffic light" if kind == "traffic_light" else "traffic sign"))  # fmt: skip
+                        signs.append(
+                            Sign(
+                                _r3(q[0]),
+                                _r3(q[1]),
+                                kind,
+                                _r3(3.4 if kind == "traffic_light" else 2.4),
+                                _r3(0.75 if kind == "stop" else 0.8),
+                                _r3(yaw),
+                                "traffic light" if kind == "traffic_light" else "traffic sign",
+                            )
+                        )
                         plan.mark_disk(q[0], q[1], 0.4)
                 break
     for road in roads:
@@ -124,14 +149,23 @@ def place_signs(nodes: tuple[Node, ...], roads: tuple[Road, ...], plan: SitePlan
             q = p - n * (road.width / 2 + 0.5)
             if plan.disk_ok(q[0], q[1], 0.3, min_kerb=0.2):
                 kind = "speed" if rng.random() < 0.5 else "info"
-                signs.append(Sign(_r3(q[0]), _r3(q[1]), kind, 2.3, _r3(0.6 if kind == "speed" else 0.9),
-                                  _r3(np.arctan2(-t[1], -t[0]))))  # fmt: skip
+                signs.append(
+                    Sign(
+                        _r3(q[0]),
+                        _r3(q[1]),
+                        kind,
+                        2.3,
+                        _r3(0.6 if kind == "speed" else 0.9),
+                        _r3(np.arctan2(-t[1], -t[0])),
+                    )
+                )
                 plan.mark_disk(q[0], q[1], 0.4)
     return signs
 
 
-def place_barriers(roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig,
-                   rng: np.random.Generator) -> tuple[list[Barrier], list[Barrier]]:
+def place_barriers(
+    roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig, rng: np.random.Generator
+) -> tuple[list[Barrier], list[Barrier]]:
     """Low walls and fences behind the sidewalks, and stretches of boundary fence."""
     walls: list[Barrier] = []
     fences: list[Barrier] = []
@@ -154,8 +188,12 @@ def place_barriers(roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig,
             _flush(run, is_wall, plan, walls, fences, rng)
     # Boundary fence stretches along the world's edges.
     sx, sy = plan.size
-    for a, b in (((1.5, 1.5), (sx - 1.5, 1.5)), ((1.5, sy - 1.5), (sx - 1.5, sy - 1.5)),
-                 ((1.5, 1.5), (1.5, sy - 1.5)), ((sx - 1.5, 1.5), (sx - 1.5, sy - 1.5))):  # fmt: skip
+    for a, b in (
+        ((1.5, 1.5), (sx - 1.5, 1.5)),
+        ((1.5, sy - 1.5), (sx - 1.5, sy - 1.5)),
+        ((1.5, 1.5), (1.5, sy - 1.5)),
+        ((sx - 1.5, 1.5), (sx - 1.5, sy - 1.5)),
+    ):
         if rng.random() >= 2 * config.fence_fraction:
             continue
         pts = np.array([a, b], dtype=float)
@@ -182,7 +220,9 @@ def _flush(run, is_wall, plan, walls, fences, rng) -> None:
         fences.append(Barrier(pts_t, _r3(rng.uniform(1.2, 2.0)), 0.05, "fence", "fence"))
 
 
-def place_benches(roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig, rng: np.random.Generator) -> list[Bench]:
+def place_benches(
+    roads: tuple[Road, ...], plan: SitePlan, config: WorldConfig, rng: np.random.Generator
+) -> list[Bench]:
     """Benches just behind the sidewalks, facing the street."""
     benches: list[Bench] = []
     spacing = 100.0 / max(config.benches_per_100m, 1e-6)
@@ -209,6 +249,14 @@ def place_patches(plan: SitePlan, config: WorldConfig, rng: np.random.Generator)
         c = rng.uniform((3.0, 3.0), (plan.size[0] - 3.0, plan.size[1] - 3.0))
         a, b = rng.uniform(1.5, 5.0), rng.uniform(1.0, 3.0)
         if plan.disk_ok(c[0], c[1], a, min_outer=0.5, avoid_built=a + 0.5):
-            patches.append(TerrainPatch(_r3(c[0]), _r3(c[1]), _r3(a), _r3(b), _r3(rng.uniform(0, np.pi)),
-                                        str(rng.choice(["dirt", "gravel", "flowerbed"]))))  # fmt: skip
+            patches.append(
+                TerrainPatch(
+                    _r3(c[0]),
+                    _r3(c[1]),
+                    _r3(a),
+                    _r3(b),
+                    _r3(rng.uniform(0, np.pi)),
+                    str(rng.choice(["dirt", "gravel", "flowerbed"])),
+                )
+            )
     return patches

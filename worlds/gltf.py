@@ -68,8 +68,9 @@ def export_glb(world, session_name: str, path: str | Path) -> Path:
 
     def add(name: str, v: np.ndarray, f: np.ndarray, rgba: np.ndarray) -> None:
         mesh = trimesh.Trimesh(vertices=v, faces=f, process=False)
-        mat = trimesh.visual.material.PBRMaterial(name=name, baseColorFactor=rgba, metallicFactor=0.0,
-                                                  roughnessFactor=0.9)  # fmt: skip
+        mat = trimesh.visual.material.PBRMaterial(
+            name=name, baseColorFactor=rgba, metallicFactor=0.0, roughnessFactor=0.9
+        )
         mesh.visual = trimesh.visual.TextureVisuals(material=mat)
         mesh.apply_transform(to_y_up)
         tm.add_geometry(mesh, geom_name=name, node_name=name)

@@ -35,8 +35,12 @@ def ground_layers(world) -> tuple[np.ndarray, np.ndarray]:
     ends = [(n.x, n.y, n.turn_radius) for n in lay.nodes if n.kind == "dead_end"]
     sw = max((r.sidewalk_width for r in lay.roads), default=0.0)
     kerb = band_field(raster, roads, ends, cutoff=1.0)
-    outer = band_field(raster, [(np.asarray(r.points), r.width / 2 + r.sidewalk_width) for r in lay.roads],
-                       [(x, y, r + sw) for x, y, r in ends], cutoff=1.0)  # fmt: skip
+    outer = band_field(
+        raster,
+        [(np.asarray(r.points), r.width / 2 + r.sidewalk_width) for r in lay.roads],
+        [(x, y, r + sw) for x, y, r in ends],
+        cutoff=1.0,
+    )
     paths = band_field(raster, [(np.asarray(p.points), p.width / 2) for p in lay.sidewalks], cutoff=1.0)
     mat = np.full(raster.shape, GROUND_MATERIALS.index("grass"), dtype=np.uint8)
     for p in lay.terrain_patches:
@@ -55,8 +59,9 @@ def ground_layers(world) -> tuple[np.ndarray, np.ndarray]:
     return tid, mat
 
 
-def _paint_centre_lines(raster: Raster, lay, mat: np.ndarray, tid: np.ndarray,
-                        half: float = 0.075, dash: float = 3.0, gap: float = 3.0) -> None:
+def _paint_centre_lines(
+    raster: Raster, lay, mat: np.ndarray, tid: np.ndarray, half: float = 0.075, dash: float = 3.0, gap: float = 3.0
+) -> None:
     """Dashed centre lines (RGB only: the cells stay road) on streets, stopping short of junctions."""
     clear = max((r.width / 2 + r.sidewalk_width for r in lay.roads), default=0.0) + 1.0
     code = GROUND_MATERIALS.index("marking")
@@ -76,7 +81,13 @@ def _paint_centre_lines(raster: Raster, lay, mat: np.ndarray, tid: np.ndarray,
             u = (xs - ax) * tx + (ys - ay) * ty
             v = -(xs - ax) * ty + (ys - ay) * tx
             along_m = cum[k] + u
-            on = (np.abs(v) <= max(half, 0.55 * raster.res)) & (u >= 0) & (u <= seg[k]) & (along_m > clear) & (along_m < total - clear)
+            on = (
+                (np.abs(v) <= max(half, 0.55 * raster.res))
+                & (u >= 0)
+                & (u <= seg[k])
+                & (along_m > clear)
+                & (along_m < total - clear)
+            )
             on &= np.mod(along_m - clear, dash + gap) < dash
             on &= tid[rs, cs] == ROAD
             mat[rs, cs][on] = code
@@ -104,5 +115,11 @@ def ground_map(world, spec) -> GroundMap:
     noise = rng.integers(-6, 7, size=tid.shape, dtype=np.int16)
     rgb = np.clip(rgb + noise[..., None], 0, 255).astype(np.uint8)
     raster = ground_raster(world)
-    return GroundMap(np.array([raster.x0, raster.y0]), float(raster.res), tid, rgb,
-                     outside_train_id=TERRAIN, outside_rgb=pal[GROUND_MATERIALS.index("grass")].copy())  # fmt: skip
+    return GroundMap(
+        np.array([raster.x0, raster.y0]),
+        float(raster.res),
+        tid,
+        rgb,
+        outside_train_id=TERRAIN,
+        outside_rgb=pal[GROUND_MATERIALS.index("grass")].copy(),
+    )

@@ -16,9 +16,19 @@ from worlds.classes import CLASS_IDS
 from worlds.records import Points, Rows
 
 __all__ = [
-    "Node", "Road", "Sidewalk", "Building", "Tree", "Pole", "Sign", "Barrier", "Bench",
-    "TerrainPatch", "Layout", "RECORD_TYPES",
-]  # fmt: skip
+    "Node",
+    "Road",
+    "Sidewalk",
+    "Building",
+    "Tree",
+    "Pole",
+    "Sign",
+    "Barrier",
+    "Bench",
+    "TerrainPatch",
+    "Layout",
+    "RECORD_TYPES",
+]
 
 
 class _Labelled:
@@ -180,10 +190,18 @@ class TerrainPatch(_Labelled):
 
 #: Layout field name -> record type, in serialization order.
 RECORD_TYPES: dict[str, type] = {
-    "nodes": Node, "roads": Road, "sidewalks": Sidewalk, "buildings": Building, "trees": Tree,
-    "poles": Pole, "signs": Sign, "walls": Barrier, "fences": Barrier, "benches": Bench,
+    "nodes": Node,
+    "roads": Road,
+    "sidewalks": Sidewalk,
+    "buildings": Building,
+    "trees": Tree,
+    "poles": Pole,
+    "signs": Sign,
+    "walls": Barrier,
+    "fences": Barrier,
+    "benches": Bench,
     "terrain_patches": TerrainPatch,
-}  # fmt: skip
+}
 
 
 @dataclass(frozen=True)

@@ -24,8 +24,18 @@ from worlds.classes import (
 from worlds.layout import Barrier, Bench, Building, Pole, Sign, Tree
 from worlds.primitives import Mesh, gable, place, segment_cylinder, slab
 
-__all__ = ["Piece", "building_pieces", "tree_pieces", "tree_static_pieces", "crown_pieces", "crown_blobs", "pole_pieces", "sign_pieces",
-           "barrier_pieces", "bench_pieces"]  # fmt: skip
+__all__ = [
+    "Piece",
+    "building_pieces",
+    "tree_pieces",
+    "tree_static_pieces",
+    "crown_pieces",
+    "crown_blobs",
+    "pole_pieces",
+    "sign_pieces",
+    "barrier_pieces",
+    "bench_pieces",
+]
 
 #: (material, trainId, mesh)
 Piece = tuple[str, int, Mesh]
@@ -35,12 +45,26 @@ def building_pieces(b: Building) -> list[Piece]:
     out: list[Piece] = []
     for cx, cy, ha, hb, yaw in b.rects:
         # The roof (gable on the same footprint, or a flat slab with overhang) covers the walls' top.
-        out.append((f"wall{b.material}", BUILDING, place("box_open_top", (2 * ha, 2 * hb, b.height), yaw,
-                                                         (cx, cy, 0.0))))  # fmt: skip
+        out.append(
+            (f"wall{b.material}", BUILDING, place("box_open_top", (2 * ha, 2 * hb, b.height), yaw, (cx, cy, 0.0)))
+        )
         if b.roof == "gabled":
             along = ha >= hb
-            out.append(("roof", BUILDING, gable(cx, cy, ha if along else hb, hb if along else ha,
-                                                yaw if along else yaw + np.pi / 2, b.height, b.roof_height)))  # fmt: skip
+            out.append(
+                (
+                    "roof",
+                    BUILDING,
+                    gable(
+                        cx,
+                        cy,
+                        ha if along else hb,
+                        hb if along else ha,
+                        yaw if along else yaw + np.pi / 2,
+                        b.height,
+                        b.roof_height,
+                    ),
+                )
+            )
         else:
             out.append(("roof", BUILDING, slab(cx, cy, ha, hb, 0.15, yaw, b.height, b.roof_height)))
     return out
@@ -52,8 +76,13 @@ def _branch_tips(t: Tree) -> np.ndarray:
     top = t.height - t.crown_radius
     ang = rng.uniform(0, 2 * np.pi) + np.arange(4) * np.pi / 2
     lift = rng.uniform(0.1, 0.6, size=4)
-    return np.column_stack([t.x + np.cos(ang) * t.crown_radius * 0.8, t.y + np.sin(ang) * t.crown_radius * 0.8,
-                            top + t.crown_radius * lift])  # fmt: skip
+    return np.column_stack(
+        [
+            t.x + np.cos(ang) * t.crown_radius * 0.8,
+            t.y + np.sin(ang) * t.crown_radius * 0.8,
+            top + t.crown_radius * lift,
+        ]
+    )
 
 
 def crown_blobs(t: Tree) -> np.ndarray:
@@ -89,8 +118,11 @@ def crown_pieces(t: Tree, keep: np.ndarray | None = None, crown_material: str = 
     """
     if t.kind == "evergreen":
         return []
-    return [(crown_material, VEGETATION, place("blob", (r, r, r * 0.85), 0.0, (x, y, z)))
-            for i, (x, y, z, r) in enumerate(crown_blobs(t)) if keep is None or keep[i]]  # fmt: skip
+    return [
+        (crown_material, VEGETATION, place("blob", (r, r, r * 0.85), 0.0, (x, y, z)))
+        for i, (x, y, z, r) in enumerate(crown_blobs(t))
+        if keep is None or keep[i]
+    ]
 
 
 def tree_static_pieces(t: Tree) -> list[Piece]:
@@ -102,8 +134,13 @@ def tree_static_pieces(t: Tree) -> list[Piece]:
     """
     out: list[Piece] = []
     if t.kind == "evergreen":
-        out.append(("trunk", VEGETATION, place("tube6", (t.trunk_radius, t.trunk_radius, t.height * 0.35), 0.0,
-                                               (t.x, t.y, 0.0))))  # fmt: skip
+        out.append(
+            (
+                "trunk",
+                VEGETATION,
+                place("tube6", (t.trunk_radius, t.trunk_radius, t.height * 0.35), 0.0, (t.x, t.y, 0.0)),
+            )
+        )
         z, r = t.height * 0.25, t.crown_radius
         for i, (hf, rf) in enumerate(((0.45, 1.0), (0.35, 0.75), (0.3, 0.5))):
             h = t.height * hf * 1.15
@@ -111,8 +148,7 @@ def tree_static_pieces(t: Tree) -> list[Piece]:
             z += t.height * hf * 0.75
         return out
     top = t.height - t.crown_radius
-    out.append(("trunk", VEGETATION, place("cylinder6", (t.trunk_radius, t.trunk_radius, top), 0.0,
-                                           (t.x, t.y, 0.0))))  # fmt: skip
+    out.append(("trunk", VEGETATION, place("cylinder6", (t.trunk_radius, t.trunk_radius, top), 0.0, (t.x, t.y, 0.0))))
     base = np.array([t.x, t.y, top * 0.65])
     for tip in _branch_tips(t):
         out.append(("trunk", VEGETATION, segment_cylinder(base, tip, t.trunk_radius * 0.35, "stick4")))
@@ -122,12 +158,24 @@ def tree_static_pieces(t: Tree) -> list[Piece]:
 def pole_pieces(p: Pole) -> list[Piece]:
     out: list[Piece] = []
     mat = "metal" if p.kind == "street_light" else "wood"
-    out.append((mat, POLE, place("cylinder6" if p.kind == "street_light" else "cylinder", (p.radius, p.radius, p.height),
-                                 0.0, (p.x, p.y, 0.0))))  # fmt: skip
+    out.append(
+        (
+            mat,
+            POLE,
+            place(
+                "cylinder6" if p.kind == "street_light" else "cylinder",
+                (p.radius, p.radius, p.height),
+                0.0,
+                (p.x, p.y, 0.0),
+            ),
+        )
+    )
     d = np.array([np.cos(p.yaw), np.sin(p.yaw)])
     if p.kind == "street_light":
         tip = np.array([p.x, p.y]) + d * 1.6
-        out.append(("metal", POLE, segment_cylinder((p.x, p.y, p.height - 0.1), (tip[0], tip[1], p.height + 0.15), 0.05)))
+        out.append(
+            ("metal", POLE, segment_cylinder((p.x, p.y, p.height - 0.1), (tip[0], tip[1], p.height + 0.15), 0.05))
+        )
         out.append(("lamp", POLE, place("box", (0.6, 0.3, 0.15), p.yaw, (tip[0], tip[1], p.height))))
     else:
         out.append(("wood", POLE, place("box", (0.12, 2.0, 0.12), p.yaw, (p.x, p.y, p.height - 0.8))))
@@ -141,12 +189,27 @@ def sign_pieces(s: Sign) -> list[Piece]:
     if s.kind == "traffic_light":
         out.append(("tl_head", TRAFFIC_LIGHT, place("box", (0.3, 0.35, 1.0), s.yaw, (cx, cy, s.height - 1.0))))
     elif s.kind == "stop":
-        out.append(("sign_red", TRAFFIC_SIGN, place("octagon", (0.04, s.size / 2, s.size / 2), s.yaw,
-                                                    (cx, cy, s.height - s.size / 2))))  # fmt: skip
+        out.append(
+            (
+                "sign_red",
+                TRAFFIC_SIGN,
+                place("octagon", (0.04, s.size / 2, s.size / 2), s.yaw, (cx, cy, s.height - s.size / 2)),
+            )
+        )
     else:
         mat = {"yield": "sign_white", "speed": "sign_white", "info": "sign_blue"}[s.kind]
-        out.append((mat, TRAFFIC_SIGN, place("box", (0.04, s.size, s.size * (0.7 if s.kind == "info" else 1.0)),
-                                             s.yaw, (cx, cy, s.height - s.size))))  # fmt: skip
+        out.append(
+            (
+                mat,
+                TRAFFIC_SIGN,
+                place(
+                    "box",
+                    (0.04, s.size, s.size * (0.7 if s.kind == "info" else 1.0)),
+                    s.yaw,
+                    (cx, cy, s.height - s.size),
+                ),
+            )
+        )
     return out
 
 

@@ -12,8 +12,7 @@ from functools import cache
 import numpy as np
 import trimesh
 
-__all__ = ["Mesh", "unit", "place", "mound", "segment_cylinder", "prism", "gable", "merge", "drop_ground_faces",
-           "slab"]  # fmt: skip
+__all__ = ["Mesh", "unit", "place", "mound", "segment_cylinder", "prism", "gable", "merge", "drop_ground_faces", "slab"]
 
 #: (vertices (V, 3) float64, faces (F, 3) int64)
 Mesh = tuple[np.ndarray, np.ndarray]
@@ -185,15 +184,24 @@ def slab(cx: float, cy: float, ha: float, hb: float, overhang: float, yaw: float
     oa, ob = ha + overhang, hb + overhang
     sq = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float64)
     outer, inner = sq * (oa, ob), sq * (ha, hb)
-    v = np.vstack([np.column_stack([outer, np.zeros(4)]), np.column_stack([outer, np.full(4, h)]),
-                   np.column_stack([inner, np.zeros(4)])])  # fmt: skip
+    v = np.vstack(
+        [
+            np.column_stack([outer, np.zeros(4)]),
+            np.column_stack([outer, np.full(4, h)]),
+            np.column_stack([inner, np.zeros(4)]),
+        ]
+    )
     i = np.arange(4)
     j = (i + 1) % 4
-    f = np.vstack([
-        [[4, 5, 6], [4, 6, 7]],  # top (up)
-        np.column_stack([i, j, 4 + j]), np.column_stack([i, 4 + j, 4 + i]),  # sides (out)
-        np.column_stack([i, 8 + j, j]), np.column_stack([i, 8 + i, 8 + j]),  # ring (down)
-    ]).astype(np.int64)  # fmt: skip
+    f = np.vstack(
+        [
+            [[4, 5, 6], [4, 6, 7]],  # top (up)
+            np.column_stack([i, j, 4 + j]),
+            np.column_stack([i, 4 + j, 4 + i]),  # sides (out)
+            np.column_stack([i, 8 + j, j]),
+            np.column_stack([i, 8 + i, 8 + j]),  # ring (down)
+        ]
+    ).astype(np.int64)
     return v @ _rot(yaw).T + (cx, cy, z0), f
 
 

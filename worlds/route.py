@@ -37,7 +37,7 @@ class Route:
 
 
 def resample(pts: np.ndarray, along_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Positions (N, 2) and unit tangents (N, 2) at along-track distances ``along_m`` (metres) along polyline ``pts``."""
+    """Positions (N, 2) and unit tangents (N, 2) at along-track distances ``along_m`` (metres) along ``pts``."""
     seg = np.diff(pts, axis=0)
     ll = np.hypot(seg[:, 0], seg[:, 1])
     keep = ll > 1e-9
@@ -99,8 +99,9 @@ def _no_uturn_path(adj, lengths, cur: int, prev_road: int, goals: set[int]) -> l
     return [] if best is None else best[1]
 
 
-def generate_route(nodes: tuple[Node, ...], roads: tuple[Road, ...], config: WorldConfig,
-                   rng: np.random.Generator) -> Route:
+def generate_route(
+    nodes: tuple[Node, ...], roads: tuple[Road, ...], config: WorldConfig, rng: np.random.Generator
+) -> Route:
     """Walk the street graph until ``config.route_length`` metres are driven (then close the loop).
 
     Among undriven streets the walk takes the one leading farthest from where it has

@@ -84,11 +84,26 @@ class SessionSpec:
     bicycle_density: float = 1.5
     hour: float = 11.0
 
-    _nonneg: ClassVar = frozenset({
-        "foliage", "snow", "season_seed", "objects_seed", "drift_seed", "lateral_drift_std",
-        "lateral_drift_max", "drift_length", "heading_jitter", "camera_height", "camera_height_jitter",
-        "camera_pitch_jitter", "parked_car_density", "pedestrian_density", "bicycle_density", "hour",
-    })  # fmt: skip
+    _nonneg: ClassVar = frozenset(
+        {
+            "foliage",
+            "snow",
+            "season_seed",
+            "objects_seed",
+            "drift_seed",
+            "lateral_drift_std",
+            "lateral_drift_max",
+            "drift_length",
+            "heading_jitter",
+            "camera_height",
+            "camera_height_jitter",
+            "camera_pitch_jitter",
+            "parked_car_density",
+            "pedestrian_density",
+            "bicycle_density",
+            "hour",
+        }
+    )
     _choices: ClassVar = {"season": set(SEASONS)}
 
     def __post_init__(self) -> None:
@@ -127,11 +142,16 @@ def make_session(seed: int, name: str, season: str, date: str, foliage: float | 
     if season not in SEASONS:
         raise WorldError(f"session {name!r}: season: unknown season {season!r} (expected one of {list(SEASONS)})")
     return SessionSpec(
-        name=name, season=season, date=date,
-        foliage=SEASON_FOLIAGE[season] if foliage is None else foliage, snow=factors.pop("snow", SEASON_SNOW[season]),
-        season_seed=derive_seed(seed, "season", season), objects_seed=derive_seed(seed, "session", name, "objects"),
-        drift_seed=derive_seed(seed, "session", name, "drift"), **factors,
-    )  # fmt: skip
+        name=name,
+        season=season,
+        date=date,
+        foliage=SEASON_FOLIAGE[season] if foliage is None else foliage,
+        snow=factors.pop("snow", SEASON_SNOW[season]),
+        season_seed=derive_seed(seed, "season", season),
+        objects_seed=derive_seed(seed, "session", name, "objects"),
+        drift_seed=derive_seed(seed, "session", name, "drift"),
+        **factors,
+    )
 
 
 def default_sessions(seed: int) -> tuple[SessionSpec, ...]:

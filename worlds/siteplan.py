@@ -55,8 +55,15 @@ class SitePlan:
         r, c = self.raster.index(x, y)
         return float(self.outer[r, c])
 
-    def disk_ok(self, x: float, y: float, r: float, min_outer: float | None = None,
-                min_kerb: float | None = None, avoid_built: float = 0.0) -> bool:
+    def disk_ok(
+        self,
+        x: float,
+        y: float,
+        r: float,
+        min_outer: float | None = None,
+        min_kerb: float | None = None,
+        avoid_built: float = 0.0,
+    ) -> bool:
         """Whether a disc of radius ``r`` is inside the world, free, and clear of the roads."""
         if not self.inside(x, y, r):
             return False

@@ -97,10 +97,19 @@ def generate_streets(config: WorldConfig, rng: np.random.Generator) -> tuple[tup
 
     # Diagonals across blocks whose four sides all exist.
     blocks = [(i, j) for i in range(nx - 1) for j in range(ny - 1)]
-    full = [b for b in blocks if all(
-        e in edges for e in ((idx[b], idx[(b[0] + 1, b[1])]), (idx[b], idx[(b[0], b[1] + 1)]),
-                             (idx[(b[0] + 1, b[1])], idx[(b[0] + 1, b[1] + 1)]),
-                             (idx[(b[0], b[1] + 1)], idx[(b[0] + 1, b[1] + 1)])))]  # fmt: skip
+    full = [
+        b
+        for b in blocks
+        if all(
+            e in edges
+            for e in (
+                (idx[b], idx[(b[0] + 1, b[1])]),
+                (idx[b], idx[(b[0], b[1] + 1)]),
+                (idx[(b[0] + 1, b[1])], idx[(b[0] + 1, b[1] + 1)]),
+                (idx[(b[0], b[1] + 1)], idx[(b[0] + 1, b[1] + 1)]),
+            )
+        )
+    ]
     diag_blocks: set[tuple[int, int]] = set()
     for k in rng.permutation(len(full))[: config.diagonal_count]:
         diag_blocks.add(full[k])
@@ -133,7 +142,9 @@ def generate_streets(config: WorldConfig, rng: np.random.Generator) -> tuple[tup
             pts = (1 - t) ** 2 * pa + 2 * (1 - t) * t * ctrl + t**2 * pb
         roads.append(_road(a, b, pts, width, config.sidewalk_width, kind))
     for a, b in diag_edges:
-        roads.append(_road(a, b, np.array([nodes_xy[a], nodes_xy[b]]), config.road_width, config.sidewalk_width, "minor"))
+        roads.append(
+            _road(a, b, np.array([nodes_xy[a], nodes_xy[b]]), config.road_width, config.sidewalk_width, "minor")
+        )
 
     # Dead ends: outward stubs from ring nodes, ending in a turning circle.
     nodes = [Node(_r3(p[0]), _r3(p[1]), "junction") for p in nodes_xy]
@@ -156,8 +167,16 @@ def generate_streets(config: WorldConfig, rng: np.random.Generator) -> tuple[tup
             picked.append(n)
             end = nodes_xy[n] + d * stub_len
             nodes.append(Node(_r3(end[0]), _r3(end[1]), "dead_end", _r3(turn_r)))
-            roads.append(_road(n, len(nodes) - 1, np.array([nodes_xy[n], end]), config.road_width,
-                               config.sidewalk_width, "dead_end"))  # fmt: skip
+            roads.append(
+                _road(
+                    n,
+                    len(nodes) - 1,
+                    np.array([nodes_xy[n], end]),
+                    config.road_width,
+                    config.sidewalk_width,
+                    "dead_end",
+                )
+            )
     return tuple(nodes), tuple(roads)
 
 

@@ -58,8 +58,11 @@ def session_track(world, session_name: str, step: float = 1.0) -> Track:
     n1 = len(pts) + 2
     rng = np.random.default_rng(spec.drift_seed)
     grid = np.arange(n1, dtype=np.float64)
-    lat = np.clip(spec.lateral_drift_std * smooth_noise(n1, spec.drift_length, rng),
-                  -spec.lateral_drift_max, spec.lateral_drift_max)  # fmt: skip
+    lat = np.clip(
+        spec.lateral_drift_std * smooth_noise(n1, spec.drift_length, rng),
+        -spec.lateral_drift_max,
+        spec.lateral_drift_max,
+    )
     yaw_j = spec.heading_jitter * smooth_noise(n1, 3.0, rng)
     h_j = spec.camera_height_jitter * smooth_noise(n1, 5.0, rng)
     p_j = spec.camera_pitch_jitter * smooth_noise(n1, 3.0, rng)
@@ -70,6 +73,9 @@ def session_track(world, session_name: str, step: float = 1.0) -> Track:
     dlat = np.interp(along_m, grid, np.gradient(lat))
     yaw = heading + np.arctan(dlat) + np.interp(along_m, grid, yaw_j)
     return Track(
-        along_m=along_m, xy=pos, heading=np.arctan2(np.sin(yaw), np.cos(yaw)),
-        height=spec.camera_height + np.interp(along_m, grid, h_j), pitch=spec.camera_pitch + np.interp(along_m, grid, p_j),
-    )  # fmt: skip
+        along_m=along_m,
+        xy=pos,
+        heading=np.arctan2(np.sin(yaw), np.cos(yaw)),
+        height=spec.camera_height + np.interp(along_m, grid, h_j),
+        pitch=spec.camera_pitch + np.interp(along_m, grid, p_j),
+    )

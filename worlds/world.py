@@ -57,8 +57,19 @@ def generate_layout(config: WorldConfig, seed: int) -> Layout:
     walls, fences = place_barriers(roads, plan, config, factor_rng(seed, "layout", "barriers"))
     benches = place_benches(roads, plan, config, factor_rng(seed, "layout", "benches"))
     patches = place_patches(plan, config, factor_rng(seed, "layout", "patches"))
-    return Layout(nodes, roads, tuple(paths), tuple(buildings), tuple(trees), tuple(poles), tuple(signs),
-                  tuple(walls), tuple(fences), tuple(benches), tuple(patches))  # fmt: skip
+    return Layout(
+        nodes,
+        roads,
+        tuple(paths),
+        tuple(buildings),
+        tuple(trees),
+        tuple(poles),
+        tuple(signs),
+        tuple(walls),
+        tuple(fences),
+        tuple(benches),
+        tuple(patches),
+    )
 
 
 def generate_world(config: WorldConfig, seed: int, sessions: tuple[SessionSpec, ...] | None = None) -> World:

@@ -29,8 +29,7 @@ def add_parser(subparsers) -> None:
     p = subparsers.add_parser("classify", help="classify a session's frames with a trained model")
     p.add_argument("--model", required=True, help="model folder written by `s3g train`")
     p.add_argument("--data", required=True, help="dataset root (NCLT layout)")
-    p.add_argument("--session", required=True, action="append",
-                   help="session to classify (repeat for several)")  # fmt: skip
+    p.add_argument("--session", required=True, action="append", help="session to classify (repeat for several)")
     p.add_argument("--out", default=None, help="predictions CSV (one session) or folder (several)")
     p.add_argument("--labels-root", default=None)
     p.add_argument("--cache-dir", default=None)
@@ -56,8 +55,14 @@ def run(args: argparse.Namespace) -> int:
     clf, grid, cfg = load_model(args.model)
     merge = cfg.get("merge", True)
     for session in args.session:
-        ds = build_graph_dataset(args.data, session, merge=merge, labels_root=args.labels_root,
-                                 cache_dir=args.cache_dir, progress=args.progress)  # fmt: skip
+        ds = build_graph_dataset(
+            args.data,
+            session,
+            merge=merge,
+            labels_root=args.labels_root,
+            cache_dir=args.cache_dir,
+            progress=args.progress,
+        )
         labels = ds.labels(grid)
         items = list(ds.items)
         scores = np.concatenate(
@@ -75,10 +80,18 @@ def run(args: argparse.Namespace) -> int:
             pred = scores.argmax(axis=1) if len(items) else np.zeros(0, np.int64)
             poses = ds.poses
             rows = [
-                (int(ds.items[i].utime), f"{poses[i, 0]:.3f}", f"{poses[i, 1]:.3f}", int(labels[i]), int(pred[i]),
-                 int(ranks[i]), f"{scores[i, labels[i]]:.6g}", f"{scores[i, pred[i]]:.6g}")
+                (
+                    int(ds.items[i].utime),
+                    f"{poses[i, 0]:.3f}",
+                    f"{poses[i, 1]:.3f}",
+                    int(labels[i]),
+                    int(pred[i]),
+                    int(ranks[i]),
+                    f"{scores[i, labels[i]]:.6g}",
+                    f"{scores[i, pred[i]]:.6g}",
+                )
                 for i in range(len(items))
-            ]  # fmt: skip
+            ]
             _write_csv(out, rows)
             print(f"predictions -> {out}")
     return 0

@@ -25,16 +25,24 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub) -> None:
     """Register ``s3g demo``."""
-    p = sub.add_parser("demo", help="synthetic campus -> render -> train -> evaluate -> report",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p = sub.add_parser(
+        "demo",
+        help="synthetic campus -> render -> train -> evaluate -> report",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--out", type=Path, default=Path("results/demo"), help="output folder (default: %(default)s)")
     p.add_argument("--preset", default=None, help="quick | campus-small (default) | campus")
     p.add_argument("--quick", action="store_true", help="CI smoke run: the 'quick' preset (tiny world)")
     p.add_argument("--config", type=Path, default=None, help="TOML/JSON config over the preset")
     p.add_argument("--seed", type=int, default=None, help="root seed (overrides the config)")
     p.add_argument("--episodes", type=int, default=None, help="episodes per pair (overrides the config)")
-    p.add_argument("--workers", type=int, default=None,
-                   help="worker processes for rendering and the big stages (default: CPU cores)")
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="worker processes for rendering and the big stages (default: CPU cores)",
+    )
     p.add_argument("--cache", type=Path, default=None, help="stage cache (default: OUT/cache)")
     p.add_argument("--fresh", action="store_true", help="ignore cached stages")
     p.add_argument("--quiet", action="store_true", help="no progress display")
@@ -60,9 +68,18 @@ def run(args: argparse.Namespace) -> int:
         raise OSError(f"--out {out}: exists and is not a folder")
     pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=8)
     world, root, wkey = render_world(cfg, pipe)
-    src = DataSource("synthetic", root, None, {r: r for r in cfg.sessions},
-                     {"world_preset": cfg.world_preset, "world_seed": cfg.seed, "world_sha256_16": wkey,
-                      "render_size": list(cfg.render_size)})  # fmt: skip
+    src = DataSource(
+        "synthetic",
+        root,
+        None,
+        {r: r for r in cfg.sessions},
+        {
+            "world_preset": cfg.world_preset,
+            "world_seed": cfg.seed,
+            "world_sha256_16": wkey,
+            "render_size": list(cfg.render_size),
+        },
+    )
     exp = Experiment(src, cfg, pipe).run()
     (out / "plots").mkdir(parents=True, exist_ok=True)
     tracks = {name: session_track(world, name, step=cfg.render_step_m) for name in cfg.sessions}

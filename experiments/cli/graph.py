@@ -25,8 +25,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("labels", type=Path, metavar="LABELS.png", help="8-bit label PNG (trainIds, 255 = void)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--no-merge", action="store_true", help="only noise removal (< t(100) px), no region merging")
-    mode.add_argument("--absorb", action="store_true",
-                      help="merge small regions into their longest-boundary neighbour instead of eliminating them")  # fmt: skip
+    mode.add_argument(
+        "--absorb",
+        action="store_true",
+        help="merge small regions into their longest-boundary neighbour instead of eliminating them",
+    )
     p.add_argument("--labelids", action="store_true", help="the PNG holds Cityscapes labelIds, not trainIds")
     p.add_argument("--overlay", type=Path, metavar="OUT.png", help="also draw the graph over the colourised labels")
     p.set_defaults(func=run)
@@ -46,8 +49,13 @@ def graph_to_json(graph: SceneGraph) -> dict:
         for k in range(graph.num_nodes)
     ]
     edges = [[int(i), int(j), int(a)] for (i, j), a in zip(graph.edge_index.T, graph.edge_attr, strict=True)]
-    return {"width": graph.width, "height": graph.height, "nodes": nodes, "edges": edges,
-            "bits": bit_costs(graph).as_dict()}  # fmt: skip
+    return {
+        "width": graph.width,
+        "height": graph.height,
+        "nodes": nodes,
+        "edges": edges,
+        "bits": bit_costs(graph).as_dict(),
+    }
 
 
 def run(args: argparse.Namespace) -> int:

@@ -32,13 +32,20 @@ _IMAGE_EXTS = (".tiff", ".tif", ".png")
 
 def add_parser(sub) -> None:
     """Register ``s3g nclt``."""
-    p = sub.add_parser("nclt", help="run the cross-season protocol on real NCLT sessions",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p = sub.add_parser(
+        "nclt",
+        help="run the cross-season protocol on real NCLT sessions",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--root", required=True, type=Path, help="NCLT root (ground_truth/, images/)")
     p.add_argument("--labels", required=True, type=Path, help="label root mirroring images/ (trainId PNGs)")
     p.add_argument("--out", required=True, type=Path, help="output folder")
-    p.add_argument("--sessions", default=",".join(DEFAULT_SESSIONS),
-                   help="comma-separated dates in season-code order (default: %(default)s)")  # fmt: skip
+    p.add_argument(
+        "--sessions",
+        default=",".join(DEFAULT_SESSIONS),
+        help="comma-separated dates in season-code order (default: %(default)s)",
+    )
     p.add_argument("--preset", default="campus", help="protocol preset (default: %(default)s)")
     p.add_argument("--config", type=Path, default=None, help="TOML/JSON config over the preset")
     p.add_argument("--episodes", type=int, default=None, help="episodes per pair (overrides the config)")

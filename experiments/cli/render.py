@@ -37,26 +37,60 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "output does not depend on --workers. The default camera is NCLT Cam5 at half scale.",
     )
     p.add_argument("--world", type=Path, required=True, metavar="FILE", help="world.json from `s3g world`")
-    p.add_argument("--sessions", default=None, metavar="A,B,..",
-                   help="comma-separated session names (default: every session of the world)")
+    p.add_argument(
+        "--sessions",
+        default=None,
+        metavar="A,B,..",
+        help="comma-separated session names (default: every session of the world)",
+    )
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="dataset folder (created or resumed)")
-    p.add_argument("--size", type=parse_size, default=(616, 808), metavar="WxH",
-                   help="image width x height, px (default 616x808, NCLT Cam5 at half scale)")
+    p.add_argument(
+        "--size",
+        type=parse_size,
+        default=(616, 808),
+        metavar="WxH",
+        help="image width x height, px (default 616x808, NCLT Cam5 at half scale)",
+    )
     cam = p.add_mutually_exclusive_group()
-    cam.add_argument("--focal", type=float, default=None, metavar="PX",
-                     help="focal length, px (default 199.7 at 808 px height, scaled with --size)")
+    cam.add_argument(
+        "--focal",
+        type=float,
+        default=None,
+        metavar="PX",
+        help="focal length, px (default 199.7 at 808 px height, scaled with --size)",
+    )
     cam.add_argument("--fov", type=float, default=None, metavar="DEG", help="vertical field of view, degrees")
-    p.add_argument("--height", type=float, default=None, metavar="M",
-                   help="camera height above ground, m (default: the session's, 1.5 m)")
-    p.add_argument("--pitch", type=float, default=None, metavar="DEG",
-                   help="camera pitch, degrees, positive up (default: the session's)")
-    p.add_argument("--far", type=float, default=250.0, metavar="M",
-                   help="draw distance for standing objects, m (default 250; the ground reaches the horizon)")
+    p.add_argument(
+        "--height",
+        type=float,
+        default=None,
+        metavar="M",
+        help="camera height above ground, m (default: the session's, 1.5 m)",
+    )
+    p.add_argument(
+        "--pitch",
+        type=float,
+        default=None,
+        metavar="DEG",
+        help="camera pitch, degrees, positive up (default: the session's)",
+    )
+    p.add_argument(
+        "--far",
+        type=float,
+        default=250.0,
+        metavar="M",
+        help="draw distance for standing objects, m (default 250; the ground reaches the horizon)",
+    )
     p.add_argument("--step", type=float, default=1.0, metavar="M", help="frame spacing along the route (1.0 m)")
     p.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes (default: CPU cores)")
     p.add_argument("--scheduler", default=None, metavar="SPEC", help=SCHEDULER_HELP)
-    p.add_argument("--chunk-frames", type=int, default=None, metavar="N",
-                   help="consecutive frames per task (default 16: one to a few seconds at 616x808)")
+    p.add_argument(
+        "--chunk-frames",
+        type=int,
+        default=None,
+        metavar="N",
+        help="consecutive frames per task (default 16: one to a few seconds at 616x808)",
+    )
     p.add_argument("--depth", action="store_true", help="also write 16-bit depth PNGs in millimetres")
     p.add_argument("--egl", action="store_true", help="render with pybullet's EGL plugin (default TinyRenderer)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -104,13 +138,26 @@ def run(args: argparse.Namespace) -> int:
     chunk = {} if args.chunk_frames is None else {"chunk_frames": args.chunk_frames}
     executor = _executor(args)
     try:
-        summary = render_dataset(args.world, sessions, args.out, camera=camera, step=args.step,
-                                 workers=args.workers, depth=args.depth, egl=args.egl, executor=executor,
-                                 progress=not args.no_progress, **chunk)  # fmt: skip
+        summary = render_dataset(
+            args.world,
+            sessions,
+            args.out,
+            camera=camera,
+            step=args.step,
+            workers=args.workers,
+            depth=args.depth,
+            egl=args.egl,
+            executor=executor,
+            progress=not args.no_progress,
+            **chunk,
+        )
     finally:
         if executor is not None:
             executor.close()
     frames = ", ".join(f"{k} {v}" for k, v in summary.frames.items())
-    print(f"{summary.root}: {sum(summary.frames.values())} frames ({frames}); rendered {summary.rendered} now; "
-          f"content sha256 {summary.content_sha256[:16]}", file=sys.stdout)  # fmt: skip
+    print(
+        f"{summary.root}: {sum(summary.frames.values())} frames ({frames}); rendered {summary.rendered} now; "
+        f"content sha256 {summary.content_sha256[:16]}",
+        file=sys.stdout,
+    )
     return 0

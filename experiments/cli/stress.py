@@ -39,22 +39,37 @@ __all__ = ["add_parser", "run", "parse_pairs"]
 
 def add_parser(sub) -> None:
     """Register ``s3g stress``."""
-    p = sub.add_parser("stress", help="stress sweeps: occlusion, viewpoint drift, segmentation noise",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p = sub.add_parser(
+        "stress",
+        help="stress sweeps: occlusion, viewpoint drift, segmentation noise",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("suite", metavar="SUITE", help="occlusion, drift or segnoise")
     p.add_argument("--preset", default="campus-small", help="experiment preset: quick, campus-small, campus")
     p.add_argument("--config", type=Path, default=None, help="TOML/JSON experiment config over the preset")
     p.add_argument("--levels", default="0,0.25,0.5,0.75,1", help="comma-separated levels (default: %(default)s)")
     p.add_argument("--out", required=True, type=Path, help="output folder")
     p.add_argument("--cache", type=Path, default=None, help="stage cache, e.g. an s3g demo cache (default: OUT/cache)")
-    p.add_argument("--pairs", default="SU:AU", help="map:test pairs, e.g. WI:SP,SU:AU; tests are stressed (default: %(default)s)")
+    p.add_argument(
+        "--pairs", default="SU:AU", help="map:test pairs, e.g. WI:SP,SU:AU; tests are stressed (default: %(default)s)"
+    )
     p.add_argument("--feature", default="brs", help="graph features of the curves: brs or s (default: brs)")
     p.add_argument("--no-merge", action="store_true", help="curves without region merging")
-    p.add_argument("--factor", default="all", help="drift component: all, lateral, heading, height or pitch (default: all)")
-    p.add_argument("--occ-density", type=float, default=60.0,
-                   help="occluders per 100 m of route at level 1 (default 60; at most 66.7, every slot filled)")
-    p.add_argument("--lead-vehicle", action="store_true",
-                   help="occlusion: also a car driving ahead, 20 m (level 0+) to 4 m (level 1) from the camera")
+    p.add_argument(
+        "--factor", default="all", help="drift component: all, lateral, heading, height or pitch (default: all)"
+    )
+    p.add_argument(
+        "--occ-density",
+        type=float,
+        default=60.0,
+        help="occluders per 100 m of route at level 1 (default 60; at most 66.7, every slot filled)",
+    )
+    p.add_argument(
+        "--lead-vehicle",
+        action="store_true",
+        help="occlusion: also a car driving ahead, 20 m (level 0+) to 4 m (level 1) from the camera",
+    )
     p.add_argument("--segmenter", default=None, help="TorchScript file or module:function, RGB -> trainIds")
     p.add_argument("--confusion", type=Path, default=None, help="JSON per-season confusion matrix for segnoise")
     p.add_argument("--episodes", type=int, default=None, help="episodes per pair (overrides the config)")
@@ -105,10 +120,20 @@ def run(args: argparse.Namespace) -> int:
         raise StressError(f"--segmenter: only the segnoise suite runs a segmenter, not {args.suite}")
     if args.confusion is not None and not args.confusion.is_file():
         raise StressError(f"--confusion {args.confusion}: file not found")
-    cfg = StressConfig(suite=args.suite, levels=levels, pairs=parse_pairs(args.pairs), feature=args.feature,
-                       merge=not args.no_merge, occ_density=args.occ_density, lead_vehicle=args.lead_vehicle, drift_factor=args.factor,
-                       confusion=str(args.confusion) if args.confusion else None, segmenter=args.segmenter,
-                       workers=args.workers, max_frames=max(0, args.max_frames))  # fmt: skip
+    cfg = StressConfig(
+        suite=args.suite,
+        levels=levels,
+        pairs=parse_pairs(args.pairs),
+        feature=args.feature,
+        merge=not args.no_merge,
+        occ_density=args.occ_density,
+        lead_vehicle=args.lead_vehicle,
+        drift_factor=args.factor,
+        confusion=str(args.confusion) if args.confusion else None,
+        segmenter=args.segmenter,
+        workers=args.workers,
+        max_frames=max(0, args.max_frames),
+    )
     if args.feature not in ("brs", "s"):
         raise StressError(f"--feature: expected brs or s, got {args.feature!r}")
     for s in {s for p in cfg.pairs for s in p}:

@@ -30,12 +30,20 @@ def add_parser(subparsers) -> None:
     p.add_argument("--data", required=True, help="dataset root (NCLT layout)")
     p.add_argument("--session", required=True, help="training session name")
     p.add_argument("--out", required=True, help="model folder to write (model.pt + config.json)")
-    p.add_argument("--method", choices=("gcn", "knn", "nbnn"), default="gcn",
-                   help="gcn (default), or a baseline: knn over code histograms, nbnn over node features")
+    p.add_argument(
+        "--method",
+        choices=("gcn", "knn", "nbnn"),
+        default="gcn",
+        help="gcn (default), or a baseline: knn over code histograms, nbnn over node features",
+    )
     p.add_argument("--k", type=int, default=5, help="kNN: neighbours that vote (default 5)")
     p.add_argument("--features", choices=FEATURE_MODES, default="brs", help="node features (default brs)")
-    p.add_argument("--edges", action=argparse.BooleanOptionalAction, default=False,
-                   help="edge-aware GCN conditioned on the 3-bit edge codes (default: nodes only)")
+    p.add_argument(
+        "--edges",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="edge-aware GCN conditioned on the 3-bit edge codes (default: nodes only)",
+    )
     p.add_argument("--no-merge", dest="merge", action="store_false", help="build graphs without region merging")
     p.add_argument("--labels-root", default=None, help="label folder mirroring images/ (real NCLT)")
     p.add_argument("--cache-dir", default=None, help="graph cache folder (default DATA/cache/graphs)")
@@ -60,29 +68,49 @@ def run(args: argparse.Namespace) -> int:
     if args.threads > 0:
         torch.set_num_threads(args.threads)
     torch.manual_seed(args.seed)  # the one global seed; train_gcn also uses its own generator
-    ds = build_graph_dataset(args.data, args.session, merge=args.merge, labels_root=args.labels_root,
-                             cache_dir=args.cache_dir, progress=args.progress)  # fmt: skip
+    ds = build_graph_dataset(
+        args.data,
+        args.session,
+        merge=args.merge,
+        labels_root=args.labels_root,
+        cache_dir=args.cache_dir,
+        progress=args.progress,
+    )
     grid = PlaceGrid.from_poses(ds.poses[:, :2], nx=args.grid[0], ny=args.grid[1])
     labels = ds.labels(grid)
     visited = int(len(set(labels.tolist())))
-    base = {"merge": args.merge, "seed": args.seed,
-            "train": {"data": str(args.data), "session": args.session, "frames": len(ds), "visited_classes": visited}}
+    base = {
+        "merge": args.merge,
+        "seed": args.seed,
+        "train": {"data": str(args.data), "session": args.session, "frames": len(ds), "visited_classes": visited},
+    }
     if args.method != "gcn":
         if args.method == "knn":
             clf = KNNClassifier.fit(ds.items, labels, grid.num_classes, k=args.k)
         else:
             clf = NBNNClassifier.fit(ds.items, labels, grid.num_classes, features=args.features)
         out = save_model(args.out, clf, grid, base)
-        print(f"fitted {args.method} map on {args.session}: {len(ds)} frames, {visited}/{grid.num_classes} "
-              f"classes visited -> {out}")
+        print(
+            f"fitted {args.method} map on {args.session}: {len(ds)} frames, {visited}/{grid.num_classes} "
+            f"classes visited -> {out}"
+        )
         return 0
-    mc = GCNConfig(features=args.features, edges=args.edges, num_classes=grid.num_classes,
-                   num_layers=args.layers, hidden_channels=args.hidden, num_bases=args.bases)  # fmt: skip
+    mc = GCNConfig(
+        features=args.features,
+        edges=args.edges,
+        num_classes=grid.num_classes,
+        num_layers=args.layers,
+        hidden_channels=args.hidden,
+        num_bases=args.bases,
+    )
     tc = TrainConfig(epochs=args.epochs, batch_size=args.batch_size, lr=args.lr, patience=args.patience)
     res = train_gcn(ds.items, labels, mc, tc, seed=args.seed, progress=args.progress)
     last = res.history[res.best_epoch - 1]
-    extra = {**base, "hyperparameters": asdict(tc),
-             "result": {"best_epoch": res.best_epoch, "epochs_run": len(res.history), **last}}  # fmt: skip
+    extra = {
+        **base,
+        "hyperparameters": asdict(tc),
+        "result": {"best_epoch": res.best_epoch, "epochs_run": len(res.history), **last},
+    }
     out = save_model(args.out, res.classifier, grid, extra)
     print(
         f"trained {args.features}{'+edges' if args.edges else ''} on {args.session}: {len(ds)} frames, "

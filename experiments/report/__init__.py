@@ -16,14 +16,15 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from experiments.report.map_plot import plot_world_map
+    from experiments.report.markdown import report_markdown
     from experiments.report.overlay import draw_overlay
-    from experiments.report.results import build_results, report_markdown, write_outputs
+    from experiments.report.results import build_results, write_outputs
 
-__all__ = ["build_results", "report_markdown", "write_outputs", "plot_world_map", "draw_overlay"]  # fmt: skip
+__all__ = ["build_results", "report_markdown", "write_outputs", "plot_world_map", "draw_overlay"]
 
 _WHERE = {
     "build_results": "experiments.report.results",
-    "report_markdown": "experiments.report.results",
+    "report_markdown": "experiments.report.markdown",
     "write_outputs": "experiments.report.results",
     "plot_world_map": "experiments.report.map_plot",
     "draw_overlay": "experiments.report.overlay",

@@ -37,9 +37,11 @@ def graph_stats(exp) -> dict:
         n = [it.graph.num_nodes for r in exp.seasons for it in exp.datasets[(r, merge)].items]
         e = [it.graph.num_edges for r in exp.seasons for it in exp.datasets[(r, merge)].items]
         out["merge" if merge else "no_merge"] = {
-            "nodes_mean": round(float(np.mean(n)), 3), "nodes_std": round(float(np.std(n)), 3),
-            "edges_mean": round(float(np.mean(e)), 3), "graphs": len(n),
-        }  # fmt: skip
+            "nodes_mean": round(float(np.mean(n)), 3),
+            "nodes_std": round(float(np.std(n)), 3),
+            "edges_mean": round(float(np.mean(e)), 3),
+            "graphs": len(n),
+        }
     return out
 
 
@@ -82,8 +84,14 @@ def speed_figures(exp, n: int = 100) -> dict:
         for feature in ("brs", "s"):
             rec[f"gcn_{feature}_ms"] = round(time_classifier(exp.models[(feature, merge, True)], items), 4)
             for method in ("knn", "nbnn"):
-                clf = fit_baseline(method, feature, exp.datasets[(mapr, merge)].items, exp.tables[mapr].place,
-                                   exp.grid.num_classes, exp.cfg.knn_k)  # fmt: skip
+                clf = fit_baseline(
+                    method,
+                    feature,
+                    exp.datasets[(mapr, merge)].items,
+                    exp.tables[mapr].place,
+                    exp.grid.num_classes,
+                    exp.cfg.knn_k,
+                )
                 rec[f"{method}_{feature}_ms"] = round(time_classifier(clf, items), 4)
         rec["frames"] = len(items)
         rec["image_size"] = [int(images[0].shape[1]), int(images[0].shape[0])] if images else None

@@ -34,8 +34,9 @@ def _rect_corners(cx, cy, ha, hb, yaw) -> np.ndarray:
     return loc @ np.array([[c, s], [-s, c]]) + (cx, cy)
 
 
-def plot_world_map(world, path: str | Path, tracks: Mapping[str, object] | None = None,
-                   title: str | None = None, dpi: int = 150) -> Path:
+def plot_world_map(
+    world, path: str | Path, tracks: Mapping[str, object] | None = None, title: str | None = None, dpi: int = 150
+) -> Path:
     """Draw ``world`` from above with ``tracks`` (session name -> Track-like with ``xy``) and save a PNG.
 
     Args:
@@ -68,8 +69,16 @@ def plot_world_map(world, path: str | Path, tracks: Mapping[str, object] | None 
     for kind, colour in (("deciduous", "#3f8f2f"), ("evergreen", "#1d5a2a")):
         t = np.array([(tr.x, tr.y, tr.crown_radius) for tr in lay.trees if tr.kind == kind]).reshape(-1, 3)
         if len(t):
-            ax.scatter(t[:, 1], t[:, 0], s=(t[:, 2] * 2 * 0.8 * 72 * 8 / sy) ** 2, c=colour, alpha=0.75,
-                       linewidths=0, zorder=3, label=f"{kind} tree")  # fmt: skip
+            ax.scatter(
+                t[:, 1],
+                t[:, 0],
+                s=(t[:, 2] * 2 * 0.8 * 72 * 8 / sy) ** 2,
+                c=colour,
+                alpha=0.75,
+                linewidths=0,
+                zorder=3,
+                label=f"{kind} tree",
+            )
     for w in lay.walls + lay.fences:
         p = np.asarray(w.points)
         ax.plot(p[:, 1], p[:, 0], color="#8b5a2b" if w.kind == "wall" else "#555555", lw=0.8, zorder=3)
@@ -83,8 +92,15 @@ def plot_world_map(world, path: str | Path, tracks: Mapping[str, object] | None 
         cycle = plt.get_cmap("tab10")
         for i, (name, tr) in enumerate(tracks.items()):
             xy = np.asarray(tr.xy)
-            ax.plot(xy[:, 1], xy[:, 0], lw=1.0, alpha=0.85, zorder=5 + i * 0.01,
-                    color=SESSION_COLOURS.get(name, cycle(i % 10)), label=f"{name} route")  # fmt: skip
+            ax.plot(
+                xy[:, 1],
+                xy[:, 0],
+                lw=1.0,
+                alpha=0.85,
+                zorder=5 + i * 0.01,
+                color=SESSION_COLOURS.get(name, cycle(i % 10)),
+                label=f"{name} route",
+            )
         r0 = np.asarray(world.route.points[0])
         ax.plot(r0[1], r0[0], "k*", ms=9, zorder=6, label="start")
     ax.set_xlabel("y  (m, towards west ←)")

@@ -43,8 +43,16 @@ def draw_overlay(train_ids: np.ndarray, graph: SceneGraph) -> np.ndarray:
         colour = tuple(int(c) for c in CATEGORY_PALETTE[graph.category[k]])
         cv2.circle(rgb, (x, y), radius + thick, (255, 255, 255), -1, cv2.LINE_AA)
         cv2.circle(rgb, (x, y), radius, colour, -1, cv2.LINE_AA)
-        cv2.putText(rgb, str(k), (x + radius + 2, y - radius), cv2.FONT_HERSHEY_SIMPLEX,
-                    0.35 * scale, (255, 255, 255), max(1, thick // 2), cv2.LINE_AA)  # fmt: skip
+        cv2.putText(
+            rgb,
+            str(k),
+            (x + radius + 2, y - radius),
+            cv2.FONT_HERSHEY_SIMPLEX,
+            0.35 * scale,
+            (255, 255, 255),
+            max(1, thick // 2),
+            cv2.LINE_AA,
+        )
     return rgb
 
 

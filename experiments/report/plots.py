@@ -27,8 +27,14 @@ from experiments.run.protocol import make_env  # noqa: E402
 from s3g.datasets import load_session  # noqa: E402
 from s3g.label_io import read_label_png  # noqa: E402
 
-__all__ = ["plot_routes", "plot_top1_vs_viewpoint", "plot_overlays", "plot_planned_moves", "plot_confusion",
-           "save_figure"]
+__all__ = [
+    "plot_routes",
+    "plot_top1_vs_viewpoint",
+    "plot_overlays",
+    "plot_planned_moves",
+    "plot_confusion",
+    "save_figure",
+]
 
 _METHOD = {"gcn": "GCN", "knn": "kNN", "nbnn": "NBNN"}
 
@@ -66,10 +72,17 @@ def plot_top1_vs_viewpoint(res: dict, path: Path, feature: str = "brs", merge: b
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), sharey=True)
     for ax, meth in zip(axes, ("gcn", "knn", "nbnn"), strict=True):
         for mode, style in (("vpr", "o--"), ("vpr+vp", "s-")):
-            c = next(c for c in cells if c["method"] == meth and c["mode"] == mode and c["feature"] == feature
-                     and c["merge"] == merge)  # fmt: skip
-            ax.plot(np.arange(len(c["by_viewpoint_pct"])), c["by_viewpoint_pct"], style,
-                    label=f"{'VPR+VP' if mode == 'vpr+vp' else 'VPR'} (mean {c['top1_pct']:.1f})")  # fmt: skip
+            c = next(
+                c
+                for c in cells
+                if c["method"] == meth and c["mode"] == mode and c["feature"] == feature and c["merge"] == merge
+            )
+            ax.plot(
+                np.arange(len(c["by_viewpoint_pct"])),
+                c["by_viewpoint_pct"],
+                style,
+                label=f"{'VPR+VP' if mode == 'vpr+vp' else 'VPR'} (mean {c['top1_pct']:.1f})",
+            )
         ax.set_title(f"{_METHOD[meth]}, {feature.upper()}, {'merge' if merge else 'no merge'}")
         ax.set_xlabel("viewpoint index")
         ax.grid(alpha=0.3)
@@ -133,8 +146,9 @@ def plot_planned_moves(exp, path: Path, examples: int = 3, feature: str = "brs")
             a = planner.predict(obs)
             before = info
             obs, _, term, trunc, info = env.step(a)
-            moves.append((before["top1"] != before["true_place"] and info["top1"] == info["true_place"],
-                          a + 1, before, info))  # fmt: skip
+            moves.append(
+                (before["top1"] != before["true_place"] and info["top1"] == info["true_place"], a + 1, before, info)
+            )
             done = term or trunc
     moves.sort(key=lambda mv: not mv[0])  # stable: fixing moves first, then in episode order
     frames = _frames(exp, t)
@@ -165,8 +179,9 @@ def plot_confusion(res: dict, path: Path) -> Path:
         im = ax.imshow(mat, vmin=0, vmax=100, cmap="viridis")
         for i in range(len(seasons)):
             for j in range(len(seasons)):
-                ax.text(j, i, f"{mat[i, j]:.0f}", ha="center", va="center", color="w" if mat[i, j] < 60 else "k",
-                        fontsize=8)  # fmt: skip
+                ax.text(
+                    j, i, f"{mat[i, j]:.0f}", ha="center", va="center", color="w" if mat[i, j] < 60 else "k", fontsize=8
+                )
         ax.set_xticks(range(len(seasons)), seasons)
         ax.set_yticks(range(len(seasons)), seasons)
         ax.set_xlabel("query season")

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from common.seeds import derive_seed
+from experiments.report.markdown import report_markdown
 from experiments.report.tables import PAPER
 from experiments.run.experiment import GCN_SPECS, METHODS, TABLE_A_COMBOS, Experiment
 from experiments.run.protocol import pair_name, summarize_cell
@@ -33,8 +34,17 @@ _PASSIVE_DESC = {
 def software_versions() -> dict[str, str]:
     """Python and the versions of the packages the results depend on."""
     out = {"python": platform.python_version()}
-    for pkg in ("numpy", "scipy", "torch", "opencv-python-headless", "gymnasium", "trimesh", "pybullet",
-                "matplotlib", "s3g-testbed"):  # fmt: skip
+    for pkg in (
+        "numpy",
+        "scipy",
+        "torch",
+        "opencv-python-headless",
+        "gymnasium",
+        "trimesh",
+        "pybullet",
+        "matplotlib",
+        "s3g-testbed",
+    ):
         try:
             out[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:
@@ -53,8 +63,17 @@ def _single_view(exp: Experiment) -> list[dict]:
     for key in sorted(exp.scores):
         meth, f, mg, e, db, q = key.split("|")
         top1 = topk_accuracy(exp.scores[key], exp.tables[q].place, k=1)
-        out.append({"method": meth, "feature": f, "merge": mg == "1", "edges": e == "1", "db": db, "query": q,
-                    "top1_pct": round(100 * top1, 3)})  # fmt: skip
+        out.append(
+            {
+                "method": meth,
+                "feature": f,
+                "merge": mg == "1",
+                "edges": e == "1",
+                "db": db,
+                "query": q,
+                "top1_pct": round(100 * top1, 3),
+            }
+        )
     return out
 
 
@@ -78,37 +97,72 @@ def build_results(exp: Experiment, *, graph_stats: dict, bit_stats: dict) -> dic
             e = meth == "gcn"
             for mode, pol in (("vpr", passive), ("vpr+vp", "nnql")):
                 cell = _cell(exp, meth, f, mg, e, pol, (meth, f, int(mg), pol))
-                table_a.append({"method": meth, "mode": mode, "feature": f, "merge": mg, "edges": e,
-                                "policy": pol, **cell})  # fmt: skip
+                table_a.append(
+                    {"method": meth, "mode": mode, "feature": f, "merge": mg, "edges": e, "policy": pol, **cell}
+                )
             other = "fixed" if passive == "random" else "random"
-            fixed.append({"method": meth, "feature": f, "merge": mg, "edges": e, "policy": other,
-                          **_cell(exp, meth, f, mg, e, other, (meth, f, int(mg), other))})  # fmt: skip
+            fixed.append(
+                {
+                    "method": meth,
+                    "feature": f,
+                    "merge": mg,
+                    "edges": e,
+                    "policy": other,
+                    **_cell(exp, meth, f, mg, e, other, (meth, f, int(mg), other)),
+                }
+            )
     tb_specs = {"brs": ("brs", True, True), "grid": ("grid", True, False), "3hot": ("3hot", True, True)}
     rows, per_feat = [], {}
     for p in cfg.pairs:
         cells = {}
         for name, (f, mg, e) in tb_specs.items():
             st = exp.episode_stats("gcn", f, mg, e, p, passive)
-            cells[name] = summarize_cell({pair_name(p): st}, cfg=cfg, rng=np.random.default_rng(
-                derive_seed(cfg.seed, "bootstrap", "table_b", f, pair_name(p), bits=32)))  # fmt: skip
+            cells[name] = summarize_cell(
+                {pair_name(p): st},
+                cfg=cfg,
+                rng=np.random.default_rng(derive_seed(cfg.seed, "bootstrap", "table_b", f, pair_name(p), bits=32)),
+            )
             per_feat.setdefault(name, {})[pair_name(p)] = st
         rows.append({"pair": pair_name(p), "map": p[0], "test": p[1], "cells": cells})
-    mean = {"pair": "mean", "cells": {name: summarize_cell(d, cfg=cfg, rng=np.random.default_rng(
-        derive_seed(cfg.seed, "bootstrap", "table_b", name, "mean", bits=32))) for name, d in per_feat.items()}}  # fmt: skip
+    mean = {
+        "pair": "mean",
+        "cells": {
+            name: summarize_cell(
+                d,
+                cfg=cfg,
+                rng=np.random.default_rng(derive_seed(cfg.seed, "bootstrap", "table_b", name, "mean", bits=32)),
+            )
+            for name, d in per_feat.items()
+        },
+    }
     single = _single_view(exp)
 
     def sv_mean(f: str, mg: bool, e: bool) -> float:
-        vals = [r["top1_pct"] for r in single if r["method"] == "gcn" and r["feature"] == f
-                and r["merge"] == mg and r["edges"] == e and r["query"] in {t for _, t in cfg.pairs}]  # fmt: skip
+        vals = [
+            r["top1_pct"]
+            for r in single
+            if r["method"] == "gcn"
+            and r["feature"] == f
+            and r["merge"] == mg
+            and r["edges"] == e
+            and r["query"] in {t for _, t in cfg.pairs}
+        ]
         return round(float(np.mean(vals)), 3)
 
     edge = {
-        "method": "gcn", "feature": "brs", "merge": True, "mode": "vpr",
-        "nodes_only": {"vpr": _cell(exp, "gcn", "brs", True, False, passive, ("edge", 0)),
-                       "single_view_top1_pct": sv_mean("brs", True, False)},
-        "nodes_edges": {"vpr": _cell(exp, "gcn", "brs", True, True, passive, ("edge", 1)),
-                        "single_view_top1_pct": sv_mean("brs", True, True)},
-    }  # fmt: skip
+        "method": "gcn",
+        "feature": "brs",
+        "merge": True,
+        "mode": "vpr",
+        "nodes_only": {
+            "vpr": _cell(exp, "gcn", "brs", True, False, passive, ("edge", 0)),
+            "single_view_top1_pct": sv_mean("brs", True, False),
+        },
+        "nodes_edges": {
+            "vpr": _cell(exp, "gcn", "brs", True, True, passive, ("edge", 1)),
+            "single_view_top1_pct": sv_mean("brs", True, True),
+        },
+    }
     res = {
         "schema_version": SCHEMA_VERSION,
         "kind": "s3g-experiment",
@@ -125,19 +179,33 @@ def build_results(exp: Experiment, *, graph_stats: dict, bit_stats: dict) -> dic
             "passive": passive,
             "passive_desc": _PASSIVE_DESC[passive].format(A=cfg.env.num_actions, F=cfg.fixed_step_m),
             "ci_method": f"{int(100 * cfg.ci_level)} % stratified bootstrap over episodes ({cfg.bootstrap} resamples)",
-            "filter": {"particles": cfg.filter.num_particles, "motion_noise_m": cfg.filter.motion_noise_std,
-                       "update": "additive RR" if cfg.filter.mode == "additive" else cfg.filter.mode},
+            "filter": {
+                "particles": cfg.filter.num_particles,
+                "motion_noise_m": cfg.filter.motion_noise_std,
+                "update": "additive RR" if cfg.filter.mode == "additive" else cfg.filter.mode,
+            },
             "gcn_models": [{"feature": f, "merge": m, "edges": e} for f, m, e in GCN_SPECS],
         },
         "models": exp.model_info,
         "single_view": single,
         "table_a": {"cells": table_a},
         "passive_other": {"cells": fixed},
-        "table_b": {"method": "gcn", "mode": "vpr", "merge": True, "features": list(tb_specs), "rows": rows,
-                    "mean": mean},  # fmt: skip
+        "table_b": {
+            "method": "gcn",
+            "mode": "vpr",
+            "merge": True,
+            "features": list(tb_specs),
+            "rows": rows,
+            "mean": mean,
+        },
         "edge_ablation": edge,
-        "graph_stats": {**graph_stats, "paper": {"nodes_no_merge": PAPER["nodes_per_s2g"]["no_merge"],
-                                                  "nodes_merge": PAPER["nodes_per_s2g"]["merge"]}},  # fmt: skip
+        "graph_stats": {
+            **graph_stats,
+            "paper": {
+                "nodes_no_merge": PAPER["nodes_per_s2g"]["no_merge"],
+                "nodes_merge": PAPER["nodes_per_s2g"]["merge"],
+            },
+        },
         "bits_per_s2g": {**bit_stats, "paper": dict(PAPER["bits_per_s2g"])},
         "season_confusion": _confusion(exp, single),
         "timings_file": "timings.json",
@@ -152,8 +220,10 @@ def _seeds(exp: Experiment) -> dict:
         "root": cfg.seed,
         "gcn": {k: v["seed"] for k, v in sorted(exp.model_info.items())},
         "episodes": {pair_name(p): derive_seed(cfg.seed, "episodes", pair_name(p), bits=32) for p in cfg.pairs},
-        "nnql": {f"{m}|{f}|{int(mg)}|{season}": derive_seed(cfg.seed, "nnql", m, f, int(mg), season, bits=32)
-                 for (m, f, mg, season) in sorted(exp.planners)},  # fmt: skip
+        "nnql": {
+            f"{m}|{f}|{int(mg)}|{season}": derive_seed(cfg.seed, "nnql", m, f, int(mg), season, bits=32)
+            for (m, f, mg, season) in sorted(exp.planners)
+        },
         "derivation": "np.random.SeedSequence(root, spawn_key=crc32 of each factor name)",
         **({"world": exp.src.meta.get("world_seed")} if "world_seed" in exp.src.meta else {}),
     }
@@ -163,10 +233,19 @@ def _data(exp: Experiment) -> dict:
     sessions = {}
     for r in exp.seasons:
         t = exp.tables[r]
-        sessions[r] = {"session": exp.src.sessions[r], "frames": len(t), "route_m": round(float(t.along_m[-1]), 3),
-                       "classes_visited": int(np.unique(t.place).size)}  # fmt: skip
-    return {"source": exp.src.kind, "meta": exp.src.meta, "sessions": sessions,
-            "num_classes": exp.grid.num_classes, "grid": exp.grid.to_dict()}  # fmt: skip
+        sessions[r] = {
+            "session": exp.src.sessions[r],
+            "frames": len(t),
+            "route_m": round(float(t.along_m[-1]), 3),
+            "classes_visited": int(np.unique(t.place).size),
+        }
+    return {
+        "source": exp.src.kind,
+        "meta": exp.src.meta,
+        "sessions": sessions,
+        "num_classes": exp.grid.num_classes,
+        "grid": exp.grid.to_dict(),
+    }
 
 
 def _get(cells: list[dict], **kw) -> dict:
@@ -182,9 +261,15 @@ def expectations(res: dict) -> list[dict]:
     def entry(claim: str, checks: list[tuple[str, float, float]], headline: str) -> dict:
         held = [(name, a, b) for name, a, b in checks if a > b]
         head = next(c for c in checks if c[0] == headline)
-        return {"claim": claim, "holds_in": len(held), "of": len(checks), "headline": headline,
-                "headline_holds": head[1] > head[2], "headline_values_pct": [head[1], head[2]],
-                "all_hold": len(held) == len(checks)}  # fmt: skip
+        return {
+            "claim": claim,
+            "holds_in": len(held),
+            "of": len(checks),
+            "headline": headline,
+            "headline_holds": head[1] > head[2],
+            "headline_values_pct": [head[1], head[2]],
+            "all_hold": len(held) == len(checks),
+        }
 
     chk = []
     for mode in ("vpr", "vpr+vp"):
@@ -209,86 +294,6 @@ def expectations(res: dict) -> list[dict]:
             chk.append((f"{m} {f} {'merge' if mg else 'no-merge'}: VPR+VP>VPR", a, p))
     out.append(entry("VPR+VP beats VPR", chk, "gcn brs merge: VPR+VP>VPR"))
     return out
-
-
-def _yes(b: bool) -> str:
-    return "**reproduces**" if b else "**does not reproduce**"
-
-
-def report_markdown(res: dict, timings: dict, plots: dict[str, str], table_a: str) -> str:
-    """The one-page summary, linking tables, plots, results and timings.
-
-    Args:
-        res: the results dict.
-        timings: the timings dict (``timings.json``).
-        plots: plot title -> file name (relative to the output folder).
-        table_a: Table A Markdown, embedded.
-    """
-    d, cfg, proto = res["data"], res["config"], res["protocol"]
-    ex = {e["claim"]: e for e in res["expectations"]}
-    sess = ", ".join(f"{r}={v['session']} ({v['frames']} frames, {v['route_m']:.0f} m)" for r, v in d["sessions"].items())
-    lines = [
-        "# S3G cross-season self-localization: results",
-        "",
-        f"Data: **{d['source']}** ({sess}); "
-        f"{d['num_classes']} place classes ({cfg['grid'][0]}x{cfg['grid'][1]} grid over the {proto['train_session']} poses). "
-        f"Config preset `{cfg['name']}`, seed {cfg['seed']}.",
-        f"Protocol: GCN trained once on {proto['train_session']}; pairs (map -> test) "
-        f"{', '.join(f'{m}->{t}' for m, t in proto['pairs'])}; {proto['episodes_per_pair']} episodes per pair, "
-        f"{proto['viewpoints_per_episode']} viewpoints each, top-1 at every viewpoint. VPR = passive ({proto['passive_desc']}); "
-        "VPR+VP = NNQL planner trained on the map season. See `docs/experiments.md`.",
-        "",
-        "Files: [results.json](results.json) (every number, config, seeds, versions), "
-        "[timings.json](timings.json) (wall-clock figures), [table_a.md](table_a.md), [table_b.md](table_b.md).",
-        "",
-        "## Which of the paper's findings reproduce",
-        "",
-    ]
-    for claim in ("GCN beats kNN, which beats NBNN", "BRS beats S", "VPR+VP beats VPR"):
-        e = ex[claim]
-        a, b = e["headline_values_pct"]
-        verdict = ("**reproduces**" if e["all_hold"] else "**partly reproduces**" if e["holds_in"]
-                   else "**does not reproduce**")  # fmt: skip
-        lines.append(f"- {claim}: {verdict}: holds in {e['holds_in']} of {e['of']} Table A comparisons; "
-                     f"headline ({e['headline']}) {a:.1f} vs {b:.1f} -> {'holds' if e['headline_holds'] else 'fails'}.")
-    head = _get(res["table_a"]["cells"], method="gcn", mode="vpr", feature="brs", merge=True)["top1_pct"]
-    visited = np.mean([v["classes_visited"] for v in d["sessions"].values()])
-    lines.append(f"- Difficulty check: GCN VPR (BRS, merge) reaches {head:.1f} % against a chance level of about "
-                 f"{100 / max(visited, 1):.1f} % ({visited:.0f} visited classes); "
-                 + ("near the ceiling: the seasons may be too easy for the effects to show." if head > 95 else
-                    "near chance: the seasons may be too hard for the effects to show." if head < 3 * 100 / max(visited, 1)
-                    else "between chance and ceiling, so the comparisons above are informative."))  # fmt: skip
-    gs = res["graph_stats"]
-    nm, mm = gs["no_merge"]["nodes_mean"], gs["merge"]["nodes_mean"]
-    lines.append(f"- Region merging shrinks the S2G: {_yes(mm < nm)}: {nm:.2f} -> {mm:.2f} nodes per S2G "
-                 f"(paper {gs['paper']['nodes_no_merge']} -> {gs['paper']['nodes_merge']}).")
-    sp = timings.get("per_s2g_ms", {})
-    if sp:
-        g0, g1 = sp["no_merge"]["gcn_brs_ms"], sp["merge"]["gcn_brs_ms"]
-        lines.append(f"- Merging makes VPR faster: {_yes(g1 < g0)}: GCN {g0:.3f} -> {g1:.3f} ms per S2G at batch 1 "
-                     f"(paper 0.82 -> 0.16); graph building {sp['no_merge']['graph_build_ms']:.2f} -> "
-                     f"{sp['merge']['graph_build_ms']:.2f} ms at {sp['merge']['image_size']} px. Timings are noisy "
-                     "(shared CPUs).")
-    ea = res["edge_ablation"]
-    a, b = ea["nodes_edges"]["vpr"]["top1_pct"], ea["nodes_only"]["vpr"]["top1_pct"]
-    lines.append(f"- Edges complement nodes: {_yes(a > b)}: GCN BRS VPR {b:.1f} (nodes only) -> {a:.1f} (nodes+edges); "
-                 f"single view {ea['nodes_only']['single_view_top1_pct']:.1f} -> {ea['nodes_edges']['single_view_top1_pct']:.1f}.")
-    bm = res["bits_per_s2g"]["merge"]
-    paper_bits = res["bits_per_s2g"]["paper"]
-    lines.append(f"- Space: fixed-width {bm['fixed_nodes']:.1f} bits of nodes + {bm['fixed_edges']:.1f} of edge codes "
-                 f"+ {bm['fixed_topology']:.1f} of topology; entropy-coded {bm['entropy_total']:.1f} bits in all "
-                 f"({bm['container_bits']:.0f} with the container) per S2G with merging; paper "
-                 f"{paper_bits['nodes']} bits of nodes + {paper_bits['edges']} of edges.")
-    lines += ["", table_a.split("\n", 2)[2] if table_a.startswith("# ") else table_a, "",
-              "Table B (node-feature ablation per pair): [table_b.md](table_b.md).", "", "## Plots", ""]
-    for title, name in plots.items():
-        lines.append(f"- [{title}]({name})")
-    lines += ["", "## Timings", "",
-              f"Total {timings.get('total_s', float('nan')):.1f} s; stages: "
-              + ", ".join(f"{k} {v:.1f} s" for k, v in timings.get("stages_s", {}).items())
-              + (f"; cache hits: {len(timings.get('cache_hits', []))}" if timings.get("cache_hits") else ""),
-              ""]
-    return "\n".join(lines)
 
 
 def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str] | None = None) -> dict:
@@ -320,7 +325,9 @@ def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str]
     atomic_write_text(out / "table_b.md", tb)
     made = dict(extra_plots or {})
     made["Session routes over the place grid"] = plots.plot_routes(exp, out / "plots" / "routes.png")
-    made["Top-1 vs viewpoint index, VPR vs VPR+VP"] = plots.plot_top1_vs_viewpoint(res, out / "plots" / "top1_vs_viewpoint.png")
+    made["Top-1 vs viewpoint index, VPR vs VPR+VP"] = plots.plot_top1_vs_viewpoint(
+        res, out / "plots" / "top1_vs_viewpoint.png"
+    )
     made["S2G overlays per season"] = plots.plot_overlays(exp, out / "plots" / "s2g_overlays.png")
     made["Before/after views of planned moves"] = plots.plot_planned_moves(exp, out / "plots" / "planned_moves.png")
     made["Confusion between seasons"] = plots.plot_confusion(res, out / "plots" / "season_confusion.png")

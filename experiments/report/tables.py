@@ -13,8 +13,15 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["PAPER", "NOT_RETRIEVED", "BLANK_IN_PAPER", "format_cell", "table_a_markdown", "table_b_markdown",
-           "paper_table_a"]
+__all__ = [
+    "PAPER",
+    "NOT_RETRIEVED",
+    "BLANK_IN_PAPER",
+    "format_cell",
+    "table_a_markdown",
+    "table_b_markdown",
+    "paper_table_a",
+]
 
 NOT_RETRIEVED = "n/a (not retrieved)"
 BLANK_IN_PAPER = "blank in paper"
@@ -94,8 +101,12 @@ def table_a_markdown(results: dict[str, Any]) -> str:
                 cell = _find(cells, method=method, mode=mode, feature=feat, merge=merge)
                 row += [format_cell(cell), paper_table_a(method, mode, feat, merge)]
             lines.append("| " + " | ".join(row) + " |")
-    lines += ["", f"Paper values: {NOT_RETRIEVED} = reported in the paper but not retrievable here; "
-              f"{BLANK_IN_PAPER} = the paper left the cell empty.", ""]
+    lines += [
+        "",
+        f"Paper values: {NOT_RETRIEVED} = reported in the paper but not retrievable here; "
+        f"{BLANK_IN_PAPER} = the paper left the cell empty.",
+        "",
+    ]
     return "\n".join(lines)
 
 

@@ -22,7 +22,16 @@ if TYPE_CHECKING:
     from experiments.run.pipeline import Pipeline
     from experiments.run.source import DataSource, render_world
 
-__all__ = ["ExperimentConfig", "ConfigError", "load_config", "resolve_config", "Pipeline", "DataSource", "render_world", "Experiment"]  # fmt: skip
+__all__ = [
+    "ExperimentConfig",
+    "ConfigError",
+    "load_config",
+    "resolve_config",
+    "Pipeline",
+    "DataSource",
+    "render_world",
+    "Experiment",
+]
 
 _WHERE = {
     "ExperimentConfig": "experiments.run.config",

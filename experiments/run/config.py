@@ -54,8 +54,13 @@ class ConfigError(ValueError):
 DEFAULT_PAIRS: tuple[tuple[str, str], ...] = (("WI", "SP"), ("SP", "SU"), ("SU", "AU"), ("AU", "WI"))
 
 #: Config sections: field of :class:`ExperimentConfig` -> the s3g config class it holds.
-SECTIONS: dict[str, type] = {"train": TrainConfig, "gcn": GCNConfig, "nnql": NNQLConfig, "filter": FilterConfig,
-                             "env": EnvConfig}  # fmt: skip
+SECTIONS: dict[str, type] = {
+    "train": TrainConfig,
+    "gcn": GCNConfig,
+    "nnql": NNQLConfig,
+    "filter": FilterConfig,
+    "env": EnvConfig,
+}
 #: Section fields the runner sets per model; a config cannot set them and ``to_dict`` leaves them out.
 PER_MODEL: dict[str, tuple[str, ...]] = {"gcn": ("features", "edges", "num_classes")}
 
@@ -149,7 +154,9 @@ class ExperimentConfig:
         return json.loads(json.dumps(d))
 
     @classmethod
-    def from_dict(cls, d: dict[str, Any], *, source: str = "<dict>", base: ExperimentConfig | None = None) -> ExperimentConfig:
+    def from_dict(
+        cls, d: dict[str, Any], *, source: str = "<dict>", base: ExperimentConfig | None = None
+    ) -> ExperimentConfig:
         """Build a config from a (partial) dict over ``base`` (default: the dataclass defaults).
 
         A section is given as a dict of its fields (changing only those), as dotted keys
@@ -235,7 +242,9 @@ def _section(sec: str, val: Any, current: Any, source: str) -> Any:
         msg = str(exc)
         named = re.match(rf"{cls.__name__}\.(\w+)", msg)
         hits = [k for k in changed if re.search(rf"\b{k}\b", msg)]
-        key = named.group(1) if named else hits[0] if len(hits) == 1 else next(iter(changed)) if len(changed) == 1 else ""
+        key = (
+            named.group(1) if named else hits[0] if len(hits) == 1 else next(iter(changed)) if len(changed) == 1 else ""
+        )
         where = f"{sec}.{key}" if key else sec
         shown = f" = {changed[key]!r}" if key in changed else ""
         raise ConfigError(f"{source}: {where}{shown}: {msg}") from None

@@ -122,8 +122,9 @@ def _build_data(spec: DefaultSpec, world: Path, out: Path, progress: bool) -> No
 
     w, h = spec.size
     camera = CameraSpec(width=w, height=h, focal_px=NCLT_CAM5_FOCAL_HALF * h / 808)  # NCLT's field of view
-    render_dataset(world / "world.json", list(spec.sessions), out, camera=camera, step=spec.step_m,
-                   workers=1, progress=progress)  # in-process: safe without a __main__ guard  # fmt: skip
+    render_dataset(
+        world / "world.json", list(spec.sessions), out, camera=camera, step=spec.step_m, workers=1, progress=progress
+    )  # in-process: safe without a __main__ guard
 
 
 def _build_model(spec: DefaultSpec, data: Path, graphs: Path, out: Path, progress: bool) -> None:
@@ -141,8 +142,16 @@ def _build_model(spec: DefaultSpec, data: Path, graphs: Path, out: Path, progres
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # small batches: more threads only contend (benchmarks/bench_vpr.py --threads N)
     try:
-        res = train_gcn(ds.items, ds.labels(grid), mc, TrainConfig(epochs=spec.epochs), seed=spec.seed,
-                        val_items=val.items, val_labels=val.labels(grid), progress=progress)  # fmt: skip
+        res = train_gcn(
+            ds.items,
+            ds.labels(grid),
+            mc,
+            TrainConfig(epochs=spec.epochs),
+            seed=spec.seed,
+            val_items=val.items,
+            val_labels=val.labels(grid),
+            progress=progress,
+        )
     finally:
         torch.set_num_threads(threads)
     save_model(out, res.classifier, grid, {"merge": True, "seed": spec.seed, "default_env": asdict(spec)})
@@ -169,8 +178,10 @@ def default_tables(
     if tables.is_file():
         try:
             with np.load(tables, allow_pickle=False) as z:
-                return (ViewTable(z["s"], z["place"], z["scores"]),
-                        RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])))  # fmt: skip
+                return (
+                    ViewTable(z["s"], z["place"], z["scores"]),
+                    RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])),
+                )
         except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
             tables.unlink(missing_ok=True)  # a damaged cache entry is rebuilt, not fatal
     from s3g.env_data import tables_from_dataset
@@ -181,11 +192,19 @@ def default_tables(
         _build_data(spec, world, data, progress)
         atomic_write_text(data / _MARKER, "ok\n")
     model = _atomic_dir(cache / "model", lambda out: _build_model(spec, data, cache / "graphs", out, progress))
-    table, route = tables_from_dataset(data, map_session, test_session, model, cache_dir=cache / "graphs",
-                                       progress=progress)  # fmt: skip
+    table, route = tables_from_dataset(
+        data, map_session, test_session, model, cache_dir=cache / "graphs", progress=progress
+    )
     with atomic_open(tables) as fh:
-        np.savez(fh, s=table.along_m, place=table.place, scores=table.scores, route_s=route.along_m,
-                 route_place=route.place, num_classes=np.int64(route.num_classes))  # fmt: skip
+        np.savez(
+            fh,
+            s=table.along_m,
+            place=table.place,
+            scores=table.scores,
+            route_s=route.along_m,
+            route_place=route.place,
+            num_classes=np.int64(route.num_classes),
+        )
     return table, route
 
 

@@ -65,9 +65,14 @@ TABLE_A_COMBOS = (("s", True), ("brs", True), ("s", False), ("brs", False))
 #: (nodes + edges, the paper's method); Table B adds 3-hot and the predefined-regions
 #: graph (which has no edge codes); the edge ablation adds BRS nodes-only.
 GCN_SPECS = (
-    ("s", True, True), ("brs", True, True), ("s", False, True), ("brs", False, True),
-    ("3hot", True, True), ("grid", True, False), ("brs", True, False),
-)  # fmt: skip
+    ("s", True, True),
+    ("brs", True, True),
+    ("s", False, True),
+    ("brs", False, True),
+    ("3hot", True, True),
+    ("grid", True, False),
+    ("brs", True, False),
+)
 #: Policies evaluated: passive random step, passive fixed step, and the NNQL planner.
 POLICIES = ("random", "fixed", "nnql")
 
@@ -105,9 +110,13 @@ class Experiment:
         for season in self.seasons:
             for merge in (True, False):
                 self.datasets[(season, merge)] = build_graph_dataset(
-                    self.src.root, self.src.sessions[season], merge=merge, labels_root=self.src.labels_root,
-                    cache_dir=cache, progress=self.pipe.progress,
-                )  # fmt: skip
+                    self.src.root,
+                    self.src.sessions[season],
+                    merge=merge,
+                    labels_root=self.src.labels_root,
+                    cache_dir=cache,
+                    progress=self.pipe.progress,
+                )
         ex = self.datasets[(self.cfg.train_session, True)]
         self.grid = PlaceGrid.from_poses(ex.poses[:, :2], nx=self.cfg.grid[0], ny=self.cfg.grid[1])
         for season in self.seasons:
@@ -135,9 +144,12 @@ class Experiment:
         for feature, merge, edges in GCN_SPECS:
             mc = replace(cfg.gcn, features=feature, edges=edges, num_classes=c)
             seed = derive_seed(cfg.seed, "gcn", feature, int(merge), int(edges), bits=32)
-            desc = json.dumps({"model": mc.to_dict(), "train": tc.__dict__, "seed": seed,
-                               "grid": self.grid.to_dict()}, sort_keys=True)  # fmt: skip
-            key = digest_arrays(labels, extra=self._dataset_digest(ex, merge) + desc + source_digest(s3g.gcn, s3g.training))
+            desc = json.dumps(
+                {"model": mc.to_dict(), "train": tc.__dict__, "seed": seed, "grid": self.grid.to_dict()}, sort_keys=True
+            )
+            key = digest_arrays(
+                labels, extra=self._dataset_digest(ex, merge) + desc + source_digest(s3g.gcn, s3g.training)
+            )
             job = (list(self.datasets[(ex, merge)].items), labels, mc, tc, seed, self.grid, merge)
             specs.append(((feature, merge, edges), key, job))
         todo = [sp for sp in specs if not self.pipe.is_cached("models", sp[1])]
@@ -147,18 +159,25 @@ class Experiment:
         work = sum(len(sp[2][0]) for sp in todo) * cfg.train.epochs
         results = parallel_map(_gcn_job, [sp[2] for sp in todo], self.workers(work))
         t = time.perf_counter()
-        for ((feature, merge, edges), key, _), files in self.pipe.bar(zip(todo, results, strict=True), "GCN models",
-                                                                     total=len(todo), unit="model"):  # fmt: skip
-            self.pipe.stage("models", key, lambda out, files=files: _write_files(out, files),
-                            meta={"feature": feature, "merge": merge, "edges": edges})  # fmt: skip
+        for ((feature, merge, edges), key, _), files in self.pipe.bar(
+            zip(todo, results, strict=True), "GCN models", total=len(todo), unit="model"
+        ):
+            self.pipe.stage(
+                "models",
+                key,
+                lambda out, files=files: _write_files(out, files),
+                meta={"feature": feature, "merge": merge, "edges": edges},
+            )
         self.pipe.add_time("models", time.perf_counter() - t - self.pipe.timings.get("models", 0.0))
         for (feature, merge, edges), key, job in specs:
             clf, _, info = load_model(self.pipe.entry("models", key))
             self.models[(feature, merge, edges)] = clf
             self.model_info[f"{feature}|{int(merge)}|{int(edges)}"] = {
-                "key": key, "seed": job[4], "best_epoch": info.get("best_epoch"),
+                "key": key,
+                "seed": job[4],
+                "best_epoch": info.get("best_epoch"),
                 "epochs_run": len(info.get("history", [])),
-            }  # fmt: skip
+            }
 
     # ------------------------------------------------------------------ scores
     def _score_requests(self) -> list[tuple[str, str, bool, bool, str, str]]:
@@ -190,8 +209,12 @@ class Experiment:
         self.pipe.header("score tables", f"{len(reqs)} (method, feature, merge, db, query) tables")
         parts = [self.model_info[k]["key"] for k in sorted(self.model_info)]
         parts += [self._dataset_digest(r, m) for r in self.seasons for m in (True, False)]
-        key = digest_arrays(extra="|".join(parts) + f"|k={self.cfg.knn_k}|" + json.dumps(self.grid.to_dict())
-                            + source_digest(s3g.baselines, s3g.gcn))
+        key = digest_arrays(
+            extra="|".join(parts)
+            + f"|k={self.cfg.knn_k}|"
+            + json.dumps(self.grid.to_dict())
+            + source_digest(s3g.baselines, s3g.gcn)
+        )
 
         def build(out: Path) -> None:
             tables: dict[str, np.ndarray] = {}
@@ -203,8 +226,14 @@ class Experiment:
                 else:
                     fk = (method, feature, merge, db)
                     if fk not in fitted:
-                        fitted[fk] = fit_baseline(method, feature, self.datasets[(db, merge)].items,
-                                                  self.tables[db].place, self.grid.num_classes, self.cfg.knn_k)
+                        fitted[fk] = fit_baseline(
+                            method,
+                            feature,
+                            self.datasets[(db, merge)].items,
+                            self.tables[db].place,
+                            self.grid.num_classes,
+                            self.cfg.knn_k,
+                        )
                     clf = fitted[fk]
                 tables[score_key(method, feature, merge, edges, db, q)] = predict_all(clf, items)
             with open(out / "scores.npz", "wb") as fh:
@@ -238,9 +267,19 @@ class Experiment:
             sc = self.train_scores(meth, f, mg, edges, m)
             tab = self.tables[m]
             seed = derive_seed(cfg.seed, "nnql", meth, f, int(mg), m, bits=32)
-            desc = json.dumps({"nnql": ncfg.__dict__, "episodes": cfg.nnql_episodes, "seed": seed,
-                               "env": asdict(cfg.env), "filter": asdict(cfg.filter)}, sort_keys=True)  # fmt: skip
-            key = digest_arrays(sc, tab.along_m, tab.place, extra=desc + source_digest(s3g.env, s3g.particle_filter, s3g.planner))
+            desc = json.dumps(
+                {
+                    "nnql": ncfg.__dict__,
+                    "episodes": cfg.nnql_episodes,
+                    "seed": seed,
+                    "env": asdict(cfg.env),
+                    "filter": asdict(cfg.filter),
+                },
+                sort_keys=True,
+            )
+            key = digest_arrays(
+                sc, tab.along_m, tab.place, extra=desc + source_digest(s3g.env, s3g.particle_filter, s3g.planner)
+            )
             specs.append(((meth, f, mg, m), key, (sc, tab.along_m, tab.place, cfg.to_dict(), ncfg.__dict__, seed)))
         todo = [sp for sp in specs if not self.pipe.is_cached("planners", sp[1])]
         for sp in specs:
@@ -249,10 +288,15 @@ class Experiment:
         work = len(todo) * cfg.nnql_episodes * cfg.env.horizon
         results = parallel_map(_nnql_job, [sp[2] for sp in todo], self.workers(work))
         t = time.perf_counter()
-        for (job, key, _), blob in self.pipe.bar(zip(todo, results, strict=True), "NNQL planners", total=len(todo),
-                                                 unit="planner"):  # fmt: skip
-            self.pipe.stage("planners", key, lambda out, blob=blob: (out / "nnql.npz").write_bytes(blob),
-                            meta=dict(zip(("method", "feature", "merge", "map"), job, strict=True)))  # fmt: skip
+        for (job, key, _), blob in self.pipe.bar(
+            zip(todo, results, strict=True), "NNQL planners", total=len(todo), unit="planner"
+        ):
+            self.pipe.stage(
+                "planners",
+                key,
+                lambda out, blob=blob: (out / "nnql.npz").write_bytes(blob),
+                meta=dict(zip(("method", "feature", "merge", "map"), job, strict=True)),
+            )
         self.pipe.add_time("planners", time.perf_counter() - t - self.pipe.timings.get("planners", 0.0))
         for job, key, _ in specs:
             self.planners[job] = NNQL.load(self.pipe.entry("planners", key) / "nnql.npz")
@@ -270,14 +314,19 @@ class Experiment:
     def _cells(self) -> list[tuple[str, str, bool, bool, tuple[str, ...]]]:
         """(method, feature, merge, edges, policies) of every evaluated cell."""
         cells = [(meth, f, mg, meth == "gcn", POLICIES) for meth in METHODS for f, mg in TABLE_A_COMBOS]
-        cells += [("gcn", "3hot", True, True, ("random", "fixed")), ("gcn", "grid", True, False, ("random", "fixed")),
-                  ("gcn", "brs", True, False, ("random", "fixed"))]  # fmt: skip
+        cells += [
+            ("gcn", "3hot", True, True, ("random", "fixed")),
+            ("gcn", "grid", True, False, ("random", "fixed")),
+            ("gcn", "brs", True, False, ("random", "fixed")),
+        ]
         return cells
 
     def policy(self, kind: str, meth: str, feature: str, merge: bool, map_season: str, seed: int):
         """The step policy of one evaluation run."""
         if kind == "random":
-            return RandomStep(np.random.default_rng(derive_seed(seed, "random-step", bits=32)), self.cfg.env.num_actions)
+            return RandomStep(
+                np.random.default_rng(derive_seed(seed, "random-step", bits=32)), self.cfg.env.num_actions
+            )
         if kind == "fixed":
             return FixedStep(self.cfg.fixed_step_m, self.cfg.env.num_actions)
         return self.planners[(meth, feature, merge, map_season)]
@@ -287,8 +336,7 @@ class Experiment:
         cfg = self.cfg
         runs = [(c, p, pol) for c in self._cells() for p in cfg.pairs for pol in c[4]]
         self.pipe.header("episodes", f"{len(runs)} runs x {cfg.episodes_per_pair} episodes")
-        parts = [digest_arrays(self.eval_scores(m, f, mg, e, p[0], p[1]))
-                 for (m, f, mg, e, _), p, _ in runs]  # fmt: skip
+        parts = [digest_arrays(self.eval_scores(m, f, mg, e, p[0], p[1])) for (m, f, mg, e, _), p, _ in runs]
         parts += [k for _, k in sorted(self.planner_keys.items())]
         parts.append(source_digest(s3g.env, s3g.episodes, s3g.particle_filter, s3g.planner))
         proto = cfg.stage_key("seed", "episodes_per_pair", "env", "filter", "fixed_step_m", "pairs")
@@ -298,13 +346,22 @@ class Experiment:
             jobs = []
             for (meth, f, mg, e, _), (m, t), pol in runs:
                 seed = derive_seed(cfg.seed, "episodes", pair_name((m, t)), bits=32)
-                jobs.append((self.tables[t], self.eval_scores(meth, f, mg, e, m, t), self.tables[m], cfg.to_dict(),
-                             self.policy(pol, meth, f, mg, m, seed), seed))  # fmt: skip
+                jobs.append(
+                    (
+                        self.tables[t],
+                        self.eval_scores(meth, f, mg, e, m, t),
+                        self.tables[m],
+                        cfg.to_dict(),
+                        self.policy(pol, meth, f, mg, m, seed),
+                        seed,
+                    )
+                )
             arrays = {}
             work = len(jobs) * cfg.episodes_per_pair * (cfg.env.horizon + 1)
             done = parallel_map(_episodes_job, jobs, self.workers(work))
-            for ((meth, f, mg, e, _), (m, t), pol), st in self.pipe.bar(zip(runs, done, strict=True), "episodes",
-                                                                         total=len(runs), unit="run"):  # fmt: skip
+            for ((meth, f, mg, e, _), (m, t), pol), st in self.pipe.bar(
+                zip(runs, done, strict=True), "episodes", total=len(runs), unit="run"
+            ):
                 name = f"{meth}~{f}~{int(mg)}~{int(e)}~{pair_name((m, t))}~{pol}"
                 arrays[name + "~correct"], arrays[name + "~actions"] = st.correct, st.actions
                 arrays[name + "~rewards"] = st.rewards

@@ -48,10 +48,17 @@ def _gcn_job(args: tuple) -> dict[str, bytes]:
     torch.set_num_threads(1)
     res = train_gcn(items, labels, mc, tc, seed=seed, progress=False)
     with tempfile.TemporaryDirectory() as d:
-        save_model(d, res.classifier, grid, extra={
-            "merge": merge, "seed": seed, "best_epoch": res.best_epoch,
-            "history": [{k: (None if v != v else v) for k, v in h.items()} for h in res.history],
-        })  # fmt: skip
+        save_model(
+            d,
+            res.classifier,
+            grid,
+            extra={
+                "merge": merge,
+                "seed": seed,
+                "best_epoch": res.best_epoch,
+                "history": [{k: (None if v != v else v) for k, v in h.items()} for h in res.history],
+            },
+        )
         return {p.name: p.read_bytes() for p in sorted(Path(d).iterdir())}
 
 
@@ -95,8 +102,8 @@ def parallel_map(fn, jobs: list, workers: int) -> Iterator:
             try:
                 yield from pool.map(fn, jobs)
             except BrokenProcessPool:
-                raise WorkerLostError(f"a worker process died running {fn.__name__} "
-                                      f"(out of memory? see the kernel log)") from None  # fmt: skip
+                raise WorkerLostError(
+                    f"a worker process died running {fn.__name__} (out of memory? see the kernel log)"
+                ) from None
 
     return results()
-

@@ -69,13 +69,26 @@ class Pipeline:
         if self.progress:
             total = f"/{self.total_stages}" if self.total_stages else ""
             el = time.perf_counter() - self._t0
-            print(f"[{self._n}{total}] {name}{': ' + detail if detail else ''}  (elapsed {el:.0f} s)",
-                  file=sys.stderr, flush=True)
+            print(
+                f"[{self._n}{total}] {name}{': ' + detail if detail else ''}  (elapsed {el:.0f} s)",
+                file=sys.stderr,
+                flush=True,
+            )
 
     def bar(self, items: Iterable[T], desc: str, total: int | None = None, unit: str = "it") -> Iterator[T]:
         """Iterate with a tqdm bar (rate and ETA) when progress is on."""
-        return iter(tqdm(items, desc=desc, total=total, unit=unit, disable=not self.progress,
-                         file=sys.stderr, leave=False, dynamic_ncols=True))
+        return iter(
+            tqdm(
+                items,
+                desc=desc,
+                total=total,
+                unit=unit,
+                disable=not self.progress,
+                file=sys.stderr,
+                leave=False,
+                dynamic_ncols=True,
+            )
+        )
 
     # ------------------------------------------------------------------ caching
     def entry(self, stage: str, key: str) -> Path:

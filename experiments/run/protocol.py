@@ -97,9 +97,7 @@ def run_episodes(env: ActiveLocalizationEnv, policy, n: int, seed: int) -> Episo
     return evaluate(env, policy, n, seed)
 
 
-def summarize_cell(
-    per_pair: dict[str, EpisodeStats], *, rng: np.random.Generator, cfg: ExperimentConfig
-) -> dict:
+def summarize_cell(per_pair: dict[str, EpisodeStats], *, rng: np.random.Generator, cfg: ExperimentConfig) -> dict:
     """A table cell: mean-of-pair-means top-1 % with a bootstrap CI and a t-interval over pairs.
 
     Returns:

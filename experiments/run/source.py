@@ -36,7 +36,6 @@ class DataSource:
     meta: dict = field(default_factory=dict)
 
 
-
 def render_world(cfg: ExperimentConfig, pipe: Pipeline, executor=None):
     """Generate the world and render its sessions (both cached). Returns ``(world, dataset_root, world_key)``.
 
@@ -50,7 +49,9 @@ def render_world(cfg: ExperimentConfig, pipe: Pipeline, executor=None):
     world = generate_world(WorldConfig.preset(cfg.world_preset), cfg.seed)
     text = world.to_json()
     wkey = hashlib.sha256(text.encode()).hexdigest()[:16]
-    wdir = pipe.stage("world", wkey, lambda out: save_world(world, out / "world.json"), meta={"preset": cfg.world_preset})
+    wdir = pipe.stage(
+        "world", wkey, lambda out: save_world(world, out / "world.json"), meta={"preset": cfg.world_preset}
+    )
     w, h = cfg.render_size
     # Keep the field of view of NCLT Cam5 at any size: the focal length scales with the width.
     camera = CameraSpec(width=w, height=h, focal_px=NCLT_CAM5_FOCAL_HALF * w / 616)
@@ -59,8 +60,16 @@ def render_world(cfg: ExperimentConfig, pipe: Pipeline, executor=None):
     workers = cfg.workers or os.cpu_count() or 1
 
     def build(out: Path) -> None:
-        render_dataset(wdir / "world.json", list(cfg.sessions), out / "data", camera=camera,
-                       step=cfg.render_step_m, workers=workers, progress=pipe.progress, executor=executor)  # fmt: skip
+        render_dataset(
+            wdir / "world.json",
+            list(cfg.sessions),
+            out / "data",
+            camera=camera,
+            step=cfg.render_step_m,
+            workers=workers,
+            progress=pipe.progress,
+            executor=executor,
+        )
 
     rdir = pipe.stage("render", rkey, build, atomic=False, meta={"world": wkey, "size": [w, h]})
     return world, rdir / "data", wkey

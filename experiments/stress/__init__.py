@@ -18,7 +18,7 @@ if TYPE_CHECKING:
     from experiments.stress.levels import SUITES, StressConfig, StressError, parse_levels
     from experiments.stress.sweep import run_stress
 
-__all__ = ["SUITES", "StressConfig", "StressError", "parse_levels", "run_stress"]  # fmt: skip
+__all__ = ["SUITES", "StressConfig", "StressError", "parse_levels", "run_stress"]
 
 _WHERE = {
     "SUITES": "experiments.stress.levels",

@@ -90,8 +90,16 @@ class StressData:
             results never depend on it: every job writes the same files whatever runs it.
     """
 
-    def __init__(self, base: ExperimentConfig, pipe: Pipeline, *, workers: int = 1, max_frames: int = 0,
-                 progress: bool = True, executor=None) -> None:  # fmt: skip
+    def __init__(
+        self,
+        base: ExperimentConfig,
+        pipe: Pipeline,
+        *,
+        workers: int = 1,
+        max_frames: int = 0,
+        progress: bool = True,
+        executor=None,
+    ) -> None:
         self.base = base
         self.pipe = pipe
         self.max_frames = int(max_frames)
@@ -129,8 +137,17 @@ class StressData:
     # --------------------------------------------------------------- variants
     def _key(self, payload: dict) -> str:
         cam = {"size": [self.camera.width, self.camera.height], "focal": self.camera.focal_px}
-        return json.dumps({**payload, "camera": cam, "step": self.step, "max_frames": self.max_frames,
-                           "seed": self.base.seed, "world": self.base.world_preset}, sort_keys=True)  # fmt: skip
+        return json.dumps(
+            {
+                **payload,
+                "camera": cam,
+                "step": self.step,
+                "max_frames": self.max_frames,
+                "seed": self.base.seed,
+                "world": self.base.world_preset,
+            },
+            sort_keys=True,
+        )
 
     def _done(self, name: str, key: str) -> bool:
         p = self.root / "stress" / f"{name}.done"
@@ -144,8 +161,14 @@ class StressData:
         if not todo:
             return
         jobs = [(str(self.root), str(self.world_path), v, self.camera, self.step, self.max_frames) for v in todo]
-        bar = tqdm(total=len(jobs), desc="stress sessions", unit="session", disable=not self.progress,
-                   file=sys.stderr, dynamic_ncols=True)  # fmt: skip
+        bar = tqdm(
+            total=len(jobs),
+            desc="stress sessions",
+            unit="session",
+            disable=not self.progress,
+            file=sys.stderr,
+            dynamic_ncols=True,
+        )
         by_name = {v.name: v for v in todo}
         try:
             for name, _ in self._map(_render_job, jobs):  # marked by the client once its job finished
@@ -164,8 +187,13 @@ class StressData:
             self._render(list(zero.values()))  # the occluder-free frames every other level reuses
             clean = {t: str(self.root / "labels" / zero[t].name / CAMERA_SUBDIR) for t in tests}
             tag = "lead" if cfg.lead_vehicle else ""
-            vs = [Variant(f"{t}_occ{tag}{level_tag(lv)}", t, occluders=occluders_at(cfg, lv), clean_labels=clean[t])
-                  if lv > 0 else zero[t] for lv in levels for t in tests]  # fmt: skip
+            vs = [
+                Variant(f"{t}_occ{tag}{level_tag(lv)}", t, occluders=occluders_at(cfg, lv), clean_labels=clean[t])
+                if lv > 0
+                else zero[t]
+                for lv in levels
+                for t in tests
+            ]
             self._render(vs)
             for v, (lv, t) in zip(vs, [(lv, t) for lv in levels for t in tests], strict=True):
                 log = read_occlusion_csv(occlusion_csv_path(self.root, v.name))
@@ -173,13 +201,18 @@ class StressData:
         elif cfg.suite == "drift":
             maps = dict((t, m) for m, t in cfg.pairs)
             tag = "" if cfg.drift_factor == "all" else f"{cfg.drift_factor}_"
-            vs = [Variant(f"{t}_drift{tag}{level_tag(lv)}", t, drift=drift_at(cfg, lv), map_session=maps[t])
-                  for lv in levels for t in tests]  # fmt: skip
+            vs = [
+                Variant(f"{t}_drift{tag}{level_tag(lv)}", t, drift=drift_at(cfg, lv), map_session=maps[t])
+                for lv in levels
+                for t in tests
+            ]
             self._render(vs)
             for v, (lv, t) in zip(vs, [(lv, t) for lv in levels for t in tests], strict=True):
                 log = read_drift_csv(self.root / "stress" / f"drift_{v.name}.csv")
-                out[lv][t] = (v.name, {k: float(np.mean(log[k])) for k in ("lateral_m", "heading_deg", "height_m",
-                                                                           "pitch_deg")})  # fmt: skip
+                out[lv][t] = (
+                    v.name,
+                    {k: float(np.mean(log[k])) for k in ("lateral_m", "heading_deg", "height_m", "pitch_deg")},
+                )
         else:
             model = SegNoise(severity=0.0, **({"confusion": load_confusion(cfg.confusion)} if cfg.confusion else {}))
             todo = []
@@ -207,8 +240,9 @@ class StressData:
         gt = self.root / "ground_truth"
         shutil.copyfile(gt / f"groundtruth_{src}.csv", gt / f"groundtruth_{name}.csv")
         wrong = total = 0
-        for f in tqdm(data.frames, desc=f"labels {name}", unit="img", disable=not self.progress, leave=False,
-                      file=sys.stderr):  # fmt: skip
+        for f in tqdm(
+            data.frames, desc=f"labels {name}", unit="img", disable=not self.progress, leave=False, file=sys.stderr
+        ):
             ids = read_label_png(f.label_path)
             new = make(f, ids)
             wrong += int(np.count_nonzero(new != ids))
@@ -238,13 +272,30 @@ class StressData:
             n = max(1, self.executor.workers if self.executor is not None else self.workers)
             for k in range(n):  # interleaved chunks: equal work per process (the sums do not depend on n)
                 part = frames[k::n]
-                jobs.append((name, [str(f.label_path) for f in part], [int(f.utime) for f in part], str(dst),
-                             model, season, self.base.seed, src))  # fmt: skip
+                jobs.append(
+                    (
+                        name,
+                        [str(f.label_path) for f in part],
+                        [int(f.utime) for f in part],
+                        str(dst),
+                        model,
+                        season,
+                        self.base.seed,
+                        src,
+                    )
+                )
             keys[name] = key
         counts = {n: [0, 0] for n in keys}
         if jobs:
-            for name, wrong, total in tqdm(self._map(_segnoise_job, jobs), total=len(jobs), desc="segnoise labels",
-                                           unit="chunk", disable=not self.progress, leave=False, file=sys.stderr):  # fmt: skip
+            for name, wrong, total in tqdm(
+                self._map(_segnoise_job, jobs),
+                total=len(jobs),
+                desc="segnoise labels",
+                unit="chunk",
+                disable=not self.progress,
+                leave=False,
+                file=sys.stderr,
+            ):
                 counts[name][0] += wrong
                 counts[name][1] += total
         for name, (wrong, total) in counts.items():
@@ -283,6 +334,9 @@ class StressData:
             union = conf.sum(0) + conf.sum(1) - inter
             present = conf.sum(1) > 0
             iou = np.divide(inter, union, out=np.zeros_like(inter), where=union > 0)
-            out[s] = {"season": self.world().session(s).season, "pixel_acc": float(inter.sum() / max(conf.sum(), 1)),
-                      "miou": float(iou[present].mean()) if present.any() else 0.0}  # fmt: skip
+            out[s] = {
+                "season": self.world().session(s).season,
+                "pixel_acc": float(inter.sum() / max(conf.sum(), 1)),
+                "miou": float(iou[present].mean()) if present.any() else 0.0,
+            }
         return out

@@ -30,8 +30,16 @@ from experiments.stress.segnoise import PRESETS as SEGNOISE_PRESETS
 if TYPE_CHECKING:
     from experiments.stress.sessions import DriftSpec, OccluderSpec
 
-__all__ = ["SUITES", "LEVEL_NAMES", "DRIFT_FACTORS", "StressConfig", "StressError", "parse_levels", "occluders_at",
-           "drift_at"]  # fmt: skip
+__all__ = [
+    "SUITES",
+    "LEVEL_NAMES",
+    "DRIFT_FACTORS",
+    "StressConfig",
+    "StressError",
+    "parse_levels",
+    "occluders_at",
+    "drift_at",
+]
 
 SUITES = ("occlusion", "drift", "segnoise")
 #: Named levels per suite.
@@ -100,8 +108,10 @@ class StressConfig:
             raise StressError(f"levels: expected distinct increasing numbers in [0, 1], got {list(lv)}")
         tests = [t for _, t in self.pairs]
         if not self.pairs or any(m == t for m, t in self.pairs) or len(set(tests)) != len(tests):
-            raise StressError(f"pairs: expected (map, test) pairs of different sessions, each test session once, "
-                              f"got {[f'{m}:{t}' for m, t in self.pairs]}")
+            raise StressError(
+                f"pairs: expected (map, test) pairs of different sessions, each test session once, "
+                f"got {[f'{m}:{t}' for m, t in self.pairs]}"
+            )
         if self.drift_factor not in DRIFT_FACTORS:
             raise StressError(f"drift factor: unknown {self.drift_factor!r} (expected one of {list(DRIFT_FACTORS)})")
         if not (self.occ_density >= 0 and 0 <= self.occ_gap_near <= self.occ_gap_far):
@@ -144,8 +154,11 @@ def occluders_at(cfg: StressConfig, level: float) -> OccluderSpec:
     from experiments.stress.sessions import OccluderSpec  # imports pybullet: only when needed
 
     lead = cfg.lead_gap_far + (cfg.lead_gap_near - cfg.lead_gap_far) * level if cfg.lead_vehicle and level > 0 else None
-    return OccluderSpec(density=cfg.occ_density * level,
-                        gap=cfg.occ_gap_far + (cfg.occ_gap_near - cfg.occ_gap_far) * level, lead_gap=lead)  # fmt: skip
+    return OccluderSpec(
+        density=cfg.occ_density * level,
+        gap=cfg.occ_gap_far + (cfg.occ_gap_near - cfg.occ_gap_far) * level,
+        lead_gap=lead,
+    )
 
 
 def drift_at(cfg: StressConfig, level: float) -> DriftSpec:
@@ -154,6 +167,8 @@ def drift_at(cfg: StressConfig, level: float) -> DriftSpec:
 
     on = {k: cfg.drift_factor in ("all", k) for k in DRIFT_FACTORS[1:]}
     return DriftSpec(
-        lateral=level * cfg.drift_lateral * on["lateral"], heading=float(np.radians(level * cfg.drift_heading_deg)) * on["heading"],
-        height=level * cfg.drift_height * on["height"], pitch=float(np.radians(level * cfg.drift_pitch_deg)) * on["pitch"],
-    )  # fmt: skip
+        lateral=level * cfg.drift_lateral * on["lateral"],
+        heading=float(np.radians(level * cfg.drift_heading_deg)) * on["heading"],
+        height=level * cfg.drift_height * on["height"],
+        pitch=float(np.radians(level * cfg.drift_pitch_deg)) * on["pitch"],
+    )

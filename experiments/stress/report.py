@@ -34,10 +34,14 @@ _STYLE = {"VPR": "--", "VPR+VP": "-"}
 #: Measured columns per suite, with their display format.
 MEASURES = {
     "occlusion": (("occlusion_ratio", "{:.1%} hidden"),),
-    "drift": (("lateral_m", "{:.1f} m"), ("heading_deg", "{:.0f}°"), ("height_m", "{:+.2f} m"),
-              ("pitch_deg", "{:+.1f}°")),
+    "drift": (
+        ("lateral_m", "{:.1f} m"),
+        ("heading_deg", "{:.0f}°"),
+        ("height_m", "{:+.2f} m"),
+        ("pitch_deg", "{:+.1f}°"),
+    ),
     "segnoise": (("pixel_error", "{:.1%} px wrong"),),
-}  # fmt: skip
+}
 
 
 def breaking_level(levels: list[float], top1: list[float]) -> float | None:
@@ -81,14 +85,18 @@ def _plot(res: dict) -> bytes:
     """One panel per method: top-1 vs level, VPR dashed and VPR+VP solid, each with its 95 % CI band."""
     curves = _curves(res["rows"])
     methods = [m for m in _METHOD if any(k[0] == m for k in curves)]
-    fig, axes = plt.subplots(1, max(1, len(methods)), figsize=(3.3 * max(1, len(methods)), 3.6), sharey=True,
-                             squeeze=False)  # fmt: skip
+    fig, axes = plt.subplots(
+        1, max(1, len(methods)), figsize=(3.3 * max(1, len(methods)), 3.6), sharey=True, squeeze=False
+    )
     first = next(iter(curves.values()), [])
     ticks = [r["level"] for r in first]
     ms = MEASURES[res["suite"]]
     # Tick labels: the level, then each measure on its own line (a lone one split at its space).
-    labels = [f"{r['level']:g}\n" + "\n".join(fmt.format(r[k]).replace(" ", "\n", 1) if len(ms) == 1
-                                               else fmt.format(r[k]) for k, fmt in ms) for r in first]  # fmt: skip
+    labels = [
+        f"{r['level']:g}\n"
+        + "\n".join(fmt.format(r[k]).replace(" ", "\n", 1) if len(ms) == 1 else fmt.format(r[k]) for k, fmt in ms)
+        for r in first
+    ]
     for ax, meth in zip(axes[0], methods, strict=False):
         for pol in ("VPR", "VPR+VP"):
             rs = curves.get((meth, pol))
@@ -96,8 +104,14 @@ def _plot(res: dict) -> bytes:
                 continue
             x = [r["level"] for r in rs]
             ax.plot(x, [r["top1_pct"] for r in rs], _STYLE[pol], color=_COLOUR[meth], marker="o", ms=3, label=pol)
-            ax.fill_between(x, [r["ci_lo_pct"] for r in rs], [r["ci_hi_pct"] for r in rs], color=_COLOUR[meth],
-                            alpha=0.25 if pol == "VPR+VP" else 0.12, linewidth=0)  # fmt: skip
+            ax.fill_between(
+                x,
+                [r["ci_lo_pct"] for r in rs],
+                [r["ci_hi_pct"] for r in rs],
+                color=_COLOUR[meth],
+                alpha=0.25 if pol == "VPR+VP" else 0.12,
+                linewidth=0,
+            )
         ax.set_title(_METHOD[meth], fontsize=9)
         ax.set_xticks(ticks)
         ax.set_xticklabels(labels, fontsize=6)
@@ -116,20 +130,29 @@ def _plot(res: dict) -> bytes:
 def _section(res: dict) -> str:
     st, curves = res["stress"], _curves(res["rows"])
     lines = [f"## {res['suite']}", ""]
-    lines.append(f"Pairs (map → stressed query): {', '.join(m + ' → ' + t for m, t in st['pairs'])}; "
-                 f"curves for {st['feature'].upper()} features, merge={st['merge']}; "
-                 f"world `{res['experiment']['world_preset']}`, {res['experiment']['episodes_per_pair']} episodes "
-                 f"per pair. VPR = passive random step, VPR+VP = NNQL viewpoint planner; both fuse views with the "
-                 "particle filter. Plot: `stress_" + res["suite"] + ".png`, data: `stress_" + res["suite"] + ".csv`.")  # fmt: skip
-    lines += ["", "| level | measured | " + " | ".join(f"{_METHOD[m]} {p}" for m, p in sorted(curves)) + " |",
-              "|---|---|" + "---|" * len(curves)]  # fmt: skip
+    lines.append(
+        f"Pairs (map → stressed query): {', '.join(m + ' → ' + t for m, t in st['pairs'])}; "
+        f"curves for {st['feature'].upper()} features, merge={st['merge']}; "
+        f"world `{res['experiment']['world_preset']}`, {res['experiment']['episodes_per_pair']} episodes "
+        f"per pair. VPR = passive random step, VPR+VP = NNQL viewpoint planner; both fuse views with the "
+        "particle filter. Plot: `stress_" + res["suite"] + ".png`, data: `stress_" + res["suite"] + ".csv`."
+    )
+    lines += [
+        "",
+        "| level | measured | " + " | ".join(f"{_METHOD[m]} {p}" for m, p in sorted(curves)) + " |",
+        "|---|---|" + "---|" * len(curves),
+    ]
     by_label: dict[str, dict] = {}
     for r in res["rows"]:
         by_label.setdefault(r["label"], {})[(r["method"], r["policy"])] = r
     for label, cells in by_label.items():
         any_r = next(iter(cells.values()))
-        vals = [f"{cells[k]['top1_pct']:.1f} [{cells[k]['ci_lo_pct']:.1f}, {cells[k]['ci_hi_pct']:.1f}]"
-                if k in cells else "–" for k in sorted(curves)]  # fmt: skip
+        vals = [
+            f"{cells[k]['top1_pct']:.1f} [{cells[k]['ci_lo_pct']:.1f}, {cells[k]['ci_hi_pct']:.1f}]"
+            if k in cells
+            else "–"
+            for k in sorted(curves)
+        ]
         lines.append(f"| {label} | {_measured(res, any_r)} | " + " | ".join(vals) + " |")
     lines += ["", "Breaking level (top-1 below half of its value at the first level, interpolated):", ""]
     for (meth, pol), rs in sorted(curves.items()):
@@ -138,8 +161,13 @@ def _section(res: dict) -> str:
         txt = f"{lv:.2f}" if lv is not None else f"not reached up to level {rs[-1]['level']:g}"
         lines.append(f"- {_METHOD[meth]} {pol}: clean {clean:.1f} % → {txt}")
     if res.get("agreement"):
-        lines += ["", f"Segmenter `{st['segmenter']}` against the ground truth (about 100 frames per session):", "",
-                  "| session | season | pixel acc. | mIoU |", "|---|---|---|---|"]  # fmt: skip
+        lines += [
+            "",
+            f"Segmenter `{st['segmenter']}` against the ground truth (about 100 frames per session):",
+            "",
+            "| session | season | pixel acc. | mIoU |",
+            "|---|---|---|---|",
+        ]
         for s, a in sorted(res["agreement"].items()):
             lines.append(f"| {s} | {a['season']} | {100 * a['pixel_acc']:.1f} % | {100 * a['miou']:.1f} % |")
     return "\n".join(lines) + "\n"
@@ -151,8 +179,13 @@ def write_outputs(res: dict, out: str | Path) -> None:
     suite = res["suite"]
     atomic_write_text(out / f"stress_{suite}.csv", _csv(res))
     atomic_write_bytes(out / f"stress_{suite}.png", _plot(res))
-    parts = ["# Stress sweeps", "", "Each suite turns one cause of failure into a measured knob and sweeps it; "
-             "level 0 is clean. Numbers are top-1 % (mean over pairs of episode scores) with 95 % bootstrap CIs.", ""]  # fmt: skip
+    parts = [
+        "# Stress sweeps",
+        "",
+        "Each suite turns one cause of failure into a measured knob and sweeps it; "
+        "level 0 is clean. Numbers are top-1 % (mean over pairs of episode scores) with 95 % bootstrap CIs.",
+        "",
+    ]
     for name in ("occlusion", "drift", "segnoise"):
         p = out / f"stress_{name}.json"
         if p.is_file():

@@ -97,8 +97,9 @@ class Segmenter:
         """
         rgb = np.asarray(rgb)
         if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
-            raise SegmenterError(f"segmenter {self.name}: {where}: input must be (H, W, 3) uint8, "
-                                 f"got {rgb.dtype} {rgb.shape}")  # fmt: skip
+            raise SegmenterError(
+                f"segmenter {self.name}: {where}: input must be (H, W, 3) uint8, got {rgb.dtype} {rgb.shape}"
+            )
         out = self.fn(rgb.copy())
         if hasattr(out, "detach"):  # a torch tensor from a Python callable
             out = out.detach().cpu().numpy()
@@ -107,13 +108,15 @@ class Segmenter:
         if out.shape != (h, w):
             raise SegmenterError(f"segmenter {self.name}: {where}: returned shape {out.shape}, expected ({h}, {w})")
         if out.dtype == bool or not np.issubdtype(out.dtype, np.integer):
-            raise SegmenterError(f"segmenter {self.name}: {where}: returned dtype {out.dtype}, expected integer "
-                                 "trainIds (uint8)")  # fmt: skip
+            raise SegmenterError(
+                f"segmenter {self.name}: {where}: returned dtype {out.dtype}, expected integer trainIds (uint8)"
+            )
         lo, hi = int(out.min()), int(out.max())
         if lo < 0 or hi > 255 or not _VALID[out.astype(np.uint8)].all():
             bad = sorted({int(v) for v in np.unique(out) if not (0 <= v <= 18 or v == VOID)})[:5]
-            raise SegmenterError(f"segmenter {self.name}: {where}: returned values {bad} that are not "
-                                 "Cityscapes trainIds (0..18, 255)")  # fmt: skip
+            raise SegmenterError(
+                f"segmenter {self.name}: {where}: returned values {bad} that are not Cityscapes trainIds (0..18, 255)"
+            )
         return np.ascontiguousarray(out, dtype=np.uint8)
 
 

@@ -44,8 +44,17 @@ from scipy.special import ndtr
 from s3g.errors import S3GError
 from s3g.labels import VOID
 
-__all__ = ["SegNoise", "SegNoiseError", "PRESETS", "DEFAULT_CONFUSION", "THIN_CLASSES", "apply_segnoise",
-           "severity_of", "load_confusion", "confusion_field"]  # fmt: skip
+__all__ = [
+    "SegNoise",
+    "SegNoiseError",
+    "PRESETS",
+    "DEFAULT_CONFUSION",
+    "THIN_CLASSES",
+    "apply_segnoise",
+    "severity_of",
+    "load_confusion",
+    "confusion_field",
+]
 
 SEASONS = ("winter", "spring", "summer", "autumn")
 #: trainIds of thin objects a segmenter tends to miss: pole, traffic light, traffic sign.
@@ -54,20 +63,24 @@ THIN_CLASSES = (5, 6, 7)
 PRESETS: dict[str, float] = {"none": 0.0, "mild": 0.25, "moderate": 0.5, "strong": 0.75, "severe": 1.0}
 
 ROAD, SIDEWALK, BUILDING, WALL, FENCE, POLE, LIGHT, SIGN, VEG, TERRAIN, SKY = range(11)
-_ALL_SEASONS = {SIDEWALK: {ROAD: 0.15}, ROAD: {SIDEWALK: 0.05}, WALL: {BUILDING: 0.3},
-                FENCE: {VEG: 0.1, WALL: 0.1}}  # fmt: skip
+_ALL_SEASONS = {SIDEWALK: {ROAD: 0.15}, ROAD: {SIDEWALK: 0.05}, WALL: {BUILDING: 0.3}, FENCE: {VEG: 0.1, WALL: 0.1}}
 #: Confusion probabilities at severity 1, per season: {season: {src trainId: {dst trainId: p}}}.
 #: Winter: snow-covered ground read as terrain or road, bare trees read as sky or clutter.
 #: Autumn: coloured foliage read as terrain. Spring/summer: vegetation/terrain mix-ups.
 #: The fraction of pixels that come out wrong is measured, not set: ``s3g stress segnoise``
 #: reports it per level (``pixel_error``; see docs/experiments.md).
 DEFAULT_CONFUSION: dict[str, dict[int, dict[int, float]]] = {
-    "winter": {**_ALL_SEASONS, SIDEWALK: {TERRAIN: 0.45, ROAD: 0.15}, TERRAIN: {ROAD: 0.3, SIDEWALK: 0.15},
-               ROAD: {TERRAIN: 0.25}, VEG: {SKY: 0.45, FENCE: 0.15}},
+    "winter": {
+        **_ALL_SEASONS,
+        SIDEWALK: {TERRAIN: 0.45, ROAD: 0.15},
+        TERRAIN: {ROAD: 0.3, SIDEWALK: 0.15},
+        ROAD: {TERRAIN: 0.25},
+        VEG: {SKY: 0.45, FENCE: 0.15},
+    },
     "spring": {**_ALL_SEASONS, VEG: {TERRAIN: 0.2}, TERRAIN: {VEG: 0.2}},
     "summer": {**_ALL_SEASONS, VEG: {TERRAIN: 0.1}, TERRAIN: {VEG: 0.25}},
     "autumn": {**_ALL_SEASONS, VEG: {TERRAIN: 0.45, BUILDING: 0.1}, TERRAIN: {VEG: 0.2}},
-}  # fmt: skip
+}
 
 
 class SegNoiseError(S3GError):
@@ -95,11 +108,14 @@ def _check_confusion(conf: Mapping, source: str) -> dict[str, dict[int, dict[int
                     raise SegNoiseError(f"{source}: confusion[{season}][{src}]: trainId {k} not in 0..18")
             for d, p in cleaned.items():
                 if not (math.isfinite(p) and 0.0 <= p <= 1.0) or d == s:
-                    raise SegNoiseError(f"{source}: confusion[{season}][{s}][{d}] = {p!r}: expected a probability "
-                                        "in [0, 1] for another class")  # fmt: skip
+                    raise SegNoiseError(
+                        f"{source}: confusion[{season}][{s}][{d}] = {p!r}: expected a probability "
+                        "in [0, 1] for another class"
+                    )
             if sum(cleaned.values()) > 1.0 + 1e-9:
-                raise SegNoiseError(f"{source}: confusion[{season}][{s}]: probabilities sum to "
-                                    f"{sum(cleaned.values()):.3f} > 1")  # fmt: skip
+                raise SegNoiseError(
+                    f"{source}: confusion[{season}][{s}]: probabilities sum to {sum(cleaned.values()):.3f} > 1"
+                )
             out[season][s] = cleaned
     return out
 
@@ -156,8 +172,9 @@ def severity_of(level: str | float) -> float:
     try:
         v = float(level)
     except (TypeError, ValueError):
-        raise SegNoiseError(f"segnoise level {level!r}: expected a number in [0, 1] or one of "
-                            f"{list(PRESETS)}") from None  # fmt: skip
+        raise SegNoiseError(
+            f"segnoise level {level!r}: expected a number in [0, 1] or one of {list(PRESETS)}"
+        ) from None
     if not 0.0 <= v <= 1.0:
         raise SegNoiseError(f"segnoise level {level!r}: expected a number in [0, 1]")
     return v
@@ -195,8 +212,9 @@ def _smooth_normal(shape: tuple[int, int], sigma: float, rng: np.random.Generato
     lh, lw = -(-shape[0] // f) + 2, -(-shape[1] // f) + 2
     white = rng.standard_normal((lh + 2 * half, lw + 2 * half)).astype(np.float32)
     # Filter the padded noise and keep only the interior, where the full kernel applies.
-    low = cv2.sepFilter2D(white, cv2.CV_32F, k.astype(np.float32), k.astype(np.float32),
-                          borderType=cv2.BORDER_CONSTANT)[half : half + lh, half : half + lw]  # fmt: skip
+    low = cv2.sepFilter2D(
+        white, cv2.CV_32F, k.astype(np.float32), k.astype(np.float32), borderType=cv2.BORDER_CONSTANT
+    )[half : half + lh, half : half + lw]
     if f == 1:
         return low[1 : 1 + shape[0], 1 : 1 + shape[1]]
     big = cv2.resize(low, (lw * f, lh * f), interpolation=cv2.INTER_LINEAR)

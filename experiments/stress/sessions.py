@@ -39,8 +39,20 @@ from worlds.occluders import (
     occluder_parts,
 )
 
-__all__ = ["OccluderSpec", "DriftSpec", "Variant", "occluder_parts", "lead_vehicle_scene", "drifted_poses", "pose_drift",
-           "drift_csv_path", "read_drift_csv", "render_variant", "SLOT_M"]  # fmt: skip
+__all__ = [
+    "OccluderSpec",
+    "DriftSpec",
+    "Variant",
+    "occluder_parts",
+    "lead_vehicle_scene",
+    "drifted_poses",
+    "pose_drift",
+    "drift_csv_path",
+    "read_drift_csv",
+    "render_variant",
+    "SLOT_M",
+]
+
 
 @dataclass(frozen=True)
 class DriftSpec:
@@ -89,8 +101,15 @@ def drifted_poses(map_poses: list[CameraPose], drift: DriftSpec) -> list[CameraP
     out = []
     for p in map_poses:
         nx, ny = -math.sin(p.heading), math.cos(p.heading)
-        out.append(CameraPose(p.x + drift.lateral * nx, p.y + drift.lateral * ny, p.height + drift.height,
-                              p.heading + drift.heading, p.pitch + drift.pitch))  # fmt: skip
+        out.append(
+            CameraPose(
+                p.x + drift.lateral * nx,
+                p.y + drift.lateral * ny,
+                p.height + drift.height,
+                p.heading + drift.heading,
+                p.pitch + drift.pitch,
+            )
+        )
     return out
 
 
@@ -132,8 +151,15 @@ def _pose_rows(poses: list[CameraPose]) -> np.ndarray:
     return np.array([[p.x, p.y, p.height, p.heading, p.pitch] for p in poses], np.float64).reshape(-1, 5)
 
 
-def render_variant(root: str | Path, world_path: str | Path, v: Variant, camera: CameraSpec, step: float,
-                   max_frames: int = 0, progress: bool = False) -> dict:  # fmt: skip
+def render_variant(
+    root: str | Path,
+    world_path: str | Path,
+    v: Variant,
+    camera: CameraSpec,
+    step: float,
+    max_frames: int = 0,
+    progress: bool = False,
+) -> dict:
     """Render variant ``v`` into ``root`` and log its per-frame measure; returns a summary dict."""
     from render.chunks import load_world
 
@@ -148,8 +174,18 @@ def render_variant(root: str | Path, world_path: str | Path, v: Variant, camera:
         poses, ut = list(fr.poses[:n_cap]), fr.utimes[:n_cap]
         lead = v.occluders.lead_gap
         follow = lead_vehicle_scene(spec, lead, scene.light_dir, w2.config.mesh_tile) if lead is not None else None
-        ratio = render_session(root, v.name, scene, poses, ut, camera, measure_occlusion=True,
-                               clean_labels=v.clean_labels, follow=follow, progress=progress)  # fmt: skip
+        ratio = render_session(
+            root,
+            v.name,
+            scene,
+            poses,
+            ut,
+            camera,
+            measure_occlusion=True,
+            clean_labels=v.clean_labels,
+            follow=follow,
+            progress=progress,
+        )
         return {"frames": len(poses), "occlusion_mean": float(np.mean(ratio)) if len(ratio) else 0.0}
     if v.drift is None or v.map_session is None:
         raise ValueError(f"stress variant {v.name}: needs occluders, or a drift and a map session")
@@ -164,11 +200,17 @@ def render_variant(root: str | Path, world_path: str | Path, v: Variant, camera:
     render_session(root, v.name, scene, poses, ut, camera, progress=progress)
     drift = pose_drift(_pose_rows(list(map_fr.poses[: len(poses)])), _pose_rows(poses))
     rows = ["utime,lateral_m,heading_deg,height_m,pitch_deg"]
-    rows += [f"{int(t)},{a:.6f},{math.degrees(b):.6f},{c:.6f},{math.degrees(e):.6f}"
-             for t, (a, b, c, e) in zip(ut, drift, strict=True)]  # fmt: skip
+    rows += [
+        f"{int(t)},{a:.6f},{math.degrees(b):.6f},{c:.6f},{math.degrees(e):.6f}"
+        for t, (a, b, c, e) in zip(ut, drift, strict=True)
+    ]
     path = drift_csv_path(root, v.name)
     path.parent.mkdir(parents=True, exist_ok=True)
     atomic_write_text(path, "\n".join(rows) + "\n")
-    return {"frames": len(poses), "lateral_m": float(np.mean(drift[:, 0])),
-            "heading_deg": float(np.degrees(np.mean(drift[:, 1]))), "height_m": float(np.mean(drift[:, 2])),
-            "pitch_deg": float(np.degrees(np.mean(drift[:, 3])))}  # fmt: skip
+    return {
+        "frames": len(poses),
+        "lateral_m": float(np.mean(drift[:, 0])),
+        "heading_deg": float(np.degrees(np.mean(drift[:, 1]))),
+        "height_m": float(np.mean(drift[:, 2])),
+        "pitch_deg": float(np.degrees(np.mean(drift[:, 3]))),
+    }

@@ -88,18 +88,33 @@ def _cells(exp: Experiment, ecfg: ExperimentConfig, cfg: StressConfig) -> list[d
     out = []
     for meth in METHODS:
         for pol, label in POLICIES:
-            per_pair = {pair_name(p): exp.episode_stats(meth, cfg.feature, cfg.merge, meth == "gcn", p, pol)
-                        for p in ecfg.pairs}  # fmt: skip
+            per_pair = {
+                pair_name(p): exp.episode_stats(meth, cfg.feature, cfg.merge, meth == "gcn", p, pol) for p in ecfg.pairs
+            }
             rng = np.random.default_rng(derive_seed(ecfg.seed, "stress-bootstrap", meth, pol, bits=32))
             cell = summarize_cell(per_pair, rng=rng, cfg=ecfg)
-            out.append({"method": meth, "policy": label, "top1_pct": cell["top1_pct"],
-                        "ci_lo_pct": cell["ci95_pct"][0], "ci_hi_pct": cell["ci95_pct"][1],
-                        "per_pair_pct": cell["per_pair_pct"]})  # fmt: skip
+            out.append(
+                {
+                    "method": meth,
+                    "policy": label,
+                    "top1_pct": cell["top1_pct"],
+                    "ci_lo_pct": cell["ci95_pct"][0],
+                    "ci_hi_pct": cell["ci95_pct"][1],
+                    "per_pair_pct": cell["per_pair_pct"],
+                }
+            )
     return out
 
 
-def run_stress(cfg: StressConfig, base: ExperimentConfig, out: str | Path, *, cache: str | Path | None = None,
-               progress: bool = True, executor=None) -> dict:  # fmt: skip
+def run_stress(
+    cfg: StressConfig,
+    base: ExperimentConfig,
+    out: str | Path,
+    *,
+    cache: str | Path | None = None,
+    progress: bool = True,
+    executor=None,
+) -> dict:
     """Run the sweep ``cfg`` over the experiment settings ``base``; write ``out/stress_<suite>.*``.
 
     Args:
@@ -151,14 +166,19 @@ def run_stress(cfg: StressConfig, base: ExperimentConfig, out: str | Path, *, ca
         timings["eval_s"].append(time.perf_counter() - t0)
         measured = {k: float(np.mean([q[t][1][k] for _, t in cfg.pairs])) for k in q[cfg.pairs[0][1]][1]}
         for c in _cells(exp, ecfg, cfg):
-            rows.append({"suite": cfg.suite, "level": lv if isinstance(lv, float) else None, "label": label,
-                         **measured, **c})  # fmt: skip
-    results = {"suite": cfg.suite, "stress": cfg.to_dict(), "experiment": ecfg.to_dict(), "rows": rows,
-               "agreement": data.agreement(cfg) if extra else None}  # fmt: skip
+            rows.append(
+                {"suite": cfg.suite, "level": lv if isinstance(lv, float) else None, "label": label, **measured, **c}
+            )
+    results = {
+        "suite": cfg.suite,
+        "stress": cfg.to_dict(),
+        "experiment": ecfg.to_dict(),
+        "rows": rows,
+        "agreement": data.agreement(cfg) if extra else None,
+    }
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_json(out / f"stress_{cfg.suite}.json", results)  # same config and seed: same bytes
     write_outputs(results, out)
     # Wall-clock figures and paths vary between identical runs: kept apart from the results.
     atomic_write_json(out / f"stress_{cfg.suite}_run.json", {"data_root": str(data.root), "timings": timings})
     return {**results, "data_root": str(data.root), "timings": timings}
-

@@ -69,9 +69,7 @@ def test_exception_midway_keeps_old_content(tmp_path):
     assert os.listdir(tmp_path) == ["x.bin"]
 
 
-@pytest.mark.skipif(
-    os.name != "posix" or os.geteuid() == 0, reason="needs POSIX permissions, not root"
-)
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="needs POSIX permissions, not root")
 def test_read_only_folder_error_names_the_file(tmp_path):
     d = tmp_path / "ro"
     d.mkdir()
@@ -101,9 +99,7 @@ def test_atomic_dir_replaces_and_cleans_up(tmp_path):
     final = tmp_path / "entry"
     final.mkdir()
     (final / "stale").write_text("from a killed run")
-    atomic_dir(
-        final, lambda out: (out / "a").write_text("A"), lambda out: (out / ".done").write_text("")
-    )
+    atomic_dir(final, lambda out: (out / "a").write_text("A"), lambda out: (out / ".done").write_text(""))
     assert sorted(os.listdir(final)) == [".done", "a"]
 
     def fail(out):

@@ -7,12 +7,16 @@ from common.seeds import derive_seed, factor_key, factor_rng, factor_seed
 
 # Values of worlds.seeding.derive_seed (63-bit) and experiments.protocol.derive_seed (32-bit)
 # computed before the two were merged here; stored specs and results hold such values.
-OLD_WORLDS = {(0, ("season", "winter")): 4962065777439371684,
-              (7, ("session", "WI", "drift")): 8697330122448196731,
-              (3, ()): 3386346886314495343}  # fmt: skip
-OLD_EXPERIMENTS = {(0, ("episodes", "WI-SP")): 98786579,
-                   (42, ("nnql", "gcn", "brs", 1, "WI")): 4041827261,
-                   (5, ("segnoise", "SP", 1234567)): 3319498787}  # fmt: skip
+OLD_WORLDS = {
+    (0, ("season", "winter")): 4962065777439371684,
+    (7, ("session", "WI", "drift")): 8697330122448196731,
+    (3, ()): 3386346886314495343,
+}
+OLD_EXPERIMENTS = {
+    (0, ("episodes", "WI-SP")): 98786579,
+    (42, ("nnql", "gcn", "brs", 1, "WI")): 4041827261,
+    (5, ("segnoise", "SP", 1234567)): 3319498787,
+}
 
 
 @pytest.mark.parametrize(("key", "value"), OLD_WORLDS.items())
@@ -29,9 +33,7 @@ def test_both_widths_are_one_derivation():
     w0, w1 = (int(w) for w in np.random.SeedSequence(9, spawn_key=(2, 3)).generate_state(2))
     assert derive_seed(9, 2, 3, bits=32) == w0
     assert derive_seed(9, 2, 3) == (w0 << 31) ^ w1
-    assert (
-        factor_rng(1, "layout", "streets").integers(1 << 30) == 61360060
-    )  # the old worlds.factor_rng
+    assert factor_rng(1, "layout", "streets").integers(1 << 30) == 61360060  # the old worlds.factor_rng
 
 
 def test_same_key_same_draws_and_factors_independent():

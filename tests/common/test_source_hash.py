@@ -11,9 +11,7 @@ from common.source_hash import source_digest
 def test_equals_the_old_keys():
     import csv
 
-    old_runner = hashlib.sha256(
-        "".join(inspect.getsource(m) for m in (json, csv)).encode()
-    ).hexdigest()[:16]
+    old_runner = hashlib.sha256("".join(inspect.getsource(m) for m in (json, csv)).encode()).hexdigest()[:16]
     assert source_digest(json, csv) == old_runner
     h = hashlib.sha256(b"format=1")
     h.update(inspect.getsource(json).encode())

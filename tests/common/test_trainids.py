@@ -26,13 +26,15 @@ def test_s3g_categories_use_the_table():
     assert sorted(TRAIN_ID_TO_CATEGORY) == list(range(len(TRAIN_ID_NAMES)))
     by_name = {n: CATEGORIES[TRAIN_ID_TO_CATEGORY[i]] for i, n in enumerate(TRAIN_ID_NAMES)}
     assert (by_name["vegetation"], by_name["sky"], by_name["sidewalk"], by_name["traffic light"]) == (
-        "tree", "sky", "road", "traffic sign")  # fmt: skip
+        "tree",
+        "sky",
+        "road",
+        "traffic sign",
+    )
     # Each category's colour is the Cityscapes colour of one of its trainIds.
     for c in range(len(CATEGORIES)):
         members = [i for i, k in TRAIN_ID_TO_CATEGORY.items() if k == c]
-        assert any((CATEGORY_PALETTE[c] == CITYSCAPES_PALETTE[i]).all() for i in members), (
-            CATEGORIES[c]
-        )
+        assert any((CATEGORY_PALETTE[c] == CITYSCAPES_PALETTE[i]).all() for i in members), CATEGORIES[c]
 
 
 def test_worlds_and_render_use_the_table():

@@ -25,8 +25,8 @@ FOLIAGE = {"2012-05-11": 0.8, "2012-01-22": 0.2, "2012-03-31": 0.5, "2012-08-04"
 
 def _label_image(s: float, foliage: float, rng: np.random.Generator, w: int = 64, h: int = 80) -> np.ndarray:
     img = np.full((h, w), 10, dtype=np.uint8)  # sky
-    img[int(0.6 * h):, :] = 0  # road
-    img[int(0.6 * h):, : w // 6] = 1  # sidewalk
+    img[int(0.6 * h) :, :] = 0  # road
+    img[int(0.6 * h) :, : w // 6] = 1  # sidewalk
     cell = int(s // 8)
     prng = np.random.default_rng(cell)  # the place's fixed layout
     left_h, right_h = prng.integers(10, 40, size=2)

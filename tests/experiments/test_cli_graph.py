@@ -75,9 +75,7 @@ def _bad_files(tmp_path: Path, frame_train_ids_path: Path, frame_rgb_path: Path)
     }
 
 
-@pytest.mark.parametrize(
-    "case", ["missing", "truncated", "corrupt", "rgb", "unknown labels", "wrong dtype (16-bit)"]
-)
+@pytest.mark.parametrize("case", ["missing", "truncated", "corrupt", "rgb", "unknown labels", "wrong dtype (16-bit)"])
 def test_bad_input_in_process(case, tmp_path, capsys, frame_train_ids_path, frame_rgb_path) -> None:
     path = _bad_files(tmp_path, frame_train_ids_path, frame_rgb_path)[case]
     out = tmp_path / "ov.png"
@@ -108,8 +106,9 @@ def test_subprocess_no_traceback(tmp_path, frame_train_ids_path) -> None:
     cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "experiments.cli"]
     cut = tmp_path / "cut.png"
     cut.write_bytes(frame_train_ids_path.read_bytes()[:700])
-    res = subprocess.run([*cmd, "graph", str(cut), "--overlay", str(tmp_path / "o.png")],
-                         capture_output=True, text=True, timeout=60)  # fmt: skip
+    res = subprocess.run(
+        [*cmd, "graph", str(cut), "--overlay", str(tmp_path / "o.png")], capture_output=True, text=True, timeout=60
+    )
     assert res.returncode == 2
     assert res.stdout == ""
     assert "Traceback" not in res.stderr and len(res.stderr.splitlines()) == 1

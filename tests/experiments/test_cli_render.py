@@ -26,8 +26,23 @@ def _run(argv, capsys):
 
 def test_render_writes_a_loadable_dataset(world_json, tmp_path, capsys):
     out = tmp_path / "DATA"
-    argv = ["render", "--world", str(world_json), "--sessions", "WI,SP", "--out", str(out), "--size", "40x52",
-            "--step", "6", "--workers", "1", "--depth", "--no-progress"]
+    argv = [
+        "render",
+        "--world",
+        str(world_json),
+        "--sessions",
+        "WI,SP",
+        "--out",
+        str(out),
+        "--size",
+        "40x52",
+        "--step",
+        "6",
+        "--workers",
+        "1",
+        "--depth",
+        "--no-progress",
+    ]
     rc, stdout, err = _run(argv, capsys)
     assert rc == 0, err
     assert "rendered" in stdout
@@ -43,8 +58,13 @@ def test_render_writes_a_loadable_dataset(world_json, tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "case, match",
-    [("bad-json", "bad.json"), ("unknown-session", "'XX'"), ("unwritable", "output folder"),
-     ("other-world", "different world"), ("bad-size", None)],
+    [
+        ("bad-json", "bad.json"),
+        ("unknown-session", "'XX'"),
+        ("unwritable", "output folder"),
+        ("other-world", "different world"),
+        ("bad-size", None),
+    ],
 )
 def test_bad_input_is_one_line_exit_2(world_json, tmp_path, capsys, case, match):
     out = tmp_path / "o"
@@ -63,8 +83,22 @@ def test_bad_input_is_one_line_exit_2(world_json, tmp_path, capsys, case, match)
         (out / "world.json").write_text(worlds.generate_world(worlds.WorldConfig.preset("tiny"), seed=5).to_json())
     elif case == "bad-size":
         size = "40by52"
-    argv = ["render", "--world", world, "--sessions", sessions, "--out", str(out), "--size", size, "--step", "6",
-            "--workers", "1", "--no-progress"]
+    argv = [
+        "render",
+        "--world",
+        world,
+        "--sessions",
+        sessions,
+        "--out",
+        str(out),
+        "--size",
+        size,
+        "--step",
+        "6",
+        "--workers",
+        "1",
+        "--no-progress",
+    ]
     if case == "bad-size":
         with pytest.raises(SystemExit) as exc:
             main(argv)

@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 import pytest
-from experiments.run.config import ConfigError, ExperimentConfig, load_config, resolve_config
 
+from experiments.run.config import ConfigError, ExperimentConfig, load_config, resolve_config
 from s3g.env import EnvConfig
 from s3g.gcn import GCNConfig
 from s3g.particle_filter import FilterConfig
@@ -17,13 +17,28 @@ from s3g.training import TrainConfig
 # n_particles, steps_per_episode, ...) before the config held them; printed from that code.
 _NNQL = NNQLConfig(k=4, gamma=0.9, alpha=0.2, epsilon=0.2)
 _BEFORE = {
-    "quick": (TrainConfig(epochs=10, batch_size=64, lr=0.005, patience=5), (2, 32), _NNQL,
-              FilterConfig(num_particles=300, motion_noise_std=0.5, mode="additive"), (5, 5)),
-    "campus-small": (TrainConfig(epochs=200, batch_size=64, lr=0.005, patience=20), (2, 64), _NNQL,
-                     FilterConfig(num_particles=1000, motion_noise_std=0.5, mode="additive"), (10, 10)),
-    "campus": (TrainConfig(epochs=200, batch_size=64, lr=0.005, patience=20), (2, 64), _NNQL,
-               FilterConfig(num_particles=1000, motion_noise_std=0.5, mode="additive"), (10, 10)),
-}  # fmt: skip
+    "quick": (
+        TrainConfig(epochs=10, batch_size=64, lr=0.005, patience=5),
+        (2, 32),
+        _NNQL,
+        FilterConfig(num_particles=300, motion_noise_std=0.5, mode="additive"),
+        (5, 5),
+    ),
+    "campus-small": (
+        TrainConfig(epochs=200, batch_size=64, lr=0.005, patience=20),
+        (2, 64),
+        _NNQL,
+        FilterConfig(num_particles=1000, motion_noise_std=0.5, mode="additive"),
+        (10, 10),
+    ),
+    "campus": (
+        TrainConfig(epochs=200, batch_size=64, lr=0.005, patience=20),
+        (2, 64),
+        _NNQL,
+        FilterConfig(num_particles=1000, motion_noise_std=0.5, mode="additive"),
+        (10, 10),
+    ),
+}
 
 
 @pytest.mark.parametrize("name", sorted(_BEFORE))
@@ -34,13 +49,18 @@ def test_presets_hold_the_same_s3g_objects_as_before(name):
     assert cfg.gcn == GCNConfig(num_layers=layers, hidden_channels=hidden)  # features/edges/classes: per model
     assert cfg.env == EnvConfig(horizon=horizon, num_actions=actions, step_m=1.0)
     # the experiment's NNQL defaults differ from the s3g ones on purpose
-    assert (NNQLConfig().epsilon, NNQLConfig().alpha) == (0.1, 0.05) and (cfg.nnql.epsilon, cfg.nnql.alpha) == (0.2, 0.2)
+    assert (NNQLConfig().epsilon, NNQLConfig().alpha) == (0.1, 0.05) and (cfg.nnql.epsilon, cfg.nnql.alpha) == (
+        0.2,
+        0.2,
+    )
 
 
 def test_nested_toml_and_json_load(tmp_path):
     toml = tmp_path / "c.toml"
-    toml.write_text('preset = "quick"\nseed = 2\n[nnql]\nk = 6\nepsilon = 0.3\n[filter]\nmode = "bayes"\n'
-                    '[env]\nhorizon = 4\n[train]\nlr = 0.01\n[gcn]\nnum_bases = 2\n')  # fmt: skip
+    toml.write_text(
+        'preset = "quick"\nseed = 2\n[nnql]\nk = 6\nepsilon = 0.3\n[filter]\nmode = "bayes"\n'
+        "[env]\nhorizon = 4\n[train]\nlr = 0.01\n[gcn]\nnum_bases = 2\n"
+    )
     c = load_config(toml)
     assert (c.seed, c.world_preset, c.nnql.k, c.nnql.epsilon, c.nnql.alpha) == (2, "tiny", 6, 0.3, 0.2)
     assert c.filter == FilterConfig(num_particles=300, mode="bayes")
@@ -64,22 +84,25 @@ def test_overrides_accept_dotted_keys_dicts_and_objects():
     assert resolve_config("quick", None, **{"env.horizon": 3, "seed": None}).env.horizon == 3
 
 
-@pytest.mark.parametrize("text, match", [
-    ("[nnql]\nlr = 0.2\n", r"c\.toml: nnql\.lr: unknown field; expected one of \[.*'alpha'"),
-    ("[filter]\nparticles = 3\n", r"c\.toml: filter\.particles: unknown field"),
-    ("[gcn]\nfeatures = 's'\n", r"c\.toml: gcn\.features: set per model by the runner"),
-    ("[knn_k]\nk = 3\n", r"c\.toml: knn_k: expects int"),
-    ("nnql = 3\n", r"c\.toml: nnql: expects a table of NNQLConfig fields"),
-    ("[nnql]\nk = true\n", r"c\.toml: nnql\.k: expects int, got True"),
-    ("[nnql]\nk = 2.5\n", r"nnql\.k: expects int"),
-    ("[train]\nlr = nan\n", r"c\.toml: train\.lr: expects float, got nan"),
-    ("[filter]\nmotion_noise_std = inf\n", r"filter\.motion_noise_std: expects float, got inf"),
-    ("[nnql]\nalpha = 1.5\n", r"c\.toml: nnql\.alpha = 1\.5: NNQLConfig"),
-    ("[env]\nnum_actions = 0\n", r"c\.toml: env\.num_actions = 0: EnvConfig\.num_actions: must be >= 1"),
-    ("[filter]\nmode = 'x'\n", r"c\.toml: filter\.mode = 'x'"),
-    ("[env]\nnum_actions = 4\n[nnql]\nstep_state = 'index'\n", r"nnql\.horizon = 10: must equal env\.horizon"),
-    ("fixed_step_m = 6\n", r"c\.toml: fixed_step_m = 6: must be in 1\.\.env\.num_actions = 5"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("[nnql]\nlr = 0.2\n", r"c\.toml: nnql\.lr: unknown field; expected one of \[.*'alpha'"),
+        ("[filter]\nparticles = 3\n", r"c\.toml: filter\.particles: unknown field"),
+        ("[gcn]\nfeatures = 's'\n", r"c\.toml: gcn\.features: set per model by the runner"),
+        ("[knn_k]\nk = 3\n", r"c\.toml: knn_k: expects int"),
+        ("nnql = 3\n", r"c\.toml: nnql: expects a table of NNQLConfig fields"),
+        ("[nnql]\nk = true\n", r"c\.toml: nnql\.k: expects int, got True"),
+        ("[nnql]\nk = 2.5\n", r"nnql\.k: expects int"),
+        ("[train]\nlr = nan\n", r"c\.toml: train\.lr: expects float, got nan"),
+        ("[filter]\nmotion_noise_std = inf\n", r"filter\.motion_noise_std: expects float, got inf"),
+        ("[nnql]\nalpha = 1.5\n", r"c\.toml: nnql\.alpha = 1\.5: NNQLConfig"),
+        ("[env]\nnum_actions = 0\n", r"c\.toml: env\.num_actions = 0: EnvConfig\.num_actions: must be >= 1"),
+        ("[filter]\nmode = 'x'\n", r"c\.toml: filter\.mode = 'x'"),
+        ("[env]\nnum_actions = 4\n[nnql]\nstep_state = 'index'\n", r"nnql\.horizon = 10: must equal env\.horizon"),
+        ("fixed_step_m = 6\n", r"c\.toml: fixed_step_m = 6: must be in 1\.\.env\.num_actions = 5"),
+    ],
+)
 def test_bad_nested_config_is_one_line_naming_file_and_dotted_key(tmp_path, text, match):
     p = tmp_path / "c.toml"
     p.write_text('preset = "quick"\n' + text)

@@ -50,8 +50,12 @@ def test_changed_nnql_k_retrains_planners_but_reuses_gcns(quick_run, tmp_path):
     cfg = tmp_path / "k.toml"
     cfg.write_text("[nnql]\nk = 3\n")
     out = tmp_path / "k"
-    assert main(["demo", "--quick", "--config", str(cfg), "--cache", str(quick_run / "cache"), "--out", str(out),
-                 "--quiet"]) == 0  # fmt: skip
+    assert (
+        main(
+            ["demo", "--quick", "--config", str(cfg), "--cache", str(quick_run / "cache"), "--out", str(out), "--quiet"]
+        )
+        == 0
+    )
     assert json.loads((out / "results.json").read_text())["config"]["nnql"]["k"] == 3
     hits = [h.split("/")[0] for h in json.loads((out / "timings.json").read_text())["cache_hits"]]
     assert hits.count("models") == 7 and "scores" in hits  # the GCN stage key ignores nnql

@@ -55,9 +55,15 @@ def test_make_executor_parses_scheduler_values():
     assert make_executor("local:5").workers == 5
     assert make_executor(" local:2 ").workers == 2
     assert isinstance(make_executor("inline"), InlineExecutor)
-    for bad, match in [("local:0", "local:0"), ("local:x", "local:x"), ("local-cluster:-1", "local-cluster:-1"),
-                       ("inline:2", "inline:2"), ("dask", "'dask'"), ("tcp://host", "tcp://host"),
-                       ("http://h:8786", "http://h:8786")]:  # fmt: skip
+    for bad, match in [
+        ("local:0", "local:0"),
+        ("local:x", "local:x"),
+        ("local-cluster:-1", "local-cluster:-1"),
+        ("inline:2", "inline:2"),
+        ("dask", "'dask'"),
+        ("tcp://host", "tcp://host"),
+        ("http://h:8786", "http://h:8786"),
+    ]:
         with pytest.raises(ExecutorError, match=match):
             make_executor(bad)
 
@@ -86,7 +92,7 @@ def test_workers_get_one_thread_blas_and_malloc_trim(backend, request):
 
     ex = request.getfixturevalue({"local": "local2", "dask": "dask2"}[backend])
     before = dict(os.environ)
-    (_, env), = ex.map_unordered(tasks.environ, [tuple(WORKER_ENV)])
+    ((_, env),) = ex.map_unordered(tasks.environ, [tuple(WORKER_ENV)])
     assert env == {k: os.environ.get(k, v) for k, v in WORKER_ENV.items()}
     assert dict(os.environ) == before  # the client's environment is left as it was
 

@@ -11,8 +11,16 @@ from experiments.cli import main
 
 DATES = ("2012-05-11", "2012-01-22", "2012-03-31", "2012-08-04", "2012-11-17")
 
-SMALL = {"preset": "quick", "env": {"horizon": 3, "num_actions": 3}, "fixed_step_m": 2, "train": {"epochs": 4},
-         "nnql_episodes": 10, "episodes_per_pair": 12, "bootstrap": 50, "filter": {"num_particles": 200}}  # fmt: skip
+SMALL = {
+    "preset": "quick",
+    "env": {"horizon": 3, "num_actions": 3},
+    "fixed_step_m": 2,
+    "train": {"epochs": 4},
+    "nnql_episodes": 10,
+    "episodes_per_pair": 12,
+    "bootstrap": 50,
+    "filter": {"num_particles": 200},
+}
 
 
 @pytest.fixture(scope="module")
@@ -23,8 +31,23 @@ def small_config(tmp_path_factory):
 
 
 def _run(root, labels, out, cfg, *extra):
-    return main(["nclt", "--root", str(root), "--labels", str(labels), "--out", str(out), "--config", str(cfg),
-                 "--quiet", "--cache", str(out.parent / (out.name + "-cache")), *extra])  # fmt: skip
+    return main(
+        [
+            "nclt",
+            "--root",
+            str(root),
+            "--labels",
+            str(labels),
+            "--out",
+            str(out),
+            "--config",
+            str(cfg),
+            "--quiet",
+            "--cache",
+            str(out.parent / (out.name + "-cache")),
+            *extra,
+        ]
+    )
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +79,10 @@ def test_outputs_and_schema(first_run):
         pp = list(c["per_pair_pct"].values())
         assert len(pp) == 4 and abs(sum(pp) / 4 - c["top1_pct"]) < 1e-2
     assert {e["claim"] for e in res["expectations"]} == {
-        "GCN beats kNN, which beats NBNN", "BRS beats S", "VPR+VP beats VPR"}
+        "GCN beats kNN, which beats NBNN",
+        "BRS beats S",
+        "VPR+VP beats VPR",
+    }
     assert len(res["table_b"]["rows"]) == 4
     assert res["graph_stats"]["merge"]["nodes_mean"] <= res["graph_stats"]["no_merge"]["nodes_mean"]
     text = (out / "report.md").read_text()

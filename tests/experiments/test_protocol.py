@@ -97,7 +97,9 @@ def _loop(n=300, classes=6):
 
 def test_episodes_with_an_oracle_classifier_localize():
     tab, place = _loop()
-    cfg = ExperimentConfig.preset("quick").replace(env={"horizon": 6, "num_actions": 5}, **{"filter.num_particles": 500})
+    cfg = ExperimentConfig.preset("quick").replace(
+        env={"horizon": 6, "num_actions": 5}, **{"filter.num_particles": 500}
+    )
     oracle = np.eye(6, dtype=np.float32)[place]
     env = make_env(tab, oracle, tab, cfg)
     st_ = run_episodes(env, FixedStep(3, 5), 30, seed=7)
@@ -136,13 +138,16 @@ def test_presets_and_overrides(tmp_path):
     assert q.stage_key("seed") == q.replace(bootstrap=5).stage_key("seed")
 
 
-@pytest.mark.parametrize("data, match", [
-    ({"seeed": 1}, r"bad\.json: seeed: unknown field; expected one of \[.*'nnql'"),
-    ({"seed": "x"}, "seed: expects int, got 'x'"),
-    ({"passive": "sideways"}, "passive"),
-    ({"pairs": [["WI", "XX"]]}, "XX"),
-    ({"render_size": [64]}, "render_size"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "data, match",
+    [
+        ({"seeed": 1}, r"bad\.json: seeed: unknown field; expected one of \[.*'nnql'"),
+        ({"seed": "x"}, "seed: expects int, got 'x'"),
+        ({"passive": "sideways"}, "passive"),
+        ({"pairs": [["WI", "XX"]]}, "XX"),
+        ({"render_size": [64]}, "render_size"),
+    ],
+)
 def test_bad_config_names_the_field(tmp_path, data, match):
     p = tmp_path / "bad.json"
     p.write_text(json.dumps(data))

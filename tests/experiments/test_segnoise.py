@@ -36,8 +36,15 @@ def _street(h: int = 80, w: int = 64) -> np.ndarray:
 
 
 @settings(max_examples=30, deadline=None)
-@given(arrays(np.uint8, st.tuples(st.integers(1, 30), st.integers(1, 30)), elements=st.sampled_from([0, 1, 2, 5, 7, 8, 9, 10, 13, 255])),
-       st.sampled_from(["winter", "spring", "summer", "autumn"]), st.integers(0, 2**32 - 1))  # fmt: skip
+@given(
+    arrays(
+        np.uint8,
+        st.tuples(st.integers(1, 30), st.integers(1, 30)),
+        elements=st.sampled_from([0, 1, 2, 5, 7, 8, 9, 10, 13, 255]),
+    ),
+    st.sampled_from(["winter", "spring", "summer", "autumn"]),
+    st.integers(0, 2**32 - 1),
+)
 def test_severity_zero_is_identity(ids, season, seed):
     before = ids.copy()
     out = apply_segnoise(ids, SegNoise(severity=0.0), season, np.random.default_rng(seed))
@@ -121,8 +128,12 @@ def test_missed_thin_objects_take_their_surroundings():
     ids[:, :20] = 2
     ids[10:40, 19:21] = 5  # a pole on the building/sky edge
     ids[5:9, 30:34] = 7  # a sign in the sky
-    out = apply_segnoise(ids, SegNoise(severity=1.0, jitter=0.0, blobs=0.0, thin_miss=1.0, confusion={}), "summer",
-                         np.random.default_rng(0))  # fmt: skip
+    out = apply_segnoise(
+        ids,
+        SegNoise(severity=1.0, jitter=0.0, blobs=0.0, thin_miss=1.0, confusion={}),
+        "summer",
+        np.random.default_rng(0),
+    )
     assert not np.isin(out, [5, 6, 7]).any()
     assert (out[10:40, 19] == 2).all() and (out[10:40, 20] == 10).all()
     assert (out[5:9, 30:34] == 10).all()

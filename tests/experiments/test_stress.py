@@ -35,10 +35,21 @@ from render.camera import CameraSpec
 from render.chunks import session_frames
 from s3g.datasets import read_groundtruth
 
-SMALL = {"preset": "quick", "render_size": [32, 40], "render_step_m": 4.0, "train": {"epochs": 2},
-         "gcn": {"hidden_channels": 16}, "episodes_per_pair": 6, "env": {"horizon": 3}, "nnql_episodes": 4,
-         "bootstrap": 50, "filter": {"num_particles": 100}, "speed_frames": 5,
-         "sessions": ["EX", "SU", "AU"], "pairs": [["SU", "AU"]]}  # fmt: skip
+SMALL = {
+    "preset": "quick",
+    "render_size": [32, 40],
+    "render_step_m": 4.0,
+    "train": {"epochs": 2},
+    "gcn": {"hidden_channels": 16},
+    "episodes_per_pair": 6,
+    "env": {"horizon": 3},
+    "nnql_episodes": 4,
+    "bootstrap": 50,
+    "filter": {"num_particles": 100},
+    "speed_frames": 5,
+    "sessions": ["EX", "SU", "AU"],
+    "pairs": [["SU", "AU"]],
+}
 
 
 # ----------------------------------------------------------------------------- levels
@@ -134,8 +145,11 @@ class _Wrong(torch.nn.Module):
 def test_segmenter_validation(tmp_path):
     ok = load_segmenter(lambda rgb: np.full(rgb.shape[:2], 10, np.int64))
     assert ok(np.zeros((3, 4, 3), np.uint8)).dtype == np.uint8
-    cases = [(lambda rgb: np.zeros((2, 2), np.uint8), "shape"), (lambda rgb: np.zeros(rgb.shape[:2]), "dtype"),
-             (lambda rgb: np.full(rgb.shape[:2], 40, np.uint8), "40")]  # fmt: skip
+    cases = [
+        (lambda rgb: np.zeros((2, 2), np.uint8), "shape"),
+        (lambda rgb: np.zeros(rgb.shape[:2]), "dtype"),
+        (lambda rgb: np.full(rgb.shape[:2], 40, np.uint8), "40"),
+    ]
     for fn, msg in cases:
         with pytest.raises(SegmenterError, match=msg):
             load_segmenter(fn)(np.zeros((3, 4, 3), np.uint8))
@@ -172,13 +186,33 @@ def test_segnoise_sweep_with_user_segmenter(tmp_path, small_config, cache):
     model = tmp_path / "colour.pt"
     torch.jit.script(net).save(str(model))
     out = tmp_path / "out"
-    rc = main(["stress", "segnoise", "--config", str(small_config), "--levels", "severe", "--pairs", "SU:AU",
-               "--out", str(out), "--cache", str(cache), "--segmenter", str(model), "--workers", "1", "--quiet"])  # fmt: skip
+    rc = main(
+        [
+            "stress",
+            "segnoise",
+            "--config",
+            str(small_config),
+            "--levels",
+            "severe",
+            "--pairs",
+            "SU:AU",
+            "--out",
+            str(out),
+            "--cache",
+            str(cache),
+            "--segmenter",
+            str(model),
+            "--workers",
+            "1",
+            "--quiet",
+        ]
+    )
     assert rc == 0
     rows = _rows(out / "stress_segnoise.csv")
     assert {r["label"] for r in rows} == {"1", "segmenter"}
-    assert {(r["method"], r["policy"]) for r in rows} == {(m, p) for m in ("gcn", "knn", "nbnn")
-                                                           for p in ("VPR", "VPR+VP")}  # fmt: skip
+    assert {(r["method"], r["policy"]) for r in rows} == {
+        (m, p) for m in ("gcn", "knn", "nbnn") for p in ("VPR", "VPR+VP")
+    }
     err = {r["label"]: float(r["pixel_error"]) for r in rows}
     assert 0.0 < err["1"] < 1.0 and 0.0 < err["segmenter"] < 1.0
     for r in rows:
@@ -200,8 +234,23 @@ def test_segnoise_sweep_with_user_segmenter(tmp_path, small_config, cache):
 
 def test_occlusion_sweep_measures_and_reuses(tmp_path, small_config, cache):
     out = tmp_path / "out"
-    args = ["stress", "occlusion", "--config", str(small_config), "--levels", "0,1", "--pairs", "SU:AU",
-            "--out", str(out), "--cache", str(cache), "--workers", "1", "--quiet"]  # fmt: skip
+    args = [
+        "stress",
+        "occlusion",
+        "--config",
+        str(small_config),
+        "--levels",
+        "0,1",
+        "--pairs",
+        "SU:AU",
+        "--out",
+        str(out),
+        "--cache",
+        str(cache),
+        "--workers",
+        "1",
+        "--quiet",
+    ]
     assert main(args) == 0
     rows = _rows(out / "stress_occlusion.csv")
     occ = {r["level"]: float(r["occlusion_ratio"]) for r in rows}
@@ -217,13 +266,16 @@ def test_occlusion_sweep_measures_and_reuses(tmp_path, small_config, cache):
     assert (out / "stress_occlusion.json").read_bytes() == first  # deterministic results
 
 
-@pytest.mark.parametrize("argv, msg", [
-    (["stress", "rain", "--out", "X"], "unknown suite"),
-    (["stress", "drift", "--levels", "0,2", "--out", "X"], "outside [0, 1]"),
-    (["stress", "drift", "--levels", "0,wild", "--out", "X"], "neither a number"),
-    (["stress", "segnoise", "--segmenter", "MISSING.pt", "--out", "X"], "not found"),
-    (["stress", "drift", "--pairs", "WI-SP", "--out", "X"], "MAP:TEST"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    "argv, msg",
+    [
+        (["stress", "rain", "--out", "X"], "unknown suite"),
+        (["stress", "drift", "--levels", "0,2", "--out", "X"], "outside [0, 1]"),
+        (["stress", "drift", "--levels", "0,wild", "--out", "X"], "neither a number"),
+        (["stress", "segnoise", "--segmenter", "MISSING.pt", "--out", "X"], "not found"),
+        (["stress", "drift", "--pairs", "WI-SP", "--out", "X"], "MAP:TEST"),
+    ],
+)
 def test_cli_bad_input_is_one_line_exit_2(tmp_path, capsys, argv, msg):
     argv = [a if a != "X" else str(tmp_path / "o") for a in argv]
     argv = [a if a != "MISSING.pt" else str(tmp_path / "none.pt") for a in argv]
@@ -234,10 +286,14 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path, capsys, argv, msg):
 
 
 def test_cli_bad_input_in_a_real_process(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "experiments.cli", "stress", "rain", "--out", str(tmp_path / "o")],
-                       capture_output=True, text=True)  # fmt: skip
+    r = subprocess.run(
+        [sys.executable, "-m", "experiments.cli", "stress", "rain", "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and r.stderr.strip().splitlines() == [
-        "s3g stress: error: unknown suite 'rain' (expected one of occlusion, drift, segnoise)"]
+        "s3g stress: error: unknown suite 'rain' (expected one of occlusion, drift, segnoise)"
+    ]
     assert not (tmp_path / "o").exists()
 
 
@@ -252,8 +308,24 @@ def test_cli_segmenter_with_wrong_shape(tmp_path, capsys):
 
 # --------------------------------------------------------------------------- executors
 def _sweep(suite: str, out: Path, cache: Path, small_config: Path, *extra: str) -> dict[str, bytes]:
-    args = ["stress", suite, "--config", str(small_config), "--levels", "0,1", "--pairs", "SU:AU",
-            "--max-frames", "4", "--out", str(out), "--cache", str(cache), "--quiet", *extra]  # fmt: skip
+    args = [
+        "stress",
+        suite,
+        "--config",
+        str(small_config),
+        "--levels",
+        "0,1",
+        "--pairs",
+        "SU:AU",
+        "--max-frames",
+        "4",
+        "--out",
+        str(out),
+        "--cache",
+        str(cache),
+        "--quiet",
+        *extra,
+    ]
     assert main(args) == 0
     return {n: (out / n).read_bytes() for n in (f"stress_{suite}.csv", f"stress_{suite}.json")}
 
@@ -272,11 +344,17 @@ def default_sweep(tmp_path_factory, small_config):
     return get
 
 
-@pytest.mark.parametrize("suite, scheduler, task", [("drift", "inline", "_render_job"),
-                                                    ("drift", "local-cluster:2", "_render_job"),
-                                                    ("segnoise", "local-cluster:2", "_segnoise_job")])  # fmt: skip
-def test_sweep_is_byte_identical_under_any_scheduler(tmp_path, monkeypatch, small_config, default_sweep, suite,
-                                                     scheduler, task):  # fmt: skip
+@pytest.mark.parametrize(
+    "suite, scheduler, task",
+    [
+        ("drift", "inline", "_render_job"),
+        ("drift", "local-cluster:2", "_render_job"),
+        ("segnoise", "local-cluster:2", "_segnoise_job"),
+    ],
+)
+def test_sweep_is_byte_identical_under_any_scheduler(
+    tmp_path, monkeypatch, small_config, default_sweep, suite, scheduler, task
+):
     from experiments import executors
 
     if scheduler.startswith("local-cluster"):

@@ -30,23 +30,50 @@ def _results():
         for mode, bonus in (("vpr", 0.0), ("vpr+vp", 5.0)):
             for feat, fb in (("s", 0.0), ("brs", 10.0)):
                 for merge in (True, False):
-                    cells.append({"method": meth, "mode": mode, "feature": feat, "merge": merge,
-                                  **_cell(base + bonus + fb + (1.0 if merge else 0.0))})  # fmt: skip
-    rows = [{"pair": f"{m}-{t}", "map": m, "test": t,
-             "cells": {"brs": _cell(50.0 + i), "grid": _cell(30.0), "3hot": _cell(45.0)}}
-            for i, (m, t) in enumerate(PAIRS)]  # fmt: skip
+                    cells.append(
+                        {
+                            "method": meth,
+                            "mode": mode,
+                            "feature": feat,
+                            "merge": merge,
+                            **_cell(base + bonus + fb + (1.0 if merge else 0.0)),
+                        }
+                    )
+    rows = [
+        {
+            "pair": f"{m}-{t}",
+            "map": m,
+            "test": t,
+            "cells": {"brs": _cell(50.0 + i), "grid": _cell(30.0), "3hot": _cell(45.0)},
+        }
+        for i, (m, t) in enumerate(PAIRS)
+    ]
     return {
-        "protocol": {"pairs": PAIRS, "episodes_per_pair": 100, "viewpoints_per_episode": 11,
-                     "ci_method": "95 % bootstrap", "passive_desc": "random step"},
+        "protocol": {
+            "pairs": PAIRS,
+            "episodes_per_pair": 100,
+            "viewpoints_per_episode": 11,
+            "ci_method": "95 % bootstrap",
+            "passive_desc": "random step",
+        },
         "table_a": {"cells": cells},
-        "table_b": {"method": "gcn", "mode": "vpr", "merge": True, "features": ["brs", "grid", "3hot"],
-                    "rows": rows, "mean": {"pair": "mean", "cells": {f: _cell(40.0) for f in ("brs", "grid", "3hot")}}},
-    }  # fmt: skip
+        "table_b": {
+            "method": "gcn",
+            "mode": "vpr",
+            "merge": True,
+            "features": ["brs", "grid", "3hot"],
+            "rows": rows,
+            "mean": {"pair": "mean", "cells": {f: _cell(40.0) for f in ("brs", "grid", "3hot")}},
+        },
+    }
 
 
 def _rows(md):
-    return [line for line in md.splitlines() if line.startswith("| ") and not line.startswith("| Method")
-            and not line.startswith("| Pair")]  # fmt: skip
+    return [
+        line
+        for line in md.splitlines()
+        if line.startswith("| ") and not line.startswith("| Method") and not line.startswith("| Pair")
+    ]
 
 
 def test_format_cell():

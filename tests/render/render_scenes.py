@@ -17,8 +17,9 @@ def box_part(name: str, train_id: int, lo, hi, rgba, texture=None) -> MeshPart:
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     m = trimesh.creation.box(extents=hi - lo)
     m.apply_translation((lo + hi) / 2)
-    return MeshPart(name, train_id, m.vertices.astype(np.float32), m.faces.astype(np.int32),
-                    np.asarray(rgba, np.float32), texture)
+    return MeshPart(
+        name, train_id, m.vertices.astype(np.float32), m.faces.astype(np.int32), np.asarray(rgba, np.float32), texture
+    )
 
 
 def tree_parts(name: str, x: float, y: float, canopy_rgba) -> tuple[MeshPart, MeshPart]:
@@ -27,10 +28,20 @@ def tree_parts(name: str, x: float, y: float, canopy_rgba) -> tuple[MeshPart, Me
     crown = trimesh.creation.icosphere(subdivisions=2, radius=1.5)
     crown.apply_translation([x, y, 3.2])
     return (
-        MeshPart(f"{name}/trunk", 8, trunk.vertices.astype(np.float32), trunk.faces.astype(np.int32),
-                 np.array([0.4, 0.3, 0.2, 1], np.float32)),
-        MeshPart(f"{name}/crown", 8, crown.vertices.astype(np.float32), crown.faces.astype(np.int32),
-                 np.asarray(canopy_rgba, np.float32)),
+        MeshPart(
+            f"{name}/trunk",
+            8,
+            trunk.vertices.astype(np.float32),
+            trunk.faces.astype(np.int32),
+            np.array([0.4, 0.3, 0.2, 1], np.float32),
+        ),
+        MeshPart(
+            f"{name}/crown",
+            8,
+            crown.vertices.astype(np.float32),
+            crown.faces.astype(np.int32),
+            np.asarray(canopy_rgba, np.float32),
+        ),
     )
 
 

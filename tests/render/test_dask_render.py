@@ -53,16 +53,18 @@ def test_local_cluster_render_is_byte_identical(reference, world_json, dask2, tm
     ref, summary = reference
     assert sum(summary.frames.values()) >= 150
     out = tmp_path / "D"
-    got = render_dataset(world_json, SESSIONS, out, camera=CAM, step=STEP, executor=dask2, chunk_frames=12,
-                         progress=False)  # fmt: skip
+    got = render_dataset(
+        world_json, SESSIONS, out, camera=CAM, step=STEP, executor=dask2, chunk_frames=12, progress=False
+    )
     assert got.rendered == sum(summary.frames.values())
     assert got.content_sha256 == summary.content_sha256
     assert _all_files(out) == _all_files(ref)  # manifest.json included
 
 
 def test_progress_counts_finished_chunks(reference, world_json, dask2, tmp_path, capsys):
-    render_dataset(world_json, ["WI"], tmp_path / "P", camera=CAM, step=STEP, executor=dask2, chunk_frames=32,
-                   progress=True)  # fmt: skip
+    render_dataset(
+        world_json, ["WI"], tmp_path / "P", camera=CAM, step=STEP, executor=dask2, chunk_frames=32, progress=True
+    )
     err = capsys.readouterr().err
     n = reference[1].frames["WI"]
     chunks = -(-n // 32)
@@ -75,8 +77,9 @@ def _kill_mid_run(world_json, out, executor, pids) -> tuple[bool, object]:
 
     def work():
         try:
-            box["summary"] = render_dataset(world_json, SESSIONS, out, camera=CAM, step=STEP, executor=executor,
-                                            chunk_frames=4, progress=False)  # fmt: skip
+            box["summary"] = render_dataset(
+                world_json, SESSIONS, out, camera=CAM, step=STEP, executor=executor, chunk_frames=4, progress=False
+            )
         except BaseException as exc:  # re-raised in the test thread
             box["error"] = exc
 
@@ -129,7 +132,9 @@ def test_dask_survives_a_killed_worker(reference, world_json, dask2, tmp_path):
     assert _all_files(out) == _all_files(ref)
     # The nanny restarts the killed worker (a new process).
     deadline = time.monotonic() + 30
-    while time.monotonic() < deadline and not (len(dask2.worker_pids()) == 2 and set(dask2.worker_pids().values()) != before):
+    while time.monotonic() < deadline and not (
+        len(dask2.worker_pids()) == 2 and set(dask2.worker_pids().values()) != before
+    ):
         time.sleep(0.2)
     assert len(dask2.worker_pids()) == 2 and set(dask2.worker_pids().values()) != before
 
@@ -139,8 +144,22 @@ def test_cli_render_against_a_scheduler_address(reference, world_json, dask2, tm
 
     ref, summary = reference
     out = tmp_path / "CLI"
-    argv = ["render", "--world", str(world_json), "--sessions", ",".join(SESSIONS), "--out", str(out),
-            "--size", "64x80", "--focal", "20", "--step", str(STEP), "--no-progress"]  # fmt: skip
+    argv = [
+        "render",
+        "--world",
+        str(world_json),
+        "--sessions",
+        ",".join(SESSIONS),
+        "--out",
+        str(out),
+        "--size",
+        "64x80",
+        "--focal",
+        "20",
+        "--step",
+        str(STEP),
+        "--no-progress",
+    ]
     address = dask2.client.scheduler.address  # tcp://127.0.0.1:PORT, as `dask scheduler` prints
     assert address.startswith("tcp://")
     assert main(argv + ["--scheduler", address, "--chunk-frames", "8"]) == 0

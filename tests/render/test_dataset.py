@@ -117,15 +117,20 @@ def test_resume_after_crash_gives_same_bytes(dataset, world_json, tmp_path):
     assert not stray.exists()
     assert _all_files(copy) == _all_files(root)
     # A complete dataset re-renders nothing.
-    assert render_dataset(world_json, SESSIONS, copy, camera=CAM, step=STEP, workers=1, depth=True,
-                          progress=False).rendered == 0
+    assert (
+        render_dataset(
+            world_json, SESSIONS, copy, camera=CAM, step=STEP, workers=1, depth=True, progress=False
+        ).rendered
+        == 0
+    )
 
 
 def test_same_bytes_with_two_workers(dataset, world_json, tmp_path):
     root, summary = dataset
     out = tmp_path / "C"
-    s2 = render_dataset(world_json, SESSIONS, out, camera=CAM, step=STEP, workers=2, depth=True, progress=False,
-                        chunk_frames=5)
+    s2 = render_dataset(
+        world_json, SESSIONS, out, camera=CAM, step=STEP, workers=2, depth=True, progress=False, chunk_frames=5
+    )
     assert s2.content_sha256 == summary.content_sha256
     assert _all_files(out) == _all_files(root)
 
@@ -137,8 +142,9 @@ def test_refuses_other_world_and_other_settings(dataset, world_json, tmp_path):
     with pytest.raises(DatasetError, match="different world"):
         render_dataset(other, ["WI"], root, camera=CAM, step=STEP, workers=1, progress=False)
     with pytest.raises(DatasetError, match="camera"):
-        render_dataset(world_json, ["WI"], root, camera=CameraSpec(32, 40, 10.0), step=STEP, depth=True,
-                       workers=1, progress=False)
+        render_dataset(
+            world_json, ["WI"], root, camera=CameraSpec(32, 40, 10.0), step=STEP, depth=True, workers=1, progress=False
+        )
 
 
 def test_bad_inputs(world_json, tmp_path):
@@ -164,11 +170,31 @@ def test_kill_minus_nine_then_resume_gives_same_bytes(dataset, world_json, tmp_p
 
     root, _ = dataset
     out = tmp_path / "K"
-    cmd = [sys.executable, "-m", "experiments.cli", "render", "--world", str(world_json), "--sessions", "WI,SU",
-           "--out", str(out), "--size", "64x80", "--focal", "20", "--step", str(STEP), "--depth",
-           "--workers", "1", "--no-progress"]
-    proc = subprocess.Popen(cmd, cwd=Path(__file__).resolve().parents[2], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    cmd = [
+        sys.executable,
+        "-m",
+        "experiments.cli",
+        "render",
+        "--world",
+        str(world_json),
+        "--sessions",
+        "WI,SU",
+        "--out",
+        str(out),
+        "--size",
+        "64x80",
+        "--focal",
+        "20",
+        "--step",
+        str(STEP),
+        "--depth",
+        "--workers",
+        "1",
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(
+        cmd, cwd=Path(__file__).resolve().parents[2], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     labels = out / "labels" / "WI" / "lb3" / "Cam5"
     deadline = time.monotonic() + 60
     while proc.poll() is None and time.monotonic() < deadline:

@@ -38,8 +38,9 @@ print(json.dumps({"agree": agree}))
 @pytest.mark.skipif(not egl_available(), reason="pybullet's eglRenderer plugin is not installed")
 def test_egl_labels_match_tinyrenderer():
     here = Path(__file__).parent
-    proc = subprocess.run([sys.executable, "-c", SCRIPT, str(here)], capture_output=True, text=True, timeout=120,
-                          cwd=here.parents[1])
+    proc = subprocess.run(
+        [sys.executable, "-c", SCRIPT, str(here)], capture_output=True, text=True, timeout=120, cwd=here.parents[1]
+    )
     lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
     if proc.returncode != 0 or not lines:
         pytest.skip(f"EGL plugin does not run here (exit {proc.returncode}): {proc.stderr.strip()[-200:]}")

@@ -39,7 +39,10 @@ def test_frame_times_follow_robot_speed():
 
 def test_csv_rows_are_nclt_columns():
     text = groundtruth_csv([5, 6], np.array([[1, 2, 3, 0, 0.5, -1], [0, 0, 0, 0, 0, 0]], float))
-    assert text == "5,1.000000,2.000000,3.000000,0.000000,0.500000,-1.000000\n6,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000\n"
+    assert (
+        text == "5,1.000000,2.000000,3.000000,0.000000,0.500000,-1.000000\n"
+        "6,0.000000,0.000000,0.000000,0.000000,0.000000,0.000000\n"
+    )
 
 
 def test_csv_round_trip_through_the_s3g_reader():

@@ -38,8 +38,7 @@ def test_ratio_exact_on_hand_made_scene(tmp_path):
     # front face (x = 10, its only visible face) projects to u in [24, 40], v in [36, 44], of
     # which rows 36..42 lie on the wall: 16 x 7 = 112 hidden landmark pixels.
     pose = CameraPose(0.0, 0.0, 1.5, 0.0, 0.0)
-    ratio = render_session(tmp_path, "S", _wall_and_car(), [pose], [1000], CAM, measure_occlusion=True,
-                           progress=False)  # fmt: skip
+    ratio = render_session(tmp_path, "S", _wall_and_car(), [pose], [1000], CAM, measure_occlusion=True, progress=False)
     log = read_occlusion_csv(occlusion_csv_path(tmp_path, "S"))
     assert log["landmark_px"].tolist() == [640] and log["hidden_px"].tolist() == [112]
     assert ratio.tolist() == [pytest.approx(112 / 640)] and log["ratio"][0] == pytest.approx(0.175)
@@ -63,8 +62,7 @@ def test_counts_validate_shapes():
 @pytest.fixture(scope="module")
 def tiny():
     world = worlds.generate_world(worlds.WorldConfig.preset("tiny"), seed=0)
-    base = world.session("SU").replace(name="SUo", parked_car_density=0.0, pedestrian_density=0.0,
-                                       bicycle_density=0.0)  # fmt: skip
+    base = world.session("SU").replace(name="SUo", parked_car_density=0.0, pedestrian_density=0.0, bicycle_density=0.0)
     return worlds.with_session(world, base)
 
 
@@ -78,8 +76,11 @@ def test_ratio_grows_monotonically_with_density(tiny, tmp_path):
         extra = occluder_parts(tiny, spec, OccluderSpec(density=density, gap=0.5), "SU")
         counts.append(len(extra))
         scene = Scene(base.parts + extra, base.ground, base.sky_rgb, base.light_dir)
-        ratios.append(render_session(tmp_path / f"d{density}", "SUo", scene, poses, ut, CAM,
-                                     measure_occlusion=True, progress=False))  # fmt: skip
+        ratios.append(
+            render_session(
+                tmp_path / f"d{density}", "SUo", scene, poses, ut, CAM, measure_occlusion=True, progress=False
+            )
+        )
     r = np.stack(ratios)
     assert counts[0] == 0 and (r[0] == 0).all()
     # Denser levels hold a superset of the sparser levels' occluders: every frame is monotone...
@@ -95,11 +96,24 @@ def test_cached_clean_labels_give_the_same_ratio(tiny, tmp_path):
     frames = session_frames(tiny, "SUo", 20.0, CAM)
     poses, ut = list(frames.poses), frames.utimes
     render_session(tmp_path / "clean", "SUo", base, poses, ut, CAM, measure_occlusion=True, progress=False)
-    scene = Scene(base.parts + occluder_parts(tiny, spec, OccluderSpec(60.0, 0.3), "SU"), base.ground,
-                  base.sky_rgb, base.light_dir)  # fmt: skip
+    scene = Scene(
+        base.parts + occluder_parts(tiny, spec, OccluderSpec(60.0, 0.3), "SU"),
+        base.ground,
+        base.sky_rgb,
+        base.light_dir,
+    )
     fresh = render_session(tmp_path / "a", "SUo", scene, poses, ut, CAM, measure_occlusion=True, progress=False)
-    reuse = render_session(tmp_path / "b", "SUo", scene, poses, ut, CAM, measure_occlusion=True, progress=False,
-                           clean_labels=tmp_path / "clean" / "labels" / "SUo" / "lb3" / "Cam5")  # fmt: skip
+    reuse = render_session(
+        tmp_path / "b",
+        "SUo",
+        scene,
+        poses,
+        ut,
+        CAM,
+        measure_occlusion=True,
+        progress=False,
+        clean_labels=tmp_path / "clean" / "labels" / "SUo" / "lb3" / "Cam5",
+    )
     assert np.array_equal(fresh, reuse) and fresh.max() > 0
 
 
@@ -121,8 +135,9 @@ def test_lead_vehicle_composite_equals_the_car_in_the_world(tmp_path):
     # The same car placed in the world 6 m ahead of a camera at the origin looking north.
     in_world = Scene(wall_only.parts + follow.parts, static.ground, static.sky_rgb, static.light_dir)
     pose = [CameraPose(0.0, 0.0, 1.5, 0.0, 0.0)]
-    r_follow = render_session(tmp_path / "f", "S", wall_only, pose, [1], CAM, measure_occlusion=True,
-                              follow=follow, progress=False)  # fmt: skip
+    r_follow = render_session(
+        tmp_path / "f", "S", wall_only, pose, [1], CAM, measure_occlusion=True, follow=follow, progress=False
+    )
     r_world = render_session(tmp_path / "w", "S", in_world, pose, [1], CAM, measure_occlusion=True, progress=False)
     a = read_label_png(tmp_path / "f" / "labels" / "S" / "lb3" / "Cam5" / "1.png")
     b = read_label_png(tmp_path / "w" / "labels" / "S" / "lb3" / "Cam5" / "1.png")

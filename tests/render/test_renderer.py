@@ -14,8 +14,12 @@ from render.renderer import SceneRenderer
 from worlds.scene import GroundMap, MeshPart, Scene
 
 CAM = CameraSpec(64, 80, 40.0)
-POSES = [CameraPose(0.0, 0.0, 1.5, 0.0), CameraPose(-3.0, 1.0, 1.4, 0.4, -0.05),
-         CameraPose(2.0, -1.0, 1.6, 2.5, 0.03), CameraPose(8.0, 4.0, 1.5, -1.2)]
+POSES = [
+    CameraPose(0.0, 0.0, 1.5, 0.0),
+    CameraPose(-3.0, 1.0, 1.4, 0.4, -0.05),
+    CameraPose(2.0, -1.0, 1.6, 2.5, 0.03),
+    CameraPose(8.0, 4.0, 1.5, -1.2),
+]
 
 
 @pytest.fixture(scope="module")
@@ -93,8 +97,9 @@ def test_ground_ray_cast_matches_rasterized_ground():
     """Reference: the same road drawn by pybullet as a fine grid mesh on z = 0."""
     light = np.array([0.0, 0.0, 1.0])
     sky = np.array([120, 160, 220], np.uint8)
-    plain = GroundMap(np.array([-20.0, -20.0]), 0.5, np.full((80, 80), 9, np.uint8),
-                      np.full((80, 80, 3), (90, 120, 60), np.uint8))
+    plain = GroundMap(
+        np.array([-20.0, -20.0]), 0.5, np.full((80, 80), 9, np.uint8), np.full((80, 80, 3), (90, 120, 60), np.uint8)
+    )
     road = _grid_part("road", 0, -20, 20, -2, 2, (100 / 255, 100 / 255, 100 / 255, 1), cell=0.5)
     ref_scene = Scene((road,), plain, sky, light)
     ours = Scene((), ground_map(), sky, light)

@@ -11,8 +11,18 @@ from s3g.graph import SceneGraph
 def graph(codes):
     codes = np.asarray(codes, np.int64)
     n = codes.size
-    return SceneGraph(80, 64, codes // 27, np.ones(n, np.int64), np.zeros((n, 2)), (codes % 27) // 3, codes % 3,
-                      codes, np.zeros((2, 0), np.int64), np.zeros(0, np.int64))
+    return SceneGraph(
+        80,
+        64,
+        codes // 27,
+        np.ones(n, np.int64),
+        np.zeros((n, 2)),
+        (codes % 27) // 3,
+        codes % 3,
+        codes,
+        np.zeros((2, 0), np.int64),
+        np.zeros(0, np.int64),
+    )
 
 
 def random_map(rng, m, c, code_range=20):
@@ -135,8 +145,10 @@ def test_baselines_save_load_roundtrip(tmp_path, features):
     from s3g.training import load_model, save_model
 
     rng = np.random.default_rng(14)
-    obs = [Observation(graph(rng.integers(0, 189, rng.integers(0, 6))), rng.random((3, 7)).astype(np.float32))
-           for _ in range(30)]
+    obs = [
+        Observation(graph(rng.integers(0, 189, rng.integers(0, 6))), rng.random((3, 7)).astype(np.float32))
+        for _ in range(30)
+    ]
     labels = rng.integers(0, 4, 30)
     grid = PlaceGrid(0.0, 1.0, 0.0, 1.0, 2, 2)
     for clf in (KNNClassifier.fit(obs, labels, 4, k=3), NBNNClassifier.fit(obs, labels, 4, features=features)):

@@ -132,7 +132,10 @@ def test_corrupted_payload_with_fixed_crc_is_caught_or_valid(data) -> None:
         (GraphDescriptor(5, 5, np.array([1, 2]), np.array([[1], [0]]), np.array([0])), "i < j"),
         (GraphDescriptor(5, 5, np.array([1, 2]), np.array([[0], [1]]), np.array([8])), "3-bit"),
         (GraphDescriptor(5, 5, np.array([1, 2, 3]), np.array([[0, 0], [2, 1]]), np.array([0, 0])), "sorted"),
-        (GraphDescriptor(5, 5, np.zeros(MAX_NODES + 1, np.int64), np.zeros((2, 0), np.int64), np.zeros(0, np.int64)), "limit"),
+        (
+            GraphDescriptor(5, 5, np.zeros(MAX_NODES + 1, np.int64), np.zeros((2, 0), np.int64), np.zeros(0, np.int64)),
+            "limit",
+        ),
     ],
 )
 def test_invalid_descriptor_rejected(desc, match) -> None:

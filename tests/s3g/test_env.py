@@ -192,8 +192,14 @@ def dataset(tmp_path_factory):
 def test_env_from_dataset_on_disk(dataset):
     from s3g.env_data import tables_from_dataset
 
-    kw = dict(root=dataset, map_session="MAP", test_session="TEST", model_dir=dataset / "model",
-              cache_dir=dataset / "cache", progress=False)  # fmt: skip
+    kw = dict(
+        root=dataset,
+        map_session="MAP",
+        test_session="TEST",
+        model_dir=dataset / "model",
+        cache_dir=dataset / "cache",
+        progress=False,
+    )
     table, route = tables_from_dataset(**kw)
     assert len(table) == 90 and route.num_classes == 6 and table.num_classes == 6
     assert table.along_m[0] == 0.0 and 170 < table.along_m[-1] < 185  # path length of the poses
@@ -208,11 +214,24 @@ def test_dataset_arguments_incomplete_or_bad(dataset):
     with pytest.raises(ValueError, match="model_dir"):
         gym.make(s3g.ENV_ID, root=dataset, map_session="MAP", test_session="TEST")
     with pytest.raises(s3g.DatasetError, match="NOPE"):
-        gym.make(s3g.ENV_ID, root=dataset, map_session="NOPE", test_session="TEST",
-                 model_dir=dataset / "model", cache_dir=dataset / "cache", progress=False)  # fmt: skip
+        gym.make(
+            s3g.ENV_ID,
+            root=dataset,
+            map_session="NOPE",
+            test_session="TEST",
+            model_dir=dataset / "model",
+            cache_dir=dataset / "cache",
+            progress=False,
+        )
     with pytest.raises(s3g.ModelError):
-        gym.make(s3g.ENV_ID, root=dataset, map_session="MAP", test_session="TEST",
-                 model_dir=dataset / "absent", progress=False)  # fmt: skip
+        gym.make(
+            s3g.ENV_ID,
+            root=dataset,
+            map_session="MAP",
+            test_session="TEST",
+            model_dir=dataset / "absent",
+            progress=False,
+        )
 
 
 def test_embedded_default_pipeline_small(tmp_path):
@@ -262,7 +281,9 @@ def test_env_config_equals_keywords_and_keywords_override_it():
 
     table, route = _tables()
     fc = FilterConfig(num_particles=200)
-    by_cfg = ActiveLocalizationEnv(table, route, filter_config=fc, config=EnvConfig(horizon=3, num_actions=4, step_m=2.0))
+    by_cfg = ActiveLocalizationEnv(
+        table, route, filter_config=fc, config=EnvConfig(horizon=3, num_actions=4, step_m=2.0)
+    )
     by_kw = ActiveLocalizationEnv(table, route, filter_config=fc, horizon=3, num_actions=4, step_m=2.0)
     assert by_cfg.config == by_kw.config == EnvConfig(3, 4, 2.0) and by_cfg.action_space.n == 4
     a = evaluate(by_cfg, FixedStep(2, 4), 5, seed=1)

@@ -17,22 +17,39 @@ def make_graph(rng, n, p_edge=0.5):
     cen = rng.permutation(n * 2 * 3)[: 2 * n].reshape(n, 2).astype(np.float64) + 0.5
     pairs = [(i, j) for i in range(n) for j in range(i + 1, n) if rng.random() < p_edge]
     ei = np.array(pairs, dtype=np.int64).reshape(-1, 2).T.copy()
-    return with_edges(SceneGraph(80, 64, cat, area, cen, bearing, rng_, cat * 27 + bearing * 3 + rng_, ei,
-                                 np.zeros(ei.shape[1], np.int64)), ei)
+    return with_edges(
+        SceneGraph(
+            80, 64, cat, area, cen, bearing, rng_, cat * 27 + bearing * 3 + rng_, ei, np.zeros(ei.shape[1], np.int64)
+        ),
+        ei,
+    )
 
 
 def with_edges(g, ei):
     i, j = ei
-    attr = (g.area[i] > g.area[j]) + 2 * (g.centroid[i, 1] < g.centroid[j, 1]) + 4 * (g.centroid[i, 0] < g.centroid[j, 0])
-    return SceneGraph(g.width, g.height, g.category, g.area, g.centroid, g.bearing, g.range, g.code, ei,
-                      attr.astype(np.int64))
+    attr = (
+        (g.area[i] > g.area[j]) + 2 * (g.centroid[i, 1] < g.centroid[j, 1]) + 4 * (g.centroid[i, 0] < g.centroid[j, 0])
+    )
+    return SceneGraph(
+        g.width, g.height, g.category, g.area, g.centroid, g.bearing, g.range, g.code, ei, attr.astype(np.int64)
+    )
 
 
 def permute(g, perm):
     """Relabel node k as perm[k], keeping i < j and recomputing the relative codes."""
     inv = np.argsort(perm)
-    ng = SceneGraph(g.width, g.height, g.category[inv], g.area[inv], g.centroid[inv], g.bearing[inv],
-                    g.range[inv], g.code[inv], g.edge_index, g.edge_attr)
+    ng = SceneGraph(
+        g.width,
+        g.height,
+        g.category[inv],
+        g.area[inv],
+        g.centroid[inv],
+        g.bearing[inv],
+        g.range[inv],
+        g.code[inv],
+        g.edge_index,
+        g.edge_attr,
+    )
     e = perm[g.edge_index]
     e = np.sort(e, axis=0)
     e = e[:, np.lexsort((e[1], e[0]))] if e.size else e
@@ -54,7 +71,9 @@ def reference_forward(m, g, dense):
     src = np.concatenate([g.edge_index[0], g.edge_index[1]])
     dst = np.concatenate([g.edge_index[1], g.edge_index[0]])
     i, j = g.edge_index
-    rev = (g.area[j] > g.area[i]) + 2 * (g.centroid[j, 1] < g.centroid[i, 1]) + 4 * (g.centroid[j, 0] < g.centroid[i, 0])
+    rev = (
+        (g.area[j] > g.area[i]) + 2 * (g.centroid[j, 1] < g.centroid[i, 1]) + 4 * (g.centroid[j, 0] < g.centroid[i, 0])
+    )
     rel = np.concatenate([g.edge_attr, rev])
     for layer in range(m.config.num_layers):
         if layer > 0:
@@ -98,8 +117,18 @@ def test_node_order_invariance(features, edges):
 def test_edge_codes_matter_only_for_edge_aware():
     rng = np.random.default_rng(3)
     g = make_graph(rng, 6, 0.8)
-    g2 = SceneGraph(g.width, g.height, g.category, g.area, g.centroid, g.bearing, g.range, g.code,
-                    g.edge_index, (g.edge_attr + 3) % 8)
+    g2 = SceneGraph(
+        g.width,
+        g.height,
+        g.category,
+        g.area,
+        g.centroid,
+        g.bearing,
+        g.range,
+        g.code,
+        g.edge_index,
+        (g.edge_attr + 3) % 8,
+    )
     plain, aware = GCNClassifier(model("brs", False)), GCNClassifier(model("brs", True))
     np.testing.assert_array_equal(plain.predict_scores([g]), plain.predict_scores([g2]))
     assert np.abs(aware.predict_scores([g]) - aware.predict_scores([g2])).max() > 1e-4
@@ -112,8 +141,15 @@ def test_batching_equals_one_by_one_and_empty_gets_prior():
     m = model("3hot", True)
     m.set_prior(np.array([0, 0, 1, 5, 5, 5, 5, 5]))
     clf = GCNClassifier(m)
-    empty = SceneGraph(80, 64, *[np.zeros(0, np.int64)] * 2, np.zeros((0, 2)), *[np.zeros(0, np.int64)] * 3,
-                       np.zeros((2, 0), np.int64), np.zeros(0, np.int64))
+    empty = SceneGraph(
+        80,
+        64,
+        *[np.zeros(0, np.int64)] * 2,
+        np.zeros((0, 2)),
+        *[np.zeros(0, np.int64)] * 3,
+        np.zeros((2, 0), np.int64),
+        np.zeros(0, np.int64),
+    )
     graphs = [make_graph(rng, n) for n in (3, 1, 7)] + [empty] + [make_graph(rng, 4)]
     batched = clf.predict_scores(graphs)
     single = np.concatenate([clf.predict_scores([g]) for g in graphs])

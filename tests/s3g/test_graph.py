@@ -50,8 +50,13 @@ def reference_graph(train_ids: np.ndarray, merge: bool) -> dict:
         int(nodes[i][2] > nodes[j][2]) + 2 * int(nodes[i][4] < nodes[j][4]) + 4 * int(nodes[i][3] < nodes[j][3])
         for i, j in edges
     ]
-    return {"code": codes, "area": [x[2] for x in nodes], "centroid": [(x[3], x[4]) for x in nodes],
-            "edges": edges, "attr": attrs}  # fmt: skip
+    return {
+        "code": codes,
+        "area": [x[2] for x in nodes],
+        "centroid": [(x[3], x[4]) for x in nodes],
+        "edges": edges,
+        "attr": attrs,
+    }
 
 
 def assert_matches_reference(g, ref) -> None:

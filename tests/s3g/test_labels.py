@@ -35,8 +35,27 @@ def test_train_id_table_from_issue() -> None:
 
 def test_label_id_table_official() -> None:
     # cityscapesScripts helpers/labels.py: (labelId, trainId) for every class with a trainId.
-    official = {7: 0, 8: 1, 11: 2, 12: 3, 13: 4, 17: 5, 19: 6, 20: 7, 21: 8, 22: 9, 23: 10,
-                24: 11, 25: 12, 26: 13, 27: 14, 28: 15, 31: 16, 32: 17, 33: 18}  # fmt: skip
+    official = {
+        7: 0,
+        8: 1,
+        11: 2,
+        12: 3,
+        13: 4,
+        17: 5,
+        19: 6,
+        20: 7,
+        21: 8,
+        22: 9,
+        23: 10,
+        24: 11,
+        25: 12,
+        26: 13,
+        27: 14,
+        28: 15,
+        31: 16,
+        32: 17,
+        33: 18,
+    }
     for lid in range(34):
         assert LABEL_ID_TO_TRAIN_ID[lid] == official.get(lid, 255), lid
     out = label_ids_to_train_ids(np.array([[7, 26, 0, 33]], dtype=np.uint8))

@@ -46,8 +46,11 @@ def test_bad_input():
 
 
 @settings(max_examples=50, deadline=None)
-@given(st.lists(st.tuples(st.floats(-1e3, 1e3), st.floats(-1e3, 1e3)), min_size=1, max_size=30),
-       st.integers(1, 12), st.integers(1, 12))
+@given(
+    st.lists(st.tuples(st.floats(-1e3, 1e3), st.floats(-1e3, 1e3)), min_size=1, max_size=30),
+    st.integers(1, 12),
+    st.integers(1, 12),
+)
 def test_classes_in_range_and_monotone(points, nx, ny):
     xy = np.array(points)
     g = PlaceGrid.from_poses(xy, nx, ny)

@@ -284,11 +284,18 @@ def test_format_1_files_still_load(trained, tmp_path):
 
     agent, _ = trained
     n = len(agent)
-    cfg = {k: v for k, v in agent.config.__dict__.items()
-           if k not in ("step_state", "horizon", "targets", "epsilon_final")}  # fmt: skip
+    cfg = {
+        k: v for k, v in agent.config.__dict__.items() if k not in ("step_state", "horizon", "targets", "epsilon_final")
+    }
     meta = {"format": "s3g-nnql-1", "state_dim": 3, "num_actions": 10, "config": cfg}
     m = agent.memory
-    np.savez(tmp_path / "v1.npz", meta=np.array(json.dumps(meta)), x=m.x[:n], action=m.act[:n], q=m.q[:n],
-             visits=m.visits[:n])  # fmt: skip
+    np.savez(
+        tmp_path / "v1.npz",
+        meta=np.array(json.dumps(meta)),
+        x=m.x[:n],
+        action=m.act[:n],
+        q=m.q[:n],
+        visits=m.visits[:n],
+    )
     back = NNQL.load(tmp_path / "v1.npz")
     np.testing.assert_allclose(back.q_values(np.eye(3, dtype=np.float32)[0]), agent.q_values(np.eye(3)[0]))

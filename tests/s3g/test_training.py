@@ -15,9 +15,18 @@ def graph_from_codes(codes, edges=(), attr=()):
     codes = np.asarray(codes, np.int64)
     n = codes.size
     ei = np.asarray(edges, np.int64).reshape(-1, 2).T.copy()
-    return SceneGraph(80, 64, codes // 27, np.arange(n, dtype=np.int64) * 10 + 10,
-                      np.stack([np.arange(n) * 7.0 + 1, np.arange(n) * 3.0 + 2], 1).reshape(-1, 2),
-                      (codes % 27) // 3, codes % 3, codes, ei, np.asarray(attr, np.int64))
+    return SceneGraph(
+        80,
+        64,
+        codes // 27,
+        np.arange(n, dtype=np.int64) * 10 + 10,
+        np.stack([np.arange(n) * 7.0 + 1, np.arange(n) * 3.0 + 2], 1).reshape(-1, 2),
+        (codes % 27) // 3,
+        codes % 3,
+        codes,
+        ei,
+        np.asarray(attr, np.int64),
+    )
 
 
 def toy_problem(rng, n_per_class=40, classes=4):
@@ -147,8 +156,9 @@ def test_corrupt_and_mismatched_model_files(trained, tmp_path):
 
 def test_tiny_session_trains_without_validation():
     items, labels = toy_problem(np.random.default_rng(0), n_per_class=1)
-    res = train_gcn(items, labels, GCNConfig(num_classes=4, hidden_channels=4), TrainConfig(epochs=2), seed=0,
-                    progress=False)
+    res = train_gcn(
+        items, labels, GCNConfig(num_classes=4, hidden_channels=4), TrainConfig(epochs=2), seed=0, progress=False
+    )
     assert res.best_epoch == 2 and np.isnan(res.history[-1]["val_acc"])
 
 

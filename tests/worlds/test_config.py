@@ -14,8 +14,16 @@ def test_presets():
         WorldConfig.preset("huge")
 
 
-@pytest.mark.parametrize("field, value", [("size_x", -1.0), ("road_width", float("nan")), ("evergreen_fraction", 1.5),
-                                          ("diagonal_count", -1), ("ground_resolution", 2.0)])  # fmt: skip
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("size_x", -1.0),
+        ("road_width", float("nan")),
+        ("evergreen_fraction", 1.5),
+        ("diagonal_count", -1),
+        ("ground_resolution", 2.0),
+    ],
+)
 def test_bad_values_name_the_field(field, value):
     with pytest.raises(WorldError, match=field):
         WorldConfig(**{field: value})

@@ -5,7 +5,15 @@ import importlib
 
 import pytest
 
-MODULES = ["worlds", "worlds.classes", "worlds.config", "worlds.occluders", "worlds.seeding", "worlds.sessions", "worlds.world"]
+MODULES = [
+    "worlds",
+    "worlds.classes",
+    "worlds.config",
+    "worlds.occluders",
+    "worlds.seeding",
+    "worlds.sessions",
+    "worlds.world",
+]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -130,8 +130,17 @@ def test_street_network_has_loop_dead_ends_and_non_grid_geometry(campus):
 
 
 def test_every_record_carries_its_cityscapes_train_id(small):
-    expected = {"buildings": {2}, "trees": {8}, "poles": {5}, "signs": {6, 7}, "walls": {3}, "fences": {4},
-                "terrain_patches": {9}, "roads": {0}, "sidewalks": {1}}
+    expected = {
+        "buildings": {2},
+        "trees": {8},
+        "poles": {5},
+        "signs": {6, 7},
+        "walls": {3},
+        "fences": {4},
+        "terrain_patches": {9},
+        "roads": {0},
+        "sidewalks": {1},
+    }
     for group, ids in expected.items():
         got = {r.train_id for r in getattr(small.layout, group)}
         assert got and got <= ids, group
@@ -148,10 +157,17 @@ def test_bytes_do_not_depend_on_the_process(tiny):
     import subprocess
     import sys
 
-    code = ("import hashlib, worlds; w = worlds.generate_world(worlds.WorldConfig.preset('tiny'), 0); "
-            "print(hashlib.sha256(w.to_json().encode()).hexdigest())")  # fmt: skip
+    code = (
+        "import hashlib, worlds; w = worlds.generate_world(worlds.WorldConfig.preset('tiny'), 0); "
+        "print(hashlib.sha256(w.to_json().encode()).hexdigest())"
+    )
     want = hashlib.sha256(tiny.to_json().encode()).hexdigest()
     for hash_seed in ("1", "2"):
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                             env={"PYTHONHASHSEED": hash_seed, "PATH": ""})  # fmt: skip
+        out = subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            check=True,
+            env={"PYTHONHASHSEED": hash_seed, "PATH": ""},
+        )
         assert out.stdout.strip() == want

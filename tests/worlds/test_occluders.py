@@ -28,7 +28,8 @@ def bare(tiny):
 
 def _same_parts(a, b) -> bool:
     return [p.name for p in a] == [p.name for p in b] and all(
-        np.array_equal(p.vertices, q.vertices) and np.array_equal(p.faces, q.faces) for p, q in zip(a, b, strict=True))
+        np.array_equal(p.vertices, q.vertices) and np.array_equal(p.faces, q.faces) for p, q in zip(a, b, strict=True)
+    )
 
 
 def test_mesh_parts_group_per_class_material_and_tile(tiny):
@@ -71,7 +72,9 @@ def test_occluders_are_deterministic_and_nested(bare):
     assert occluder_parts(bare, spec, OccluderSpec(0.0, 0.5), "SU") == ()
 
     def centres(density):  # one row per occluder mesh: its first vertex
-        return {tuple(np.round(m[0][0], 5)) for _, _, m in occluder_pieces(bare, spec, OccluderSpec(density, 0.5), "SU")}
+        return {
+            tuple(np.round(m[0][0], 5)) for _, _, m in occluder_pieces(bare, spec, OccluderSpec(density, 0.5), "SU")
+        }
 
     sparse, dense = centres(20.0), centres(60.0)
     assert sparse < dense  # a denser level holds every occluder of a sparser one

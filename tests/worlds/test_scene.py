@@ -57,4 +57,6 @@ def test_ground_raster_labels_hand_checked(tiny):
     assert label(mid + n * (hw + sw + 0.5)) in (TERRAIN, SIDEWALK)  # lawn (or an entrance path)
     # Fractions: the raster area of road is close to the analytic strip area of the streets.
     road_area = (g.train_id == ROAD).sum() * g.resolution**2
-    assert road_area > sum(r.width * 0.8 * np.hypot(*np.diff(np.asarray(r.points), axis=0).T).sum() for r in tiny.layout.roads)
+    assert road_area > sum(
+        r.width * 0.8 * np.hypot(*np.diff(np.asarray(r.points), axis=0).T).sum() for r in tiny.layout.roads
+    )

@@ -21,7 +21,15 @@ def _volume(parts) -> float:
 
 def test_static_geometry_is_identical_in_every_session(small_scenes):
     ref = small_scenes["SU"]
-    for prefix in ("building/", "pole/", "traffic_light/", "traffic_sign/", "wall/", "vegetation/trunk", "vegetation/conifer"):
+    for prefix in (
+        "building/",
+        "pole/",
+        "traffic_light/",
+        "traffic_sign/",
+        "wall/",
+        "vegetation/trunk",
+        "vegetation/conifer",
+    ):
         names = set(_parts(ref, prefix))
         assert names, prefix
         for name, scene in small_scenes.items():
@@ -35,8 +43,10 @@ def test_static_geometry_is_identical_in_every_session(small_scenes):
 
 
 def test_deciduous_crowns_follow_the_seasons(small_scenes):
-    vol = {n: _volume([p for p in s.parts if p.name.startswith(("vegetation/crown/", "vegetation/crown_b/"))])
-           for n, s in small_scenes.items()}
+    vol = {
+        n: _volume([p for p in s.parts if p.name.startswith(("vegetation/crown/", "vegetation/crown_b/"))])
+        for n, s in small_scenes.items()
+    }
     assert vol["WI"] == 0.0  # bare: trunk and branches only
     assert vol["SU"] > 0
     assert 0.15 * vol["SU"] < vol["SP"] < 0.6 * vol["SU"]  # sparse
@@ -80,8 +90,9 @@ def test_dynamic_objects_differ_between_sessions(small_scenes):
 
 def test_new_session_seed_moves_nothing_static(small, small_scenes):
     spec = small.session("SU")
-    other = with_session(small, dataclasses.replace(spec, name="SU2", objects_seed=spec.objects_seed + 1,
-                                                    drift_seed=spec.drift_seed + 1))
+    other = with_session(
+        small, dataclasses.replace(spec, name="SU2", objects_seed=spec.objects_seed + 1, drift_seed=spec.drift_seed + 1)
+    )
     assert other.layout == small.layout and other.route == small.route
     assert other.session_names == small.session_names + ("SU2",)
     a, b = small_scenes["SU"], build_scene(other, "SU2")
@@ -101,8 +112,9 @@ def test_new_session_seed_moves_nothing_static(small, small_scenes):
 def test_densities_scale_object_counts(tiny):
     spec = tiny.session("SU")
     dense = with_session(tiny, dataclasses.replace(spec, name="D", parked_car_density=12.0, pedestrian_density=8.0))
-    none = with_session(tiny, dataclasses.replace(spec, name="N", parked_car_density=0.0, pedestrian_density=0.0,
-                                                  bicycle_density=0.0))
+    none = with_session(
+        tiny, dataclasses.replace(spec, name="N", parked_car_density=0.0, pedestrian_density=0.0, bicycle_density=0.0)
+    )
     count = lambda w, n, tid: sum(len(p.faces) for p in build_scene(w, n).parts if p.train_id == tid)  # noqa: E731
     assert count(dense, "D", PERSON) > count(tiny, "SU", PERSON) > 0
     assert count(none, "N", CAR) == count(none, "N", PERSON) == count(none, "N", BICYCLE) == 0

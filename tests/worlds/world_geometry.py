@@ -35,6 +35,7 @@ def point_polyline_distance(pts: np.ndarray, line: np.ndarray) -> np.ndarray:
 
 def segments_distance(a0, a1, b0, b1) -> float:
     """Distance between two 2-D segments."""
+
     def cross(o, a, b):
         return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
@@ -58,6 +59,13 @@ def rect_polyline_distance(corners: np.ndarray, line: np.ndarray) -> float:
     for p in line:
         if not convex_overlap(corners, np.array([p, p + 1e-6, p + [0, 1e-6]])):
             continue
-        if np.all([np.cross(corners[(i + 1) % 4] - corners[i], p - corners[i]) * np.cross(corners[(i + 1) % 4] - corners[i], c - corners[i]) >= 0 for i in range(4)]):
+        if np.all(
+            [
+                np.cross(corners[(i + 1) % 4] - corners[i], p - corners[i])
+                * np.cross(corners[(i + 1) % 4] - corners[i], c - corners[i])
+                >= 0
+                for i in range(4)
+            ]
+        ):
             return 0.0
     return best
