@@ -1,8 +1,8 @@
 """Atomic file and folder writes: a killed run leaves the old file or the new one, never half.
 
 Every write goes to a temporary sibling named ``.<name>.<random>.tmp`` in the
-target's folder, is flushed and ``fsync``-ed, then renamed over the target with
-``os.replace``. On any exception the temporary file is removed and the target is
+target's folder, is flushed and ``fsync``-ed (unless the caller passes ``fsync=False``),
+then renamed over the target with ``os.replace``. On any exception the temporary file is removed and the target is
 left as it was. New files get the usual permissions (``0o666`` less the umask,
 0644 under umask 022), as :func:`open` would give them.
 
@@ -61,10 +61,17 @@ def _make_temp(final: Path, make: Callable[[Path], Any]) -> tuple[Path, Any]:
 
 
 @contextlib.contextmanager
-def atomic_open(path: str | Path) -> Iterator[IO[bytes]]:
+def atomic_open(path: str | Path, *, fsync: bool = True) -> Iterator[IO[bytes]]:
     """A binary file handle whose content replaces ``path`` when the ``with`` block ends cleanly.
 
     Missing parent folders are created. For writers that stream (``np.savez``).
+
+    Args:
+        path: the target file.
+        fsync: flush the data to the device before the rename. The rename alone
+            already makes the write atomic for a killed process; ``fsync`` adds
+            durability across a power loss. Rendered frames pass False: they are
+            many, small, and checked on resume, so a lost one is re-rendered.
 
     Raises:
         OSError: the folder cannot be created or written, or the rename fails; the
@@ -79,7 +86,8 @@ def atomic_open(path: str | Path) -> Iterator[IO[bytes]]:
         with os.fdopen(fd, "wb") as fh:
             yield fh
             fh.flush()
-            os.fsync(fh.fileno())
+            if fsync:
+                os.fsync(fh.fileno())
         os.replace(tmp, path)
     except OSError as err:
         if tmp is not None:
@@ -91,9 +99,9 @@ def atomic_open(path: str | Path) -> Iterator[IO[bytes]]:
         raise
 
 
-def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
+def atomic_write_bytes(path: str | Path, data: bytes, *, fsync: bool = True) -> Path:
     """Write ``data`` to ``path`` atomically (see :func:`atomic_open`); returns the path."""
-    with atomic_open(path) as fh:
+    with atomic_open(path, fsync=fsync) as fh:
         fh.write(data)
     return Path(path)
 

@@ -132,10 +132,12 @@ def encode_depth_mm(depth_m: np.ndarray) -> np.ndarray:
 
 def write_frame(root: Path, session: str, utime: int, frame: RenderedFrame, depth: bool) -> None:
     """Write one frame's PNGs atomically; labels last."""
-    atomic_write_bytes(frame_path(root, "images", session, utime), encode_png(frame.rgb))
+    atomic_write_bytes(frame_path(root, "images", session, utime), encode_png(frame.rgb), fsync=False)
     if depth:
-        atomic_write_bytes(frame_path(root, "depth", session, utime), encode_png(encode_depth_mm(frame.depth)))
-    atomic_write_bytes(frame_path(root, "labels", session, utime), encode_png(frame.train_id))
+        atomic_write_bytes(
+            frame_path(root, "depth", session, utime), encode_png(encode_depth_mm(frame.depth)), fsync=False
+        )
+    atomic_write_bytes(frame_path(root, "labels", session, utime), encode_png(frame.train_id), fsync=False)
 
 
 # Process-local cache: (key, renderer, frames). One session's scene at a time.

@@ -13,8 +13,8 @@ Every run writes the full config (``ExperimentConfig.to_dict``, nested) into
 stage caches, so a changed setting never reuses a stale cache entry.
 
 Presets:
-    - ``quick``: the ``tiny`` world at 64×80, few frames and episodes; the CI smoke run (≤ 2 min).
-    - ``campus-small``: the demo default (``make demo``), rendered at 308×404 to fit 10 min on 2 cores.
+    - ``quick``: the ``tiny`` world at 64×80, few frames and episodes; the CI smoke run.
+    - ``campus-small``: the demo default (``make demo``), rendered at 308×404 (the README gives its measured wall time).
     - ``campus``: the full NCLT-like run at the paper's 616×808.
 
 Example:

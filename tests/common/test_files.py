@@ -121,3 +121,15 @@ def test_temp_names_and_sweep(tmp_path):
     (tmp_path / ".complete").write_text("")
     assert sweep_temp_files(tmp_path) == 1
     assert sorted(p.name for p in tmp_path.rglob("*")) == [".complete", "1.png", "s"]
+
+
+def test_fsync_is_on_by_default_and_can_be_skipped(tmp_path, monkeypatch):
+    import os
+
+    calls = []
+    real = os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: calls.append(fd) or real(fd))
+    atomic_write_bytes(tmp_path / "a.bin", b"x")
+    assert len(calls) == 1
+    atomic_write_bytes(tmp_path / "b.bin", b"y", fsync=False)
+    assert len(calls) == 1 and (tmp_path / "b.bin").read_bytes() == b"y"
