@@ -1,9 +1,10 @@
 """Markdown Table A and Table B, with the paper's numbers side by side.
 
 Both tables are rendered from the ``results.json`` dict alone, so they can be
-regenerated from a finished run. The paper's numbers are in :data:`PAPER`; a cell
-the paper reports but that we could not retrieve says so (``n/a (not retrieved)``)
-and a cell the paper left blank says ``blank in paper``. No number is invented.
+regenerated from a finished run. The paper's numbers are in :data:`PAPER`, read from
+``experiments/report/data/paper_figures.json`` (figures as printed in the paper's tables
+and text, with the citation). A cell the paper left blank says ``blank in paper``; a cell
+missing from that file says ``n/a (not retrieved)``. No number is invented.
 
 Paper: "Highly Compressive Visual Self-localization Using Sequential Semantic
 Scene Graph and Graph Convolutional Neural Network", arXiv:2109.04569.
@@ -11,6 +12,8 @@ Scene Graph and Graph Convolutional Neural Network", arXiv:2109.04569.
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
 from typing import Any
 
 __all__ = [
@@ -26,14 +29,29 @@ __all__ = [
 NOT_RETRIEVED = "n/a (not retrieved)"
 BLANK_IN_PAPER = "blank in paper"
 
-#: Numbers quoted from the paper (through the issue text). Table cells were not retrievable here.
-PAPER: dict[str, Any] = {
-    "nodes_per_s2g": {"no_merge": 19.8, "merge": 7.2},
-    "ms_per_s2g": {"no_merge": 0.82, "merge": 0.16},
-    "bits_per_s2g": {"nodes": 57.8, "edges": 12.5},
-    "table_a": {},  # (method, mode, feature, merge) -> top-1 %; none retrieved
-    "table_b": {},  # (pair, feature) -> top-1 %; none retrieved
-}
+PAPER_FILE = Path(__file__).with_name("data") / "paper_figures.json"
+
+
+def _load_paper(path: Path) -> dict[str, Any]:
+    raw = json.loads(path.read_text())
+    table_b = {(r["pair"], r["feature"]): r["top1_pct"] for r in raw["table_b"]}
+    # The paper's mean row is the mean of its four pairs (the mean of BRS equals its Table A cell).
+    for f in {f for _, f in table_b}:
+        vals = [v for (p, g), v in table_b.items() if g == f]
+        if len(vals) == 4:
+            table_b[("mean", f)] = round(sum(vals) / 4, 2)
+    return {
+        "citation": raw["citation"],
+        "nodes_per_s2g": raw["nodes_per_s2g"],
+        "ms_per_s2g": raw["ms_per_s2g"],
+        "bits_per_s2g": raw["bits_per_s2g"],
+        "table_a": {(r["method"], r["mode"], r["feature"], r["merge"]): r["top1_pct"] for r in raw["table_a"]},
+        "table_b": table_b,
+    }
+
+
+#: The paper's figures: (method, mode, feature, merge) -> top-1 % for Table A, (pair, feature) for Table B.
+PAPER: dict[str, Any] = _load_paper(PAPER_FILE)
 
 METHODS = ("gcn", "knn", "nbnn")
 METHOD_NAMES = {"gcn": "GCN", "knn": "kNN", "nbnn": "NBNN"}
@@ -49,8 +67,8 @@ def paper_table_a(method: str, mode: str, feature: str, merge: bool) -> str:
     val = PAPER["table_a"].get((method, mode, feature, merge))
     if val is not None:
         return f"{val:.1f}"
-    # The paper reports VPR+VP only for the GCN with BRS features.
-    if mode == "vpr+vp" and (method != "gcn" or feature == "s"):
+    # The paper reports VPR+VP only for the GCN with BRS features and merging.
+    if mode == "vpr+vp":
         return BLANK_IN_PAPER
     return NOT_RETRIEVED
 
@@ -103,7 +121,7 @@ def table_a_markdown(results: dict[str, Any]) -> str:
             lines.append("| " + " | ".join(row) + " |")
     lines += [
         "",
-        f"Paper values: {NOT_RETRIEVED} = reported in the paper but not retrievable here; "
+        "Paper values: NCLT, mean over its four pairs (arXiv:2109.04569); "
         f"{BLANK_IN_PAPER} = the paper left the cell empty.",
         "",
     ]

@@ -88,7 +88,7 @@ def test_outputs_and_schema(first_run):
     text = (out / "report.md").read_text()
     for link in ("table_a.md", "table_b.md", "results.json", "plots/season_confusion.png"):
         assert link in text
-    assert "n/a (not retrieved)" in (out / "table_a.md").read_text()
+    assert "| 18.9 |" in (out / "table_a.md").read_text()  # the paper's GCN VPR BRS merge cell
 
 
 def test_rerun_uses_cache_and_same_bytes(first_run, nclt_fixture, small_config):

@@ -90,15 +90,21 @@ def test_table_a_every_cell_and_paper_column():
         assert len(cols) == 2 + 8
         ours, paper = cols[2::2], cols[3::2]
         assert all(re.fullmatch(r"\d+\.\d \[\d+\.\d, \d+\.\d\]", c) for c in ours)
-        assert all(p in (NOT_RETRIEVED, BLANK_IN_PAPER) for p in paper)  # never an invented number
+        assert NOT_RETRIEVED not in paper  # every cell of the paper's Table A is on file
+        assert all(p == BLANK_IN_PAPER or re.fullmatch(r"\d+\.\d", p) for p in paper)
     gcn_vpr = [c.strip() for c in rows[0].strip("|").split("|")]
     assert gcn_vpr[:2] == ["GCN", "VPR"]
     # column order: S merge, BRS merge, S no-merge, BRS no-merge; GCN VPR S merge = 60 + 1
     assert gcn_vpr[2] == "61.0 [59.0, 63.0]" and gcn_vpr[4] == "71.0 [69.0, 73.0]" and gcn_vpr[6] == "60.0 [58.0, 62.0]"
     knn_vp = [c.strip() for c in rows[3].strip("|").split("|")]
     assert knn_vp[:2] == ["kNN", "VPR+VP"] and knn_vp[3] == BLANK_IN_PAPER and knn_vp[5] == BLANK_IN_PAPER
+    # The paper's figures (shared/paper/README.md): GCN VPR 11.7, 18.9, 12.0, 19.1; NBNN VPR 1.3, 3.4, 1.4, 3.5.
+    assert gcn_vpr[3::2] == ["11.7", "18.9", "12.0", "19.1"]
+    nbnn_vpr = [c.strip() for c in rows[4].strip("|").split("|")]
+    assert nbnn_vpr[:2] == ["NBNN", "VPR"] and nbnn_vpr[3::2] == ["1.3", "3.4", "1.4", "3.5"]
     gcn_vp = [c.strip() for c in rows[1].strip("|").split("|")]
-    assert gcn_vp[3] == BLANK_IN_PAPER and gcn_vp[5] == NOT_RETRIEVED  # the paper has VP only for BRS
+    # The paper has VPR+VP only for GCN, BRS, merge (30.6).
+    assert gcn_vp[3::2] == [BLANK_IN_PAPER, "30.6", BLANK_IN_PAPER, BLANK_IN_PAPER]
 
 
 def test_table_b_rows():
@@ -106,6 +112,11 @@ def test_table_b_rows():
     rows = _rows(md)
     assert [r.split("|")[1].strip() for r in rows] == ["WI -> SP", "SP -> SU", "SU -> AU", "AU -> WI", "mean"]
     assert "52.0 [50.0, 54.0]" in rows[2]
+    # Paper (shared/paper/README.md) BRS 1-hot: (WI, SP) 21.7, (AU, WI) 15.3; mean of the four pairs 18.9.
+    cols = [[c.strip() for c in r.strip("|").split("|")] for r in rows]
+    feats = _results()["table_b"]["features"]
+    brs = 2 + 2 * feats.index("brs")
+    assert cols[0][brs] == "21.7" and cols[3][brs] == "15.3" and cols[4][brs] == "18.9"
 
 
 def test_expectations_are_computed_from_the_cells():
