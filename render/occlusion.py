@@ -28,7 +28,6 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-import cv2
 import numpy as np
 from tqdm import tqdm
 
@@ -37,6 +36,7 @@ from render.camera import CameraPose, CameraSpec
 from render.chunks import write_frame
 from render.files import CAMERA_SUBDIR
 from render.nclt import groundtruth_csv, world_to_ned
+from render.png import read_png
 from render.renderer import RenderedFrame, SceneRenderer
 from worlds.scene import Scene
 
@@ -233,7 +233,7 @@ def render_session(
                     if static_clean:  # no occluder in the scene itself: its render is the clean frame
                         clean = static.train_id
                     elif cached is not None and cached.is_file():
-                        clean = cv2.imread(str(cached), cv2.IMREAD_UNCHANGED)
+                        clean = read_png(cached)
                     else:
                         clean_r = clean_r or SceneRenderer(clean_scene, camera)
                         clean = clean_r.render(pose, want_depth=False).train_id

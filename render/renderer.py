@@ -28,8 +28,8 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-import pybullet as pb
 
+from render.bullet import pb
 from render.camera import CameraPose, CameraSpec
 from render.ground import GroundCaster
 from render.meshes import shape_arrays, write_obj

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 __all__ = ["main", "build_parser"]
@@ -25,6 +26,11 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="s3g",
         description="Self-localization from sequential semantic scene graphs: synthetic testbed.",
+    )
+    parser.add_argument(
+        "--verbose",
+        action="store_true",
+        help="let third-party start-up output through (pybullet's banner); same as S3G_VERBOSE=1",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
@@ -46,6 +52,8 @@ def main(argv: list[str] | None = None) -> int:
         argv = sys.argv[1:]
     parser = build_parser(argv)
     args = parser.parse_args(argv)
+    if args.verbose:
+        os.environ["S3G_VERBOSE"] = "1"  # read by render.bullet, here and in spawned workers
     try:
         return int(args.func(args) or 0)
     except KeyboardInterrupt:

@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["common.files", "common.seeds", "common.source_hash", "common.trainids"]
+MODULES = ["common.files", "common.png", "common.seeds", "common.source_hash", "common.trainids"]
 
 
 @pytest.mark.parametrize("name", MODULES)
