@@ -24,7 +24,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CameraSpec", "CameraPose", "CameraError", "NCLT_CAM5_FOCAL_HALF"]
+__all__ = ["CameraSpec", "CameraPose", "CameraError", "NCLT_CAM5_FOCAL_HALF", "MAX_IMAGE_SIDE", "MAX_IMAGE_PIXELS"]
+
+#: Largest image width or height, px (pybullet allocates the whole buffer; far beyond this it crashes).
+MAX_IMAGE_SIDE = 8192
+#: Largest width x height, pixels (16 Mi: 4096 x 4096).
+MAX_IMAGE_PIXELS = 1 << 24
 
 NCLT_CAM5_FOCAL_HALF = 199.7  # px: NCLT Cam5 fx = fy ~ 399.4 px at 1232 x 1616, halved.
 
@@ -60,6 +65,11 @@ class CameraSpec:
     def __post_init__(self) -> None:
         if int(self.width) != self.width or int(self.height) != self.height or self.width < 2 or self.height < 2:
             raise CameraError(f"camera size: expected integers >= 2, got {self.width}x{self.height}")
+        if max(self.width, self.height) > MAX_IMAGE_SIDE or self.width * self.height > MAX_IMAGE_PIXELS:
+            raise CameraError(
+                f"camera size: {self.width}x{self.height} exceeds the limit "
+                f"({MAX_IMAGE_SIDE} px a side, {MAX_IMAGE_PIXELS} pixels)"
+            )
         if not (self.focal_px > 0 and math.isfinite(self.focal_px)):
             raise CameraError(f"camera focal_px: expected > 0, got {self.focal_px}")
         if not (0 < self.near < self.far and math.isfinite(self.far)):

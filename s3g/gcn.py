@@ -49,11 +49,25 @@ from torch.nn.utils import skip_init
 from s3g.classifier import as_observations
 from s3g.encodings import FEATURE_DIMS
 
-__all__ = ["GCNConfig", "GraphBatch", "collate", "GCN", "GCNClassifier", "FEATURE_MODES", "NUM_RELATIONS"]
+__all__ = [
+    "GCNConfig",
+    "GraphBatch",
+    "collate",
+    "GCN",
+    "GCNClassifier",
+    "FEATURE_MODES",
+    "NUM_RELATIONS",
+    "MAX_HIDDEN_CHANNELS",
+    "MAX_LAYERS",
+]
 
 FEATURE_MODES = ("brs", "s", "3hot", "grid")
 NUM_RELATIONS = 8  # 3-bit edge codes
 _GRID_EDGES = np.array([[0, 1], [1, 2]], dtype=np.int64)
+
+#: Upper limits of the model size (a width or depth beyond these is a typo, not a model).
+MAX_HIDDEN_CHANNELS = 4096
+MAX_LAYERS = 64
 
 
 @dataclass(frozen=True)
@@ -83,6 +97,9 @@ class GCNConfig:
             raise ValueError("GCNConfig: the 'grid' (predefined-regions) graph has no edge codes; use edges=False")
         if self.num_classes < 1 or self.num_layers < 1 or self.hidden_channels < 1:
             raise ValueError(f"GCNConfig: num_classes, num_layers, hidden_channels must be >= 1, got {self}")
+        for name, top in (("num_layers", MAX_LAYERS), ("hidden_channels", MAX_HIDDEN_CHANNELS)):
+            if getattr(self, name) > top:
+                raise ValueError(f"GCNConfig.{name}: {getattr(self, name)} exceeds the limit {top}")
         if self.num_bases is not None and not 1 <= self.num_bases <= NUM_RELATIONS:
             raise ValueError(f"GCNConfig.num_bases: expected None or 1..{NUM_RELATIONS}, got {self.num_bases}")
 

@@ -25,7 +25,10 @@ import numpy as np
 
 from s3g.errors import ModelError
 
-__all__ = ["PlaceGrid"]
+__all__ = ["PlaceGrid", "MAX_GRID_CELLS"]
+
+#: Largest place grid (nx * ny cells): each cell is a class of every classifier.
+MAX_GRID_CELLS = 10_000
 
 
 @dataclass(frozen=True)
@@ -53,6 +56,8 @@ class PlaceGrid:
             raise ValueError(f"PlaceGrid: empty extent x=[{self.x_min}, {self.x_max}] y=[{self.y_min}, {self.y_max}]")
         if int(self.nx) != self.nx or int(self.ny) != self.ny or self.nx < 1 or self.ny < 1:
             raise ValueError(f"PlaceGrid: nx, ny must be integers >= 1, got {self.nx}, {self.ny}")
+        if self.nx * self.ny > MAX_GRID_CELLS:
+            raise ValueError(f"PlaceGrid: grid {self.nx}x{self.ny} exceeds the limit of {MAX_GRID_CELLS} cells")
 
     @classmethod
     def from_poses(cls, xy: np.ndarray, nx: int = 10, ny: int = 10) -> PlaceGrid:

@@ -13,8 +13,10 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from common.files import atomic_write_bytes
-from worlds.config import WorldConfig
+from worlds.config import MAX_WORLD_SIDE, WorldConfig
 from worlds.errors import WorldError
 from worlds.layout import RECORD_TYPES, Layout
 from worlds.records import decode, encode
@@ -131,10 +133,41 @@ def world_from_json(text: str, source: str = "<string>"):
     route = decode(Route, doc.get("route"), source, "route")
     if len(route.points) < 2:
         raise WorldError(f"{source}: route.points: needs at least 2 points, got {len(route.points)}")
+    _check_extent(config, layout, route, source)
     sessions = tuple(
         decode(SessionSpec, s, source, f"sessions[{i}]") for i, s in enumerate(_list(doc, "sessions", source, ""))
     )
     return World(config, seed, layout, route, sessions)
+
+
+#: How far outside ``[0, size_x] x [0, size_y]`` a coordinate in world.json may lie, metres.
+WORLD_MARGIN = 100.0
+#: Largest height of any object in world.json, metres.
+MAX_OBJECT_HEIGHT = 500.0
+_LENGTHS = ("width", "sidewalk_width", "turn_radius", "trunk_radius", "crown_radius", "radius", "size", "length")
+
+
+def _check_extent(config, layout, route, source: str) -> None:
+    """Every coordinate within the world (plus ``WORLD_MARGIN``), every size finite and bounded."""
+    lo, hi = -WORLD_MARGIN, max(config.size_x, config.size_y) + WORLD_MARGIN
+    for where, rec in [(f"layout.{k}[{i}]", r) for k in RECORD_TYPES for i, r in enumerate(getattr(layout, k))] + [
+        ("route", route)
+    ]:
+        for name, v in vars(rec).items():
+            if isinstance(v, str) or name in ("start", "end", "roads", "material", "shape_seed"):
+                continue
+            a = np.asarray(v, dtype=np.float64)
+            if not np.isfinite(a).all():
+                raise WorldError(f"{source}: {where}.{name}: expected finite numbers")
+            if name in ("x", "y", "points", "rects") and a.size and not (lo <= a.min() and a.max() <= hi):
+                raise WorldError(f"{source}: {where}.{name}: coordinates outside the world [{lo}, {hi}] m")
+            if name in ("height", "roof_height") and not 0 <= a.max() <= MAX_OBJECT_HEIGHT:
+                raise WorldError(f"{source}: {where}.{name}: {a.max()!r} m is outside [0, {MAX_OBJECT_HEIGHT}]")
+            if name in _LENGTHS and a.size and a.max() > MAX_WORLD_SIDE:
+                raise WorldError(f"{source}: {where}.{name}: {a.max()!r} m exceeds the limit {MAX_WORLD_SIDE}")
+    pts = np.asarray(route.points, dtype=np.float64).reshape(-1, 2)
+    if not np.hypot(*np.diff(pts, axis=0).T).sum() > 0:
+        raise WorldError(f"{source}: route.points: the route has zero length")
 
 
 def save_world(world, path: str | Path) -> Path:

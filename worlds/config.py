@@ -23,7 +23,29 @@ import tomllib
 from worlds.errors import WorldError
 from worlds.records import decode
 
-__all__ = ["WorldConfig", "PRESETS", "load_config"]
+__all__ = ["WorldConfig", "PRESETS", "load_config", "MAX_WORLD_SIDE", "MAX_GROUND_CELLS", "SIZE_LIMITS"]
+
+#: Largest world extent (``size_x``, ``size_y``), metres.
+MAX_WORLD_SIDE = 2000.0
+#: Largest ground map, cells: (size_x / ground_resolution) * (size_y / ground_resolution).
+MAX_GROUND_CELLS = 1 << 26
+#: Bounds ``(lowest, highest)`` of the fields that set how much is generated; checked before generation.
+SIZE_LIMITS = {
+    "size_x": (20.0, MAX_WORLD_SIDE),
+    "size_y": (20.0, MAX_WORLD_SIDE),
+    "block_size": (10.0, MAX_WORLD_SIDE),
+    "building_max_height": (0.0, 500.0),
+    "route_length": (1.0, 100_000.0),
+    "tree_spacing": (1.0, MAX_WORLD_SIDE),
+    "street_light_spacing": (1.0, MAX_WORLD_SIDE),
+    "utility_pole_spacing": (1.0, MAX_WORLD_SIDE),
+    "mesh_tile": (1.0, MAX_WORLD_SIDE),
+    "park_clusters_per_hectare": (0.0, 100.0),
+    "benches_per_100m": (0.0, 100.0),
+    "terrain_patches_per_hectare": (0.0, 100.0),
+    "diagonal_count": (0, 100),
+    "dead_end_count": (0, 100),
+}
 
 _POSITIVE = (
     "size_x",
@@ -118,6 +140,15 @@ class WorldConfig:
         for name in _POSITIVE:
             if getattr(self, name) <= 0:
                 raise WorldError(f"config: {name}: must be > 0, got {getattr(self, name)!r}")
+        for name, (lo, hi) in SIZE_LIMITS.items():
+            if not lo <= getattr(self, name) <= hi:
+                raise WorldError(f"config: {name}: must be in [{lo}, {hi}], got {getattr(self, name)!r}")
+        cells = (self.size_x / self.ground_resolution) * (self.size_y / self.ground_resolution)
+        if cells > MAX_GROUND_CELLS:
+            raise WorldError(
+                f"config: ground_resolution: {self.ground_resolution!r} m over {self.size_x!r} x {self.size_y!r} m "
+                f"makes {cells:.0f} ground cells, over the limit {MAX_GROUND_CELLS}"
+            )
         for name in _FRACTIONS:
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise WorldError(f"config: {name}: must be in [0, 1], got {getattr(self, name)!r}")

@@ -21,10 +21,17 @@ __all__ = ["add_parser", "run", "parse_size"]
 
 def parse_size(text: str) -> tuple[int, int]:
     """``"616x808"`` -> (616, 808): width x height in pixels."""
+    from render.camera import MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE
+
     m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
     if not m or int(m.group(1)) < 2 or int(m.group(2)) < 2:
         raise argparse.ArgumentTypeError(f"--size: expected WIDTHxHEIGHT like 616x808, got {text!r}")
-    return int(m.group(1)), int(m.group(2))
+    w, h = int(m.group(1)), int(m.group(2))
+    if max(w, h) > MAX_IMAGE_SIDE or w * h > MAX_IMAGE_PIXELS:
+        raise argparse.ArgumentTypeError(
+            f"--size: {w}x{h} exceeds the limit ({MAX_IMAGE_SIDE} px a side, {MAX_IMAGE_PIXELS} pixels)"
+        )
+    return w, h
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
