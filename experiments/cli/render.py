@@ -21,17 +21,10 @@ __all__ = ["add_parser", "run", "parse_size"]
 
 def parse_size(text: str) -> tuple[int, int]:
     """``"616x808"`` -> (616, 808): width x height in pixels."""
-    from render.camera import MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE
-
     m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
     if not m or int(m.group(1)) < 2 or int(m.group(2)) < 2:
         raise argparse.ArgumentTypeError(f"--size: expected WIDTHxHEIGHT like 616x808, got {text!r}")
-    w, h = int(m.group(1)), int(m.group(2))
-    if max(w, h) > MAX_IMAGE_SIDE or w * h > MAX_IMAGE_PIXELS:
-        raise argparse.ArgumentTypeError(
-            f"--size: {w}x{h} exceeds the limit ({MAX_IMAGE_SIDE} px a side, {MAX_IMAGE_PIXELS} pixels)"
-        )
-    return w, h
+    return int(m.group(1)), int(m.group(2))
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -121,10 +114,14 @@ def _executor(args: argparse.Namespace):
 
 def run(args: argparse.Namespace) -> int:
     from render import CameraSpec, render_dataset
-    from render.camera import NCLT_CAM5_FOCAL_HALF
+    from render.camera import MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NCLT_CAM5_FOCAL_HALF
     from render.chunks import load_world
 
     w, h = args.size
+    if max(w, h) > MAX_IMAGE_SIDE or w * h > MAX_IMAGE_PIXELS:
+        raise ValueError(f"--size: {w}x{h} exceeds the limit ({MAX_IMAGE_SIDE} px a side, {MAX_IMAGE_PIXELS} pixels)")
+    if not (math.isfinite(args.step) and args.step > 0):
+        raise ValueError(f"--step: expected a finite number > 0 metres, got {args.step}")
     if args.workers is not None and args.workers < 1:
         raise ValueError(f"--workers: expected >= 1, got {args.workers}")
     if args.chunk_frames is not None and args.chunk_frames < 1:

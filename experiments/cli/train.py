@@ -15,14 +15,16 @@ from dataclasses import asdict
 import torch
 
 from s3g.baselines import KNNClassifier, NBNNClassifier
-from s3g.gcn import FEATURE_MODES, GCNConfig
+from s3g.gcn import FEATURE_MODES, MAX_HIDDEN_CHANNELS, MAX_LAYERS, GCNConfig
 from s3g.graph_dataset import build_graph_dataset
-from s3g.places import PlaceGrid
+from s3g.places import MAX_GRID_CELLS, PlaceGrid
 from s3g.training import TrainConfig, save_model, train_gcn
 
 __all__ = ["add_parser", "run"]
 
 _TC = TrainConfig()
+#: Upper limit of --epochs, --batch-size, --patience and --k.
+MAX_EPOCHS = 1_000_000
 
 
 def add_parser(subparsers) -> None:
@@ -62,9 +64,16 @@ def add_parser(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    tops = {"layers": MAX_LAYERS, "hidden": MAX_HIDDEN_CHANNELS, "epochs": MAX_EPOCHS, "batch_size": MAX_EPOCHS}
     for name in ("epochs", "layers", "hidden", "batch_size", "patience", "k"):
-        if getattr(args, name) < 1:
-            raise ValueError(f"--{name.replace('_', '-')} must be >= 1, got {getattr(args, name)}")
+        if not 1 <= getattr(args, name) <= tops.get(name, MAX_EPOCHS):
+            raise ValueError(
+                f"--{name.replace('_', '-')} must be in 1..{tops.get(name, MAX_EPOCHS)}, got {getattr(args, name)}"
+            )
+    if min(args.grid) < 1 or args.grid[0] * args.grid[1] > MAX_GRID_CELLS:
+        raise ValueError(
+            f"--grid: expected NX NY >= 1 with NX * NY <= {MAX_GRID_CELLS}, got {args.grid[0]} {args.grid[1]}"
+        )
     if args.threads > 0:
         torch.set_num_threads(args.threads)
     torch.manual_seed(args.seed)  # the one global seed; train_gcn also uses its own generator

@@ -9,8 +9,7 @@ section each, with the s3g field names: ``train`` (:class:`s3g.training.TrainCon
 (``"nnql.k"``), nested dicts or whole objects.
 
 Every run writes the full config (``ExperimentConfig.to_dict``, nested) into
-``results.json``; the config's hash (:meth:`ExperimentConfig.stage_key`) keys the
-stage caches, so a changed setting never reuses a stale cache entry.
+``results.json``; its hash (:meth:`ExperimentConfig.stage_key`) keys the stage caches. Counts stop at ``MAX_COUNT``.
 
 Presets:
     - ``quick``: the ``tiny`` world at 64×80, few frames and episodes; the CI smoke run.
@@ -41,10 +40,12 @@ from typing import Any
 from s3g.env import EnvConfig
 from s3g.gcn import GCNConfig
 from s3g.particle_filter import FilterConfig
+from s3g.places import MAX_GRID_CELLS
 from s3g.planner import NNQLConfig
 from s3g.training import TrainConfig
 
-__all__ = ["ExperimentConfig", "ConfigError", "PRESETS", "SECTIONS", "load_config", "resolve_config"]
+__all__ = ["ExperimentConfig", "ConfigError", "PRESETS", "SECTIONS", "load_config", "resolve_config", "MAX_COUNT"]
+MAX_COUNT = 1_000_000  #: upper limit of every count (episodes per pair, NNQL episodes, kNN k, bootstrap, frames)
 
 
 class ConfigError(ValueError):
@@ -307,16 +308,15 @@ def _validate(c: ExperimentConfig) -> None:
                 raise bad("pairs", f"season {s!r} not in sessions {list(c.sessions)}")
     if not c.pairs:
         raise bad("pairs", "at least one pair is required")
-    if min(c.render_size) < 8:
-        raise bad("render_size", "each side must be >= 8 px")
-    if min(c.grid) < 1:
-        raise bad("grid", "cells must be >= 1")
-    for k in ("episodes_per_pair", "knn_k", "bootstrap", "speed_frames"):
-        if getattr(c, k) < 1:
-            raise bad(k, "must be >= 1")
-    for k in ("workers", "nnql_episodes"):
-        if getattr(c, k) < 0:
-            raise bad(k, "must be >= 0")
+    if not 8 <= min(c.render_size) <= max(c.render_size) <= 8192:  # render.camera.MAX_IMAGE_SIDE
+        raise bad("render_size", "each side must be in 8..8192 px")
+    if min(c.grid) < 1 or c.grid[0] * c.grid[1] > MAX_GRID_CELLS:
+        raise bad("grid", f"cells must be >= 1 and nx * ny <= {MAX_GRID_CELLS}")
+    for k, lo in (("episodes_per_pair", 1), ("knn_k", 1), ("bootstrap", 1), ("speed_frames", 1), ("nnql_episodes", 0)):
+        if not lo <= getattr(c, k) <= MAX_COUNT:
+            raise bad(k, f"must be in {lo}..{MAX_COUNT}")
+    if c.workers < 0:
+        raise bad("workers", "must be >= 0")
     if c.render_step_m <= 0:
         raise bad("render_step_m", "must be > 0")
     if c.passive not in ("random", "fixed"):
