@@ -9,7 +9,8 @@ Layout under ``out``::
     labels/<session>/lb3/Cam5/<utime>.png        # Cityscapes trainIds
     depth/<session>/lb3/Cam5/<utime>.png         # optional, uint16 millimetres, 0 = sky
 
-Re-running renders only missing frames; every file is written atomically; and
+Re-running checks every frame on disk (each PNG whole, of the camera's size and
+kind: :func:`render.png.frame_png_ok`) and renders missing or damaged ones; every file is written atomically; and
 since a frame depends only on the scene and its pose, the bytes do not depend on
 the number of workers or on how often the run was interrupted.
 
@@ -26,6 +27,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import math
 import multiprocessing as mp
 import os
 import sys
@@ -47,6 +49,7 @@ from render.chunks import (
 from render.files import CAMERA_SUBDIR
 from render.manifest import FORMAT, FORMAT_VERSION, content_sha256, label_map, session_block
 from render.nclt import ROBOT_SPEED_MPS, groundtruth_csv
+from render.png import frame_png_ok
 
 __all__ = ["DatasetError", "DatasetSummary", "render_dataset", "CHUNK_FRAMES"]
 
@@ -65,6 +68,7 @@ class DatasetSummary:
         root: the dataset folder.
         frames: frames per session.
         rendered: frames rendered by this call (the rest were already on disk).
+        repaired: frames found on disk but damaged (truncated, corrupt, wrong size), re-rendered.
         content_sha256: the manifest's content hash.
     """
 
@@ -72,6 +76,7 @@ class DatasetSummary:
     frames: dict[str, int]
     rendered: int
     content_sha256: str
+    repaired: int = 0
 
 
 def _settings(camera: CameraSpec, step: float, depth: bool, egl: bool) -> dict:
@@ -196,7 +201,7 @@ def render_dataset(
     """
 
     camera = camera or CameraSpec()
-    if not step > 0:
+    if not (step > 0 and math.isfinite(step)):
         raise DatasetError(f"step: expected > 0 metres, got {step}")
     world_path = Path(world_path)
     if not world_path.is_file():
@@ -210,13 +215,14 @@ def render_dataset(
         world.session(name)  # raises WorldError naming the unknown session
     out = Path(out)
     settings = _settings(camera, step, depth, egl)
+    by_session = {name: session_frames(world, name, step, camera) for name in sessions}  # a bad route fails here
     old = _prepare_root(out, world_text, settings)
     digest = hashlib.sha256(world_text.encode()).hexdigest()
     sweep_temp_files(out)
 
-    blocks, tasks, all_frames, done = dict(old.get("sessions", {})), [], {}, 0
+    blocks, tasks, all_frames, done, repaired = dict(old.get("sessions", {})), [], {}, 0, 0
     for name in sessions:
-        frames = session_frames(world, name, step, camera)
+        frames = by_session[name]
         n = len(frames.utimes)
         gt = out / "ground_truth" / f"groundtruth_{name}.csv"
         gt.parent.mkdir(parents=True, exist_ok=True)
@@ -228,7 +234,9 @@ def render_dataset(
         ut = [int(t) for t in frames.utimes]
         for s0 in range(0, n, chunk_frames):
             s1 = min(n, s0 + chunk_frames)
-            missing = sum(not all(p.is_file() for p in frame_files(out, name, t, depth)) for t in ut[s0:s1])
+            whole = [_frame_whole(out, name, t, depth, camera) for t in ut[s0:s1]]
+            repaired += sum(w is None for w in whole)
+            missing = sum(not w for w in whole)
             done += (s1 - s0) - missing
             if missing:
                 tasks.append(
@@ -278,4 +286,18 @@ def render_dataset(
         "content_sha256": digest_all,
     }
     atomic_write_text(out / "manifest.json", json.dumps(manifest, indent=2, sort_keys=True) + "\n")
-    return DatasetSummary(out, {k: blocks[k]["frames"] for k in sorted(blocks)}, rendered, digest_all)
+    return DatasetSummary(out, {k: blocks[k]["frames"] for k in sorted(blocks)}, rendered, digest_all, repaired)
+
+
+def _frame_whole(out: Path, session: str, utime: int, depth: bool, camera: CameraSpec) -> bool | None:
+    """True if every file of the frame is a whole PNG of the camera's size; False if some file is
+    missing; None if one is damaged (its files are then removed, so that the chunk renders it again)."""
+    paths = frame_files(out, session, utime, depth)
+    if not all(p.is_file() for p in paths):
+        return False
+    kinds = ("rgb", "depth", "label") if depth else ("rgb", "label")
+    if all(frame_png_ok(p, camera.width, camera.height, k) for p, k in zip(paths, kinds, strict=True)):
+        return True
+    for p in paths:
+        p.unlink(missing_ok=True)
+    return None

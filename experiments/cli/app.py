@@ -12,7 +12,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import shutil
 import sys
+from pathlib import Path
 
 __all__ = ["main", "build_parser"]
 
@@ -54,12 +56,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.verbose:
         os.environ["S3G_VERBOSE"] = "1"  # read by render.bullet, here and in spawned workers
+    created = _Outputs(getattr(args, "out", None))
     try:
         return int(args.func(args) or 0)
     except KeyboardInterrupt:
         print("s3g: interrupted", file=sys.stderr)
         return 130
     except (ValueError, OSError) as exc:
+        created.remove()
         return _error(args.command, exc)
     except RuntimeError as exc:
         # Imported here: both modules cost start-up time, and `s3g graph` needs neither.
@@ -67,11 +71,40 @@ def main(argv: list[str] | None = None) -> int:
 
         from experiments.executors import WorkerLostError
 
+        created.remove()
         if isinstance(exc, BrokenProcessPool):  # a pool outside the executors
             return _error(args.command, f"a worker process died ({exc})")
         if isinstance(exc, WorkerLostError):
             return _error(args.command, exc)
         raise
+
+
+class _Outputs:
+    """What ``--out`` held before the command ran, so that a failed command removes only what it made.
+
+    A folder that did not exist is removed whole; in one that did, only the top-level entries the
+    command added go (an earlier dataset, being resumed, keeps its frames).
+    """
+
+    def __init__(self, out) -> None:
+        self.out = Path(out) if out is not None else None
+        self.existed = self.out is not None and (self.out.exists() or self.out.is_symlink())
+        self.before = set(os.listdir(self.out)) if self.existed and self.out.is_dir() else set()
+
+    def remove(self) -> None:
+        if self.out is None:
+            return
+        if not self.existed:
+            paths = [self.out] if self.out.exists() else []
+        elif self.out.is_dir() and not self.out.is_symlink():
+            paths = [self.out / n for n in set(os.listdir(self.out)) - self.before]
+        else:
+            paths = []
+        for p in paths:
+            if p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p, ignore_errors=True)
+            else:
+                p.unlink(missing_ok=True)
 
 
 def _error(command: str, exc: BaseException | str) -> int:

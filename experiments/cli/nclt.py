@@ -15,6 +15,7 @@ one is a one-line error naming it, exit code 2, and ``--out`` stays untouched.
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 from experiments.run.config import resolve_config
@@ -22,6 +23,7 @@ from experiments.run.experiment import DataSource, Experiment
 from experiments.run.pipeline import Pipeline
 from s3g.datasets import CAMERA_SUBDIR, groundtruth_path, load_session
 from s3g.errors import DatasetError
+from s3g.label_io import read_label_png
 
 __all__ = ["add_parser", "run", "check_sessions", "DEFAULT_SESSIONS"]
 
@@ -87,6 +89,8 @@ def check_sessions(root: Path, labels: Path, sessions: list[str]) -> None:
         image_stems = {p.stem for p in images}
         for stem in sorted(have - image_stems):
             raise DatasetError(f"session {s!r}: image for label {lab_dir / (stem + '.png')} not found in {img_dir}")
+        for stem in sorted(have):  # decoded and checked now, so no cache is written over a bad label
+            read_label_png(lab_dir / f"{stem}.png")
         data = load_session(root, s, labels_root=labels, require_images=True)
         if len(data) == 0:
             raise DatasetError(f"session {s!r}: no frame matches a ground-truth row in {gt}")
@@ -105,12 +109,17 @@ def run(args: argparse.Namespace) -> int:
         )
     if len(set(dates)) != len(dates):
         raise DatasetError(f"--sessions: duplicate session in {','.join(dates)}")
+    out = args.out
+    if out.exists() and not out.is_dir():
+        raise DatasetError(f"--out {out}: exists and is not a folder")
+    parent = out if out.is_dir() else next((p for p in out.parents if p.exists()), Path("."))
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise DatasetError(f"--out {out}: {parent} is not writable")
     check_sessions(args.root, args.labels, dates)
     import torch
 
     torch.manual_seed(cfg.seed)  # seeded once here; every model also draws from its own derived seed
     torch.set_num_threads(1)  # tiny graph batches: threads cost more than they gain (see experiments.cli.demo)
-    out = args.out
     meta = {"root": str(args.root.resolve()), "labels": str(args.labels.resolve())}
     src = DataSource("nclt", args.root, args.labels, dict(zip(cfg.sessions, dates, strict=True)), meta)
     pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=6)

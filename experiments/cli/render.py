@@ -164,4 +164,6 @@ def run(args: argparse.Namespace) -> int:
         f"content sha256 {summary.content_sha256[:16]}",
         file=sys.stdout,
     )
+    if summary.repaired:
+        print(f"s3g render: repaired {summary.repaired} damaged frames (re-rendered)", file=sys.stderr)
     return 0
