@@ -114,10 +114,14 @@ def _executor(args: argparse.Namespace):
 
 def run(args: argparse.Namespace) -> int:
     from render import CameraSpec, render_dataset
-    from render.camera import NCLT_CAM5_FOCAL_HALF
+    from render.camera import MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NCLT_CAM5_FOCAL_HALF
     from render.chunks import load_world
 
     w, h = args.size
+    if max(w, h) > MAX_IMAGE_SIDE or w * h > MAX_IMAGE_PIXELS:
+        raise ValueError(f"--size: {w}x{h} exceeds the limit ({MAX_IMAGE_SIDE} px a side, {MAX_IMAGE_PIXELS} pixels)")
+    if not (math.isfinite(args.step) and args.step > 0):
+        raise ValueError(f"--step: expected a finite number > 0 metres, got {args.step}")
     if args.workers is not None and args.workers < 1:
         raise ValueError(f"--workers: expected >= 1, got {args.workers}")
     if args.chunk_frames is not None and args.chunk_frames < 1:
@@ -160,4 +164,6 @@ def run(args: argparse.Namespace) -> int:
         f"content sha256 {summary.content_sha256[:16]}",
         file=sys.stdout,
     )
+    if summary.repaired:
+        print(f"s3g render: repaired {summary.repaired} damaged frames (re-rendered)", file=sys.stderr)
     return 0
