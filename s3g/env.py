@@ -11,9 +11,17 @@ The protocol is that of :mod:`s3g.episodes`. One episode:
   ``obs[true_place]``: the RR value of the ground-truth class in the filter's
   belief at the final viewpoint (1 when the top-1 is right). Earlier rewards are 0.
 
-Observation: the RR vector of the filter's belief, ``Box(0, 1, (C,), float32)``.
-``info``: ``belief`` (C,) float64, ``top1`` int, ``true_place`` int,
-``position`` float metres along the test route, ``frame`` int, ``step`` int.
+Observation (``obs="rr"``, the paper): the RR vector of the filter's belief,
+``Box(0, 1, (C,), float32)``. With ``obs="belief"``: the belief features of
+:func:`s3g.belief.belief_features`, ``Box(0, 1, (A + 5,), float32)`` (predicted
+class mass per action, confidence, entropy, spread, steps left), computed
+without ground truth. ``reward="every"`` pays ``RR[true class] / horizon`` after
+every move instead (its episode return is the mean over the ``horizon`` moved-to
+viewpoints). ``info``: ``belief`` (C,) float64, ``top1`` int, ``true_place`` int,
+``position`` float metres along the test route, ``frame`` int, ``step`` int, and
+``is_success`` (top-1 right at the final viewpoint; False before it).
+``render_mode="rgb_array"``: :meth:`ActiveLocalizationEnv.render` draws the route
+strip (place classes), the particle histogram, the true position and the belief.
 
 All randomness (start frame, particles, odometry noise, resampling) comes from
 ``self.np_random``, so ``reset(seed=...)`` makes an episode exactly repeatable.
@@ -32,13 +40,24 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from s3g.belief import belief_features, num_belief_features
 from s3g.episodes import ViewTable
 from s3g.particle_filter import FilterConfig, ParticleFilter, RouteMap
 from s3g.ranking import reciprocal_rank
 
-__all__ = ["ENV_ID", "ENTRY_POINT", "ActiveLocalizationEnv", "register"]
+__all__ = [
+    "ENV_ID", "BELIEF_ENV_ID", "ENTRY_POINT", "OBS_MODES", "REWARD_MODES", "REWARD_THRESHOLD",
+    "ActiveLocalizationEnv", "register",
+]
 
 ENV_ID = "s3g/ActiveLocalization-v0"
+#: The same env with ``obs="belief"`` (belief features instead of the RR vector).
+BELIEF_ENV_ID = "s3g/ActiveLocalizationBelief-v0"
+OBS_MODES = ("rr", "belief")
+REWARD_MODES = ("final", "every")
+#: ``spec.reward_threshold``: a mean return (RR of the true class, 1 = right) taken
+#: as "solved"; a convention for gymnasium tooling, not a measured figure.
+REWARD_THRESHOLD = 0.9
 #: A string, so that ``import s3g`` never imports ``experiments`` (nor the simulator).
 ENTRY_POINT = "experiments.default_env:make_env"
 
@@ -54,9 +73,13 @@ class ActiveLocalizationEnv(gym.Env):
         horizon: moves per episode.
         num_actions: size of the action set; action ``i`` moves ``(i + 1) * step_m`` metres.
         step_m: metres per action unit.
+        obs: ``"rr"`` (the paper's RR vector) or ``"belief"`` (belief features).
+        reward: ``"final"`` (the paper: RR of the true class at the final viewpoint)
+            or ``"every"`` (``RR[true class] / horizon`` after every move).
+        render_mode: None or ``"rgb_array"``.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 2}
 
     def __init__(
         self,
@@ -67,7 +90,15 @@ class ActiveLocalizationEnv(gym.Env):
         horizon: int = 10,
         num_actions: int = 10,
         step_m: float = 1.0,
+        obs: str = "rr",
+        reward: str = "final",
+        render_mode: str | None = None,
     ) -> None:
+        if obs not in OBS_MODES or reward not in REWARD_MODES:
+            raise ValueError(f"ActiveLocalizationEnv: obs={obs!r} must be one of {OBS_MODES}, reward={reward!r} one of {REWARD_MODES}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"ActiveLocalizationEnv: render_mode={render_mode!r}, expected None or 'rgb_array'")
+        self.obs_mode, self.reward_mode, self.render_mode = obs, reward, render_mode
         if not isinstance(table, ViewTable) or not isinstance(route, RouteMap):
             raise TypeError("ActiveLocalizationEnv: expected a ViewTable and a RouteMap")
         if table.num_classes != route.num_classes:
@@ -87,7 +118,8 @@ class ActiveLocalizationEnv(gym.Env):
         self.step_m = float(step_m)
         self._meas = table.rr if self.filter.config.mode == "additive" else table.scores
         c = table.num_classes
-        self.observation_space = gym.spaces.Box(0.0, 1.0, shape=(c,), dtype=np.float32)
+        dim = c if obs == "rr" else num_belief_features(num_actions)
+        self.observation_space = gym.spaces.Box(0.0, 1.0, shape=(dim,), dtype=np.float32)
         self.action_space = gym.spaces.Discrete(int(num_actions))
         # Start frames leave room for horizon maximal moves (see s3g.episodes).
         reach = self.horizon * num_actions * self.step_m
@@ -100,14 +132,22 @@ class ActiveLocalizationEnv(gym.Env):
 
     def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:
         belief = self.filter.belief()
-        obs = reciprocal_rank(belief)
+        rr = reciprocal_rank(belief)
+        if self.obs_mode == "rr":
+            obs = rr
+        else:
+            n = int(self.action_space.n)
+            obs = belief_features(self.filter, self._t, self.horizon, n, self.step_m)
+        true_place = int(self.table.place[self._frame])
         info = {
             "belief": belief,
             "top1": int(np.argmax(belief)),
-            "true_place": int(self.table.place[self._frame]),
+            "true_place": true_place,
             "position": float(self._pos),
             "frame": int(self._frame),
             "step": int(self._t),
+            "is_success": bool(self._t >= self.horizon and int(np.argmax(belief)) == true_place),
+            "rr_true": float(rr[true_place]),
         }
         return obs, info
 
@@ -146,8 +186,25 @@ class ActiveLocalizationEnv(gym.Env):
         self.filter.step(travelled, self._meas[self._frame], rng)
         obs, info = self._observe()
         terminated = self._t >= self.horizon
-        reward = float(obs[info["true_place"]]) if terminated else 0.0
+        if self.reward_mode == "every":
+            reward = info["rr_true"] / self.horizon
+        else:
+            reward = info["rr_true"] if terminated else 0.0
         return obs, reward, terminated, False, info
+
+    def render(self) -> np.ndarray | None:
+        """``render_mode="rgb_array"``: (H, W, 3) uint8 image of the episode's state.
+
+        Rows, top to bottom: the map route's place classes as colour bands, the
+        particle histogram along the route (white) with the true position (red line),
+        and the class belief as a bar chart (the true class's bar in red).
+        """
+        if self.render_mode != "rgb_array":
+            return None
+        from s3g.env_render import render_strip
+
+        return render_strip(self.route, self.filter, self._pos, self.filter.belief(),
+                            int(self.table.place[self._frame]))
 
 
 def register() -> None:
@@ -161,4 +218,7 @@ def register() -> None:
     (:func:`s3g.env_data.make_from_dataset`).
     """
     if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point=ENTRY_POINT)
+        gym.register(id=ENV_ID, entry_point=ENTRY_POINT, reward_threshold=REWARD_THRESHOLD)
+    if BELIEF_ENV_ID not in gym.registry:
+        gym.register(id=BELIEF_ENV_ID, entry_point=ENTRY_POINT, reward_threshold=REWARD_THRESHOLD,
+                     kwargs={"obs": "belief"})

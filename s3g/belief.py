@@ -1,0 +1,126 @@
+"""Belief features of a particle filter, computed without ground truth.
+
+The paper's planner state, the RR vector of the belief, shows the belief's
+ranking only: not how concentrated the particle cloud is, nor whether it sits
+next to a place-class boundary, which is what decides whether the next move
+ends in one class. These pure functions read a :class:`~s3g.particle_filter.ParticleFilter`
+(they never change it, and draw no random numbers) and give what a planner needs:
+
+- :func:`predicted_class_mass`: per action, the largest place-class mass after
+  the motion-only update, i.e. particles moved forward by the action's distance
+  with the odometry noise integrated by 3-point Gauss-Hermite quadrature
+  (offsets ``0, ±sqrt(3) σ`` with weights ``2/3, 1/6, 1/6``), their classes read
+  on the route map;
+- :func:`belief_entropy` (nats, of the class belief) and :func:`belief_spread_m`
+  (weighted standard deviation of the particles' ``along_m``, metres);
+- :func:`belief_features`: the planner state, all of it in ``[0, 1]``::
+
+      [pred_mass(a=0..A-1), top mass, top - second mass,
+       entropy / log C, spread / (spread + 10 m), steps left / horizon]
+
+Example:
+    >>> import numpy as np
+    >>> from s3g.particle_filter import FilterConfig, ParticleFilter, RouteMap
+    >>> route = RouteMap(np.arange(20.0), np.array([0] * 10 + [1] * 10), 2)
+    >>> pf = ParticleFilter(route, FilterConfig(num_particles=2, motion_noise_std=0.0, motion_noise_frac=0.0))
+    >>> pf.x[:] = [2.0, 8.0]; pf.place[:] = route.place_at(pf.x)
+    >>> predicted_class_mass(pf, np.array([1.0, 3.0])).tolist()
+    [1.0, 0.5]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from s3g.particle_filter import ParticleFilter
+
+__all__ = [
+    "SPREAD_SCALE_M",
+    "num_belief_features",
+    "predicted_class_mass",
+    "belief_entropy",
+    "belief_spread_m",
+    "belief_features",
+]
+
+#: Spread (metres) mapped to 0.5 by :func:`belief_features`.
+SPREAD_SCALE_M = 10.0
+_GH_NODES = np.array([0.0, -np.sqrt(3.0), np.sqrt(3.0)])
+_GH_WEIGHTS = np.array([2.0 / 3.0, 1.0 / 6.0, 1.0 / 6.0])
+
+
+def num_belief_features(num_actions: int) -> int:
+    """Length of :func:`belief_features`' vector for ``num_actions`` actions."""
+    return int(num_actions) + 5
+
+
+def predicted_class_mass(pf: ParticleFilter, distances_m: np.ndarray) -> np.ndarray:
+    """Largest place-class mass after moving every particle forward, per distance.
+
+    Args:
+        pf: the filter (read only).
+        distances_m: (A,) float, metres moved by each candidate action.
+
+    Returns:
+        (A,) float64 in ``[1/C, 1]``: ``max_c sum_i w_i P(class at x_i + d + noise = c)``,
+        the noise ``N(0, (std + frac d)^2)`` of the filter's config integrated by
+        quadrature, positions clamped to the route as :meth:`ParticleFilter.move` does.
+    """
+    d = np.asarray(distances_m, dtype=np.float64).reshape(-1)
+    cfg = pf.config
+    lo, hi = float(pf.route.along_m[0]), float(pf.route.along_m[-1])
+    c = pf.route.num_classes
+    sigma = cfg.motion_noise_std + cfg.motion_noise_frac * np.abs(d)
+    # One (A, 3, N) array of moved positions, one class lookup and one bincount for all.
+    shift = d[:, None] + sigma[:, None] * _GH_NODES[None, :]
+    pos = np.clip(pf.x[None, None, :] + shift[:, :, None], lo, hi)
+    place = pf.route.place_at(pos.reshape(-1)).reshape(pos.shape)
+    weights = _GH_WEIGHTS[None, :, None] * pf.w[None, None, :] / pf.w.sum()
+    rows = (np.arange(d.size)[:, None, None] * c + place).reshape(-1)
+    mass = np.bincount(rows, weights=np.broadcast_to(weights, pos.shape).reshape(-1), minlength=d.size * c)
+    return mass.reshape(d.size, c).max(axis=1)
+
+
+def belief_entropy(belief: np.ndarray) -> float:
+    """Shannon entropy (nats) of a class belief (C,) summing to 1; 0 for a point mass."""
+    p = np.asarray(belief, dtype=np.float64)
+    p = p[p > 0]
+    return float(-(p * np.log(p)).sum())
+
+
+def belief_spread_m(pf: ParticleFilter) -> float:
+    """Weighted standard deviation of the particles' along-track positions, metres."""
+    w = pf.w / pf.w.sum()
+    mean = float(np.dot(w, pf.x))
+    return float(np.sqrt(max(np.dot(w, (pf.x - mean) ** 2), 0.0)))
+
+
+def belief_features(
+    pf: ParticleFilter, step: int, horizon: int, num_actions: int, step_m: float = 1.0
+) -> np.ndarray:
+    """The belief-feature state; see the module docstring for its layout.
+
+    Args:
+        pf: the filter after the current view's update (read only).
+        step: decisions already taken in the episode, ``0..horizon``.
+        horizon: decisions per episode.
+        num_actions: A; action ``a`` moves ``(a + 1) * step_m`` metres.
+        step_m: metres per action unit.
+
+    Returns:
+        (A + 5,) float32, every entry in ``[0, 1]``.
+    """
+    if not 0 <= step <= horizon:
+        raise ValueError(f"belief_features: step={step} outside 0..{horizon}")
+    belief = pf.belief()
+    top2 = np.sort(belief)[-2:] if belief.size > 1 else np.array([0.0, belief[0]])
+    c = belief.size
+    spread = belief_spread_m(pf)
+    feats = np.concatenate([
+        predicted_class_mass(pf, (np.arange(num_actions) + 1.0) * step_m),
+        [top2[-1], top2[-1] - top2[0],
+         belief_entropy(belief) / np.log(c) if c > 1 else 0.0,
+         spread / (spread + SPREAD_SCALE_M),
+         (horizon - step) / horizon],
+    ])  # fmt: skip
+    return np.clip(feats, 0.0, 1.0).astype(np.float32)
