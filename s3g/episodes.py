@@ -21,13 +21,14 @@ module holds the tables and :func:`evaluate`, which runs any policy through it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from collections.abc import Callable, Sequence
 from typing import Protocol
 
 import numpy as np
 
 from s3g.ranking import reciprocal_rank
 
-__all__ = ["ViewTable", "Policy", "EpisodeStats", "along_track", "evaluate"]
+__all__ = ["ViewTable", "Policy", "EpisodeStats", "along_track", "evaluate", "learning_curve"]
 
 
 def along_track(xy: np.ndarray) -> np.ndarray:
@@ -161,3 +162,27 @@ def evaluate(env, policy: Policy, num_episodes: int, seed: int) -> EpisodeStats:
     return EpisodeStats(
         np.array(correct, dtype=bool), np.array(actions, dtype=np.int64), np.array(rewards)
     )
+
+
+def learning_curve(
+    train: Callable[[int], Policy], env, budgets: Sequence[int], num_episodes: int, seed: int
+) -> list[dict[str, float]]:
+    """Evaluation top-1 of a planner trained from scratch on each training budget.
+
+    Args:
+        train: ``train(episodes) -> policy``, a planner trained on that many
+            training episodes (with its own fixed seed, so budgets differ only in size).
+        env: the evaluation env.
+        budgets: training episode counts, e.g. ``[50, 100, 200, 400, 800]``.
+        num_episodes: evaluation episodes per budget, paired across budgets (same ``seed``).
+        seed: evaluation seed (see :func:`evaluate`).
+
+    Returns:
+        One dict per budget: ``episodes``, ``top1_all`` (over all viewpoints) and
+        ``top1_final`` (at the final viewpoint), fractions in [0, 1].
+    """
+    out = []
+    for n in budgets:
+        stats = evaluate(env, train(int(n)), num_episodes, seed)
+        out.append({"episodes": int(n), "top1_all": stats.top1, "top1_final": float(stats.top1_per_viewpoint[-1])})
+    return out

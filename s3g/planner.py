@@ -32,7 +32,7 @@ class and nearly the same top ranks share an entry (swapping ranks 2 and 3 moves
 an RR vector by 0.24; a different top class by >= 0.71), so each value averages
 many visits.
 
-What limits the paper's NNQL here (measured, benchmarks/bench_active.py): an
+What limits the paper's NNQL here (benchmarks/bench_planning.py): an
 RR vector encodes the belief's ranking, not its confidence nor the step index,
 so L2 neighbours mix states whose values differ by up to γ^9 ≈ 0.39x, while the
 final reward differs by only a few % between actions; and a rate of 0.2 (the
@@ -56,15 +56,8 @@ steps. Three options, all off by default (the defaults are the paper's method):
   ``epsilon_final`` over a :meth:`NNQL.learn` call, so early episodes try every
   action in every neighbourhood and late ones refine the greedy policy.
 
-Measured on campus-small, WI -> SP, GCN (BRS, merge), 2,000 training episodes on
-WI, 1,000 paired test episodes, means over 3 training seeds: step index + MC +
-ε 0.5 -> 0 + rate floor 0.05 gives a final-viewpoint top-1 of 89.9 % (89.1-91.0)
-against 87.6 % (85.8-88.7) for the paper's state with rate 0.2 and ε 0.2; random
-steps 86.0 %, fixed 5 m 88.1 %, fixed 10 m 87.3 %. That is the quantity the reward
-measures. Top-1 averaged over all 11 viewpoints does not improve (75.6 % vs
-76.4 %; random 75.0 %, fixed 10 m 78.1 %): the reward says nothing about the
-intermediate viewpoints. With the kNN baseline (32 % top-1) no setting beats
-the passive steps.
+Measured comparisons with the passive steps, the belief-feature planners and the
+oracles: ``benchmarks/bench_planning.py`` (and ``benchmarks/bench_active.py``).
 
 The nearest neighbours are exact (:class:`s3g.state_memory.StateMemory`): states
 are grouped by their argmax class and groups are read in order of a lower bound
@@ -88,7 +81,7 @@ from tqdm import tqdm
 from s3g.errors import ModelError
 from s3g.state_memory import StateMemory
 
-__all__ = ["NNQLConfig", "NNQL", "FixedStep", "RandomStep"]
+__all__ = ["NNQLConfig", "NNQL", "NNQL_PRESETS", "FixedStep", "RandomStep"]
 
 _FORMAT = "s3g-nnql-2"
 #: Older formats :meth:`NNQL.load` still reads (one memory, no ``step`` field).
@@ -155,6 +148,17 @@ class NNQLConfig:
                 f"NNQLConfig: need gamma, epsilon in [0, 1] and alpha in (0, 1], got "
                 f"gamma={self.gamma}, alpha={self.alpha}, epsilon={self.epsilon}"
             )
+
+
+#: Named NNQL settings. ``nnql-paper`` is the paper's planner exactly (RR-vector
+#: state through the env's ``obs="rr"``, final-viewpoint reward, k = 4, γ = 0.9);
+#: ``nnql-belief`` is meant for the env's ``obs="belief"`` state (belief features,
+#: :mod:`s3g.belief`), with one memory per step index and Monte-Carlo targets.
+NNQL_PRESETS: dict[str, NNQLConfig] = {
+    "nnql-paper": NNQLConfig(k=4, gamma=0.9),
+    "nnql-belief": NNQLConfig(k=4, gamma=0.9, step_state="index", targets="mc", epsilon=0.5,
+                              epsilon_final=0.0, novelty_radius=0.1),
+}
 
 
 class NNQL:
