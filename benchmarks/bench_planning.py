@@ -13,7 +13,8 @@ paired statistics. Printed per policy: top-1 over all ``horizon + 1`` viewpoints
 and at the final one, the 95 % stratified paired-bootstrap CI of the difference
 from the best passive baseline (per metric), and the gap closed at the final
 viewpoint, ``(policy - passive) / (oracle - passive)`` with the greedy oracle.
-``--curve`` adds the learning curve of ``fq-every`` on the first pair.
+``mass-rule`` is the heuristic :class:`s3g.belief.MassRule` (no learning). ``--curve``
+adds the learning curve of ``fq-every`` on the first pair.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from experiments.stats import bootstrap_ci  # noqa: E402
+from s3g.belief import MassRule  # noqa: E402
 from s3g.env import ActiveLocalizationEnv  # noqa: E402
 from s3g.episodes import ViewTable, evaluate, learning_curve  # noqa: E402
 from s3g.fitted_q import FittedQ, FittedQConfig  # noqa: E402
@@ -46,7 +48,7 @@ LEARNED = {
     "fq-final": ("belief", "final", lambda env, n, seed: _fq(env, n, seed)),
     "fq-every": ("belief", "every", lambda env, n, seed: _fq(env, n, seed)),
 }
-FQ_CONFIG = FittedQConfig(ridge=1.0)
+FQ_CONFIG = FittedQConfig()
 
 
 def _nnql(env, preset: str, episodes: int, seed: int) -> NNQL:
@@ -106,6 +108,7 @@ def run(tables, pairs, episodes: int, train_episodes: int, seeds: list[int], bea
                 "oracle-greedy": GreedyOracle(ev["rr"]), f"oracle-beam{beam}": BeamOracle(ev["rr"], beam)}  # fmt: skip
         for name, pol in pols.items():
             res.setdefault(name, []).append(evaluate(ev["rr"], pol, episodes, seed=p).correct.astype(float))
+        res.setdefault("mass-rule", []).append(evaluate(ev["belief"], MassRule(), episodes, seed=p).correct.astype(float))
         for name, (obs, reward, trainer) in LEARNED.items():
             per_seed = []
             for sd in seeds:

@@ -41,6 +41,7 @@ __all__ = [
     "belief_entropy",
     "belief_spread_m",
     "belief_features",
+    "MassRule",
 ]
 
 #: Spread (metres) mapped to 0.5 by :func:`belief_features`.
@@ -124,3 +125,27 @@ def belief_features(
          (horizon - step) / horizon],
     ])  # fmt: skip
     return np.clip(feats, 0.0, 1.0).astype(np.float32)
+
+
+class MassRule:
+    """Heuristic planner on belief features (no learning, no ground truth).
+
+    The longest step until the last decision, then the action with the largest
+    predicted class mass (:func:`predicted_class_mass`), so that the final
+    viewpoint lands where the particle cloud falls into one place class.
+
+    Args:
+        num_actions: A (the state is :func:`belief_features` of A actions).
+        horizon: decisions per episode.
+    """
+
+    def __init__(self, num_actions: int = 10, horizon: int = 10) -> None:
+        self.num_actions, self.horizon = int(num_actions), int(horizon)
+
+    def predict(self, obs: np.ndarray) -> int:
+        """Action for a belief-feature state (the last entry gives the steps left)."""
+        s = np.asarray(obs, dtype=np.float64).reshape(-1)
+        if s.size != num_belief_features(self.num_actions):
+            raise ValueError(f"MassRule: state of length {s.size}, expected {num_belief_features(self.num_actions)}")
+        steps_left = int(round(self.horizon * s[-1]))
+        return int(np.argmax(s[: self.num_actions])) if steps_left <= 1 else self.num_actions - 1

@@ -19,7 +19,8 @@ without ground truth. ``reward="every"`` pays ``RR[true class] / horizon`` after
 every move instead (its episode return is the mean over the ``horizon`` moved-to
 viewpoints). ``info``: ``belief`` (C,) float64, ``top1`` int, ``true_place`` int,
 ``position`` float metres along the test route, ``frame`` int, ``step`` int, and
-``is_success`` (top-1 right at the final viewpoint; False before it).
+``is_success`` (top-1 right at the final viewpoint; False before it), ``rr_true``
+(the RR value of the true class in the belief; 1 when the top-1 is right).
 ``render_mode="rgb_array"``: :meth:`ActiveLocalizationEnv.render` draws the route
 strip (place classes), the particle histogram, the true position and the belief.
 
@@ -41,6 +42,7 @@ import gymnasium as gym
 import numpy as np
 
 from s3g.belief import belief_features, num_belief_features
+from s3g.env_render import render_strip
 from s3g.episodes import ViewTable
 from s3g.particle_filter import FilterConfig, ParticleFilter, RouteMap
 from s3g.ranking import reciprocal_rank
@@ -201,8 +203,6 @@ class ActiveLocalizationEnv(gym.Env):
         """
         if self.render_mode != "rgb_array":
             return None
-        from s3g.env_render import render_strip
-
         return render_strip(self.route, self.filter, self._pos, self.filter.belief(),
                             int(self.table.place[self._frame]))
 

@@ -20,8 +20,8 @@ module holds the tables and :func:`evaluate`, which runs any policy through it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np

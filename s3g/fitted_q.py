@@ -25,13 +25,19 @@ Everything is numpy and deterministic given ``rng``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import io
+import json
+import zipfile
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
 from s3g.belief import num_belief_features
+from s3g.errors import ModelError
 
 __all__ = ["FittedQConfig", "FittedQ", "Transitions", "collect"]
+
+_FORMAT = "s3g-fittedq-1"
 
 
 @dataclass(frozen=True)
@@ -41,18 +47,26 @@ class FittedQConfig:
     Attributes:
         horizon: decisions per episode (the env's ``horizon``).
         gamma: discount per step (1 = undiscounted finite horizon).
-        ridge: λ of the ridge regressions.
+        ridge: λ of the ridge regressions. Strong on purpose: the planner trains on
+            the map season and runs on another, and a strong λ keeps Q close to the
+            per-action means (benchmarks/bench_planning.py compares values).
         rounds: data-collection rounds of :meth:`FittedQ.learn`.
         epsilon: exploration of rounds after the first (the first is random).
+        features: ``"poly2"`` (ψ as in the module docstring) or ``"linear"`` (the
+            one-hot and the six variables, no products: fewer weights, less
+            overfitting to the training season).
     """
 
     horizon: int = 10
     gamma: float = 1.0
-    ridge: float = 1e-2
+    ridge: float = 30.0
     rounds: int = 2
     epsilon: float = 0.3
+    features: str = "poly2"
 
     def __post_init__(self) -> None:
+        if self.features not in ("poly2", "linear"):
+            raise ValueError(f"FittedQConfig.features: expected 'poly2' or 'linear', got {self.features!r}")
         if self.horizon < 1 or self.rounds < 1:
             raise ValueError(f"FittedQConfig: horizon={self.horizon} and rounds={self.rounds} must be >= 1")
         if not (0.0 <= self.gamma <= 1.0 and 0.0 <= self.epsilon <= 1.0 and self.ridge > 0):
@@ -127,7 +141,7 @@ class FittedQ:
     @property
     def psi_dim(self) -> int:
         """Length of ψ(s, a)."""
-        return self.num_actions + 6 + 21
+        return self.num_actions + 6 + (21 if self.config.features == "poly2" else 0)
 
     def psi(self, obs: np.ndarray) -> np.ndarray:
         """(M, A, psi_dim) float64 features ψ(s, a) of states (M, F) (or (F,)), every action."""
@@ -136,10 +150,11 @@ class FittedQ:
         glob = np.broadcast_to(s[:, None, a_n : a_n + 4], (m, a_n, 4))
         a_frac = np.broadcast_to((np.arange(a_n) / max(a_n - 1, 1))[None, :, None], (m, a_n, 1))
         z = np.concatenate([s[:, :a_n, None], a_frac, glob], axis=2)  # (M, A, 6)
-        iu, ju = np.triu_indices(6)
-        quad = z[:, :, iu] * z[:, :, ju]
         onehot = np.broadcast_to(np.eye(a_n)[None], (m, a_n, a_n))
-        return np.concatenate([onehot, z, quad], axis=2)
+        if self.config.features == "linear":
+            return np.concatenate([onehot, z], axis=2)
+        iu, ju = np.triu_indices(6)
+        return np.concatenate([onehot, z, z[:, :, iu] * z[:, :, ju]], axis=2)
 
     def step_of(self, obs: np.ndarray) -> np.ndarray:
         """(M,) int64 step index read from the states' steps-left entry."""
@@ -202,3 +217,33 @@ class FittedQ:
             parts.append(collect(env, None if i == 0 else self, n, rng, 1.0 if i == 0 else self.config.epsilon))
             self.fit(Transitions.concat(parts))
         return Transitions.concat(parts)
+
+    def to_bytes(self) -> bytes:
+        """The planner as ``.npz`` bytes (format ``s3g-fittedq-1``); write them atomically."""
+        meta = {"format": _FORMAT, "num_actions": self.num_actions, "config": asdict(self.config)}
+        buf = io.BytesIO()
+        np.savez(buf, meta=np.array(json.dumps(meta)), weights=self.weights)
+        return buf.getvalue()
+
+    @classmethod
+    def from_bytes(cls, data: bytes, name: str = "<bytes>") -> FittedQ:
+        """Read :meth:`to_bytes` output.
+
+        Raises:
+            ModelError: truncated or foreign data, naming ``name`` and what is wrong.
+        """
+        try:
+            with np.load(io.BytesIO(data), allow_pickle=False) as z:
+                meta = json.loads(str(z["meta"]))
+                if meta.get("format") != _FORMAT:
+                    raise ModelError(f"{name}: format {meta.get('format')!r}, expected {_FORMAT!r}")
+                planner = cls(meta["num_actions"], FittedQConfig(**meta["config"]))
+                w = z["weights"]
+        except ModelError:
+            raise
+        except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as exc:
+            raise ModelError(f"{name}: not a valid fitted-Q planner ({type(exc).__name__}: {exc})") from None
+        if w.shape != planner.weights.shape:
+            raise ModelError(f"{name}: field weights has shape {w.shape}, expected {planner.weights.shape}")
+        planner.weights = w.astype(np.float64)
+        return planner

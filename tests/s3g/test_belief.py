@@ -3,7 +3,14 @@
 import numpy as np
 import pytest
 
-from s3g.belief import belief_entropy, belief_features, belief_spread_m, num_belief_features, predicted_class_mass
+from s3g.belief import (
+    MassRule,
+    belief_entropy,
+    belief_features,
+    belief_spread_m,
+    num_belief_features,
+    predicted_class_mass,
+)
 from s3g.particle_filter import FilterConfig, ParticleFilter, RouteMap
 
 ROUTE = RouteMap(np.arange(20.0), np.array([0] * 10 + [1] * 10), 2)
@@ -53,3 +60,13 @@ def test_belief_features_layout_and_bounds():
     assert np.all((f >= 0) & (f <= 1))
     with pytest.raises(ValueError, match="step=11"):
         belief_features(pf, step=11, horizon=10, num_actions=3)
+
+
+def test_mass_rule():
+    rule = MassRule(num_actions=3, horizon=10)
+    state = np.array([0.2, 0.9, 0.5, 0, 0, 0, 0, 0.5], dtype=np.float32)
+    assert rule.predict(state) == 2  # five steps left: the longest step
+    state[-1] = 0.1
+    assert rule.predict(state) == 1  # last decision: the largest predicted mass
+    with pytest.raises(ValueError, match="length 7"):
+        rule.predict(state[:7])

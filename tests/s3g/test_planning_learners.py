@@ -5,6 +5,7 @@ import pytest
 
 from s3g.env import ActiveLocalizationEnv
 from s3g.episodes import ViewTable, evaluate
+from s3g.errors import ModelError
 from s3g.fitted_q import FittedQ, FittedQConfig, Transitions
 from s3g.oracles import BeamOracle, EnvSnapshot, GreedyOracle
 from s3g.particle_filter import FilterConfig, RouteMap
@@ -55,6 +56,10 @@ def test_fitted_q_learn_is_deterministic_and_checks_the_state():
     assert a.weights.tobytes() == b.weights.tobytes() != c.weights.tobytes()
     with pytest.raises(ValueError, match="obs='belief'"):
         FittedQ(10).learn(_toy(), 2, 0)
+    back = FittedQ.from_bytes(a.to_bytes())
+    assert back.weights.tobytes() == a.weights.tobytes() and back.config == a.config
+    with pytest.raises(ModelError, match="plan.npz"):
+        FittedQ.from_bytes(a.to_bytes()[:50], name="plan.npz")
 
 
 def test_snapshot_restore_leaves_the_episode_unchanged():
