@@ -49,6 +49,7 @@ LEARNED = {
     "fq-every": ("belief", "every", lambda env, n, seed: _fq(env, n, seed)),
 }
 FQ_CONFIG = FittedQConfig()
+CURVE_BUDGETS = (50, 100, 200, 400, 800, 1600)
 
 
 def _nnql(env, preset: str, episodes: int, seed: int) -> NNQL:
@@ -147,22 +148,10 @@ def summarize(res: dict, n_boot: int = 2000) -> dict:
     return {"best_passive": best, "rows": rows}
 
 
-def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--demo", help="a demo run folder (with cache/render, cache/graphs, cache/scores); default: toy route")
-    p.add_argument("--episodes", type=int, default=300)
-    p.add_argument("--train-episodes", type=int, default=600)
-    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
-    p.add_argument("--beam", type=int, default=4)
-    p.add_argument("--curve", action="store_true", help="learning curve of fq-every on the first pair")
-    p.add_argument("--out", help="write the summary (and curve) as JSON here")
-    args = p.parse_args()
-    tables = demo_tables(args.demo) if args.demo else toy_tables()
-    t0 = time.perf_counter()
-    res = run(tables, PAIRS, args.episodes, args.train_episodes, args.seeds, args.beam)
-    summ = summarize(res)
+def print_table(args, summ: dict, res: dict, seconds: float) -> None:
+    """The table of :func:`summarize`, percentages."""
     print(f"{args.episodes} paired episodes x {len(PAIRS)} pairs, {args.train_episodes} training episodes, "
-          f"seeds {args.seeds}; best passive: {summ['best_passive']}; {time.perf_counter() - t0:.0f} s")  # fmt: skip
+          f"seeds {args.seeds}; best passive: {summ['best_passive']}; {seconds:.0f} s")  # fmt: skip
     print(f"{'policy':15s} {'all':>6s} {'final':>6s}  {'Δall [95% CI]':>22s}  {'Δfinal [95% CI]':>22s}  gap(final) gap(all)")
     for k, r in summ["rows"].items():
         ca, cf = r["ci_all"], r["ci_final"]
@@ -172,15 +161,39 @@ def main() -> None:
               f"{100 * r['gap_closed_final']:6.0f} % {100 * r['gap_closed_all']:6.0f} %")  # fmt: skip
     print("training seconds per policy (all map seasons and seeds):",
           {k: round(v, 1) for k, v in res["train_s"].items()})  # fmt: skip
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--demo", help="a demo run folder (with cache/render, cache/graphs, cache/scores); default: toy route")
+    p.add_argument("--episodes", type=int, default=300)
+    p.add_argument("--train-episodes", type=int, default=600)
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    p.add_argument("--beam", type=int, default=4)
+    p.add_argument("--curve", action="store_true", help="learning curves of fq-final and fq-every on the first pair")
+    p.add_argument("--curve-only", action="store_true", help="only the learning curves (implies --curve)")
+    p.add_argument("--out", help="write the summary (and curve) as JSON here")
+    args = p.parse_args()
+    tables = demo_tables(args.demo) if args.demo else toy_tables()
+    t0 = time.perf_counter()
+    summ: dict = {}
+    args.curve = args.curve or args.curve_only
+    if not args.curve_only:
+        res = run(tables, PAIRS, args.episodes, args.train_episodes, args.seeds, args.beam)
+        summ = summarize(res)
+        print_table(args, summ, res, time.perf_counter() - t0)
     if args.curve:
         m, q = PAIRS[0]
-        _, reward, trainer = LEARNED["fq-every"]
-        curve = learning_curve(lambda n: trainer(make_env(tables, m, m, "belief", reward), n, args.seeds[0]),
-                               make_env(tables, m, q, "belief"), [25, 50, 100, 200, 400, 800, 1600],
-                               args.episodes, seed=0)  # fmt: skip
-        print(f"learning curve fq-every {m}->{q}:", [(c["episodes"], round(100 * c["top1_all"], 1),
-                                                      round(100 * c["top1_final"], 1)) for c in curve])  # fmt: skip
-        summ["curve_fq_every"] = curve
+        for name in ("fq-final", "fq-every"):
+            _, reward, trainer = LEARNED[name]
+            curves = [learning_curve(lambda n, sd=sd, tr=trainer, rw=reward: tr(make_env(tables, m, m, "belief", rw), n, sd),
+                                     make_env(tables, m, q, "belief"), CURVE_BUDGETS, args.episodes, seed=0)
+                      for sd in args.seeds]  # fmt: skip
+            curve = [{"episodes": c[0]["episodes"], **{k: float(np.mean([x[k] for x in c])) for k in ("top1_all", "top1_final")}}
+                     for c in zip(*curves, strict=True)]  # fmt: skip
+            print(f"learning curve {name} {m}->{q} (mean of seeds {args.seeds}): episodes, all %, final %:",
+                  [(c["episodes"], round(100 * c["top1_all"], 1), round(100 * c["top1_final"], 1)) for c in curve])  # fmt: skip
+            summ[f"curve_{name}"] = curve
     if args.out:
         with open(args.out, "w") as fh:
             json.dump(summ, fh, indent=1)
