@@ -1,8 +1,8 @@
 """The active-localization query protocol: per-frame tables and the episode runner.
 
-An episode on a test session (the protocol of the paper):
+An episode on a query session (the protocol of the paper):
 
-1. It starts at a random viewpoint of the test session: a frame drawn uniformly
+1. It starts at a random viewpoint of the query session: a frame drawn uniformly
    among those from which ``horizon * max_step`` metres of route remain, so the
    10 moves of up to 10 m never run off the route's end. Only a session shorter
    than that starts at its first frame, and the robot then stops at the end
@@ -20,6 +20,7 @@ module holds the tables and :func:`evaluate`, which runs any policy through it.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -27,7 +28,7 @@ import numpy as np
 
 from s3g.ranking import reciprocal_rank
 
-__all__ = ["ViewTable", "Policy", "EpisodeStats", "along_track", "evaluate"]
+__all__ = ["ViewTable", "Policy", "EpisodeStats", "along_track", "evaluate", "learning_curve"]
 
 
 def along_track(xy: np.ndarray) -> np.ndarray:
@@ -48,7 +49,7 @@ def along_track(xy: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class ViewTable:
-    """One test session, precomputed per frame so that episodes never run a classifier.
+    """One query session, precomputed per frame so that episodes never run a classifier.
 
     Attributes:
         along_m: (N,) float64 along-track position of each frame, metres, non-decreasing.
@@ -64,23 +65,22 @@ class ViewTable:
     rr: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
-        s = np.ascontiguousarray(self.along_m, dtype=np.float64)
+        along = np.ascontiguousarray(self.along_m, dtype=np.float64)
         place = np.ascontiguousarray(self.place, dtype=np.int64)
         scores = np.ascontiguousarray(self.scores, dtype=np.float32)
-        if s.ndim != 1 or s.size == 0:
-            raise ValueError(f"ViewTable.along_m: expected a non-empty (N,) array, got shape {s.shape}")
-        if place.shape != s.shape:
-            raise ValueError(f"ViewTable.place: shape {place.shape} does not match s {s.shape}")
-        if scores.ndim != 2 or scores.shape[0] != s.size:
-            raise ValueError(f"ViewTable.scores: expected ({s.size}, C), got shape {scores.shape}")
-        if not np.all(np.isfinite(s)) or np.any(np.diff(s) < 0):
+        if along.ndim != 1 or along.size == 0:
+            raise ValueError(f"ViewTable.along_m: expected a non-empty (N,) array, got shape {along.shape}")
+        if place.shape != along.shape:
+            raise ValueError(f"ViewTable.place: shape {place.shape} does not match along_m {along.shape}")
+        if scores.ndim != 2 or scores.shape[0] != along.size:
+            raise ValueError(f"ViewTable.scores: expected ({along.size}, C), got shape {scores.shape}")
+        if not np.all(np.isfinite(along)) or np.any(np.diff(along) < 0):
             raise ValueError("ViewTable.along_m: must be finite and non-decreasing")
         if place.min() < 0 or place.max() >= scores.shape[1]:
             raise ValueError(
-                f"ViewTable.place: values must lie in 0..{scores.shape[1] - 1}, "
-                f"got {place.min()}..{place.max()}"
+                f"ViewTable.place: values must lie in 0..{scores.shape[1] - 1}, got {place.min()}..{place.max()}"
             )
-        object.__setattr__(self, "along_m", s)
+        object.__setattr__(self, "along_m", along)
         object.__setattr__(self, "place", place)
         object.__setattr__(self, "scores", scores)
         object.__setattr__(self, "rr", reciprocal_rank(scores))
@@ -158,6 +158,28 @@ def evaluate(env, policy: Policy, num_episodes: int, seed: int) -> EpisodeStats:
         correct.append(hits)
         actions.append(acts)
         rewards.append(reward)
-    return EpisodeStats(
-        np.array(correct, dtype=bool), np.array(actions, dtype=np.int64), np.array(rewards)
-    )
+    return EpisodeStats(np.array(correct, dtype=bool), np.array(actions, dtype=np.int64), np.array(rewards))
+
+
+def learning_curve(
+    train: Callable[[int], Policy], env, budgets: Sequence[int], num_episodes: int, seed: int
+) -> list[dict[str, float]]:
+    """Evaluation top-1 of a planner trained from scratch on each training budget.
+
+    Args:
+        train: ``train(episodes) -> policy``, a planner trained on that many
+            training episodes (with its own fixed seed, so budgets differ only in size).
+        env: the evaluation env.
+        budgets: training episode counts, e.g. ``[50, 100, 200, 400, 800]``.
+        num_episodes: evaluation episodes per budget, paired across budgets (same ``seed``).
+        seed: evaluation seed (see :func:`evaluate`).
+
+    Returns:
+        One dict per budget: ``episodes``, ``top1_all`` (over all viewpoints) and
+        ``top1_final`` (at the final viewpoint), fractions in [0, 1].
+    """
+    out = []
+    for n in budgets:
+        stats = evaluate(env, train(int(n)), num_episodes, seed)
+        out.append({"episodes": int(n), "top1_all": stats.top1, "top1_final": float(stats.top1_per_viewpoint[-1])})
+    return out

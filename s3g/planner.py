@@ -32,13 +32,11 @@ class and nearly the same top ranks share an entry (swapping ranks 2 and 3 moves
 an RR vector by 0.24; a different top class by >= 0.71), so each value averages
 many visits.
 
-What limits the paper's NNQL here (measured, benchmarks/bench_active.py): an
-RR vector encodes the belief's ranking, not its confidence nor the step index,
-so L2 neighbours mix states whose values differ by up to γ^9 ≈ 0.39x, while the
-final reward differs by only a few % between actions; and a rate of 0.2 (the
-experiment runner's former setting) averages an entry over its last ~5 noisy
-targets. Its Q came out flat (0.64-0.67) and its policy no better than random
-steps. Three options, all off by default (the defaults are the paper's method):
+What limits the paper's NNQL here (measured in ``benchmarks/bench_planning.py``):
+an RR vector encodes the belief's ranking, not its confidence nor the step index,
+so L2 neighbours mix states of different value scales γ^(T-1-t), while the final
+reward differs little between actions. Three options, all off by default (the
+defaults are the paper's method):
 
 - **Step index** (``step_state="index"``): one memory per decision index
   ``t = 0..horizon-1``, i.e. the state is (RR vector, t) with different steps
@@ -56,21 +54,13 @@ steps. Three options, all off by default (the defaults are the paper's method):
   ``epsilon_final`` over a :meth:`NNQL.learn` call, so early episodes try every
   action in every neighbourhood and late ones refine the greedy policy.
 
-Measured on campus-small, WI -> SP, GCN (BRS, merge), 2,000 training episodes on
-WI, 1,000 paired test episodes, means over 3 training seeds: step index + MC +
-ε 0.5 -> 0 + rate floor 0.05 gives a final-viewpoint top-1 of 89.9 % (89.1-91.0)
-against 87.6 % (85.8-88.7) for the paper's state with rate 0.2 and ε 0.2; random
-steps 86.0 %, fixed 5 m 88.1 %, fixed 10 m 87.3 %. That is the quantity the reward
-measures. Top-1 averaged over all 11 viewpoints does not improve (75.6 % vs
-76.4 %; random 75.0 %, fixed 10 m 78.1 %): the reward says nothing about the
-intermediate viewpoints. With the kNN baseline (32 % top-1) no setting beats
-the passive steps.
+Measured comparisons with the passive steps, the belief-feature planners and the
+oracles: ``benchmarks/bench_planning.py`` (and ``benchmarks/bench_active.py``).
 
 The nearest neighbours are exact (:class:`s3g.state_memory.StateMemory`): states
 are grouped by their argmax class and groups are read in order of a lower bound
 on their distance, so a decision reads a few hundred rows instead of all 100,000
-(a scipy cKDTree is slower here: ~0.5-1 ms per query and action at C = 64-100,
-since KD-trees degrade to brute force in that many dimensions; see
+(a scipy cKDTree degrades to brute force in that many dimensions; see
 benchmarks/bench_active.py).
 """
 
@@ -88,7 +78,7 @@ from common.files import atomic_open
 from s3g.errors import ModelError
 from s3g.state_memory import StateMemory
 
-__all__ = ["NNQLConfig", "NNQL", "FixedStep", "RandomStep"]
+__all__ = ["NNQLConfig", "NNQL", "NNQL_PRESETS", "FixedStep", "RandomStep"]
 
 _FORMAT = "s3g-nnql-2"
 #: Older formats :meth:`NNQL.load` still reads (one memory, no ``step`` field).
@@ -157,6 +147,18 @@ class NNQLConfig:
             )
 
 
+#: Named NNQL settings. ``nnql-paper`` is the paper's planner exactly (RR-vector
+#: state through the env's ``obs="rr"``, final-viewpoint reward, k = 4, γ = 0.9);
+#: ``nnql-belief`` is meant for the env's ``obs="belief"`` state (belief features,
+#: :mod:`s3g.belief`), with one memory per step index and Monte-Carlo targets.
+NNQL_PRESETS: dict[str, NNQLConfig] = {
+    "nnql-paper": NNQLConfig(k=4, gamma=0.9),
+    "nnql-belief": NNQLConfig(
+        k=4, gamma=0.9, step_state="index", targets="mc", epsilon=0.5, epsilon_final=0.0, novelty_radius=0.1
+    ),
+}
+
+
 class NNQL:
     """Nearest-neighbour Q-learning planner; see the module docstring.
 
@@ -184,10 +186,10 @@ class NNQL:
         return sum(len(m) for m in self.memories)
 
     def _state(self, obs: np.ndarray) -> np.ndarray:
-        s = np.asarray(obs, dtype=np.float32).reshape(-1)
-        if s.shape[0] != self.state_dim:
-            raise ValueError(f"NNQL: observation of length {s.shape[0]}, expected {self.state_dim}")
-        return s
+        state = np.asarray(obs, dtype=np.float32).reshape(-1)
+        if state.shape[0] != self.state_dim:
+            raise ValueError(f"NNQL: observation of length {state.shape[0]}, expected {self.state_dim}")
+        return state
 
     def _mem(self, step: int | None) -> StateMemory:
         if len(self.memories) == 1:
@@ -196,9 +198,9 @@ class NNQL:
             step = self._t
         return self.memories[min(max(int(step), 0), len(self.memories) - 1)]
 
-    def _q(self, s: np.ndarray, mem: StateMemory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _q(self, state: np.ndarray, mem: StateMemory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Q (A,), neighbour rows (A, k) (-1 padded) and squared distances (A, k) (inf padded)."""
-        rows, d2 = mem.knn(s, self.config.k)
+        rows, d2 = mem.knn(state, self.config.k)
         valid = rows >= 0
         n = valid.sum(axis=1)
         total = np.where(valid, mem.q[np.maximum(rows, 0)], 0.0).sum(axis=1)
@@ -240,9 +242,9 @@ class NNQL:
     def update(self, obs: np.ndarray, action: int, target: float, step: int | None = None) -> float:
         """Move Q(obs, action) towards ``target`` (at step index ``step``); returns the TD error δ."""
         cfg = self.config
-        s = self._state(obs)
+        state = self._state(obs)
         mem = self._mem(0 if step is None and len(self.memories) > 1 else step)
-        q_all, rows, d2 = self._q(s, mem)
+        q_all, rows, d2 = self._q(state, mem)
         q = float(q_all[action])
         delta = target - q
         nb = rows[action][rows[action] >= 0]
@@ -254,7 +256,7 @@ class NNQL:
         nearest = float(d2[action, 0]) if nb.size else np.inf
         if nearest > cfg.novelty_radius**2 and len(self) < cfg.capacity:
             rate = 1.0 if cfg.alpha_schedule == "visits" else cfg.alpha
-            mem.add(s, int(action), q + rate * delta)
+            mem.add(state, int(action), q + rate * delta)
         return delta
 
     def learn(
@@ -300,13 +302,13 @@ class NNQL:
                 returns[ep] += r
             g = 0.0
             for t in range(len(trace) - 1, -1, -1):
-                s, a, r, s2, term = trace[t]
+                state, a, r, state2, term = trace[t]
                 g = r + gamma * g
                 if cfg.targets == "mc":
                     target = g
                 else:
-                    target = r if term else r + gamma * float(self.q_values(s2, t + 1).max())
-                self.update(s, a, target, step=t)
+                    target = r if term else r + gamma * float(self.q_values(state2, t + 1).max())
+                self.update(state, a, target, step=t)
             if progress and ep % 50 == 0:
                 bar.set_postfix(ret=f"{returns[max(0, ep - 199) : ep + 1].mean():.3f}", mem=len(self))
         bar.close()
@@ -318,8 +320,12 @@ class NNQL:
         """Write the planner to ``path`` (.npz, format ``s3g-nnql-2``), atomically."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        meta = {"format": _FORMAT, "state_dim": self.state_dim, "num_actions": self.num_actions,
-                "config": asdict(self.config)}
+        meta = {
+            "format": _FORMAT,
+            "state_dim": self.state_dim,
+            "num_actions": self.num_actions,
+            "config": asdict(self.config),
+        }
         ns = [len(m) for m in self.memories]
         arrays = {
             "meta": np.array(json.dumps(meta)),
@@ -354,7 +360,9 @@ class NNQL:
                 if x.ndim != 2 or x.shape[1] != planner.state_dim:
                     raise ModelError(f"{path}: field x has shape {x.shape}, expected (n, {planner.state_dim})")
                 if step.shape != act.shape or (step.size and not 0 <= step.min() <= step.max() < len(planner.memories)):
-                    raise ModelError(f"{path}: field step must hold {act.shape[0]} values in 0..{len(planner.memories) - 1}")
+                    raise ModelError(
+                        f"{path}: field step must hold {act.shape[0]} values in 0..{len(planner.memories) - 1}"
+                    )
                 for t, mem in enumerate(planner.memories):
                     sel = step == t
                     mem.set_all(x[sel], act[sel], q[sel], visits[sel])
