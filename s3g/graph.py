@@ -88,6 +88,57 @@ class SceneGraph:
         """Number of undirected edges E."""
         return int(self.edge_index.shape[1])
 
+    def directed_edges(self) -> tuple[np.ndarray, np.ndarray]:
+        """Both directions of every edge, with the edge code of each direction.
+
+        Directed edge code convention: the edge ``(s, t)`` (source ``s``, target
+        ``t``, either order) has code ``(area_s > area_t) + 2*(cy_s < cy_t) + 4*(cx_s < cx_t)``,
+        the formula of :attr:`edge_attr` with ``i = s`` and ``j = t``. The first E
+        columns are :attr:`edge_index` itself (``s < t``, codes = :attr:`edge_attr`);
+        the next E are the same edges reversed ``(j, i)``, with codes computed from
+        the nodes' areas and centroids. A reversed code is ``7 - code`` except where
+        the two areas (bit 0) or centroid coordinates (bits 1, 2) tie: ties give 0 in
+        both directions.
+
+        Returns:
+            ``(edge_index, edge_attr)``: (2, 2E) int64 and (2E,) int64.
+        """
+        i, j = self.edge_index
+        rev = (
+            (self.area[j] > self.area[i]).astype(np.int64)
+            + 2 * (self.centroid[j, 1] < self.centroid[i, 1])
+            + 4 * (self.centroid[j, 0] < self.centroid[i, 0])
+        )
+        edge_index = np.concatenate([self.edge_index, self.edge_index[::-1]], axis=1).astype(np.int64)
+        return edge_index.reshape(2, -1), np.concatenate([self.edge_attr, rev]).astype(np.int64)
+
+    def to_pyg(self):
+        """This graph as a ``torch_geometric.data.Data`` (needs the ``[pyg]`` extra).
+
+        ``x`` (N,) int64 node codes, ``category`` (N,) int64, ``pos`` (N, 2) float32
+        centroids (pixels), ``edge_index`` (2, 2E) int64 and ``edge_attr`` (2E,) int64
+        in both directions, as :meth:`directed_edges` defines them.
+
+        Raises:
+            ImportError: torch_geometric is not installed (``pip install s3g-testbed[pyg]``).
+        """
+        try:
+            import torch
+            from torch_geometric.data import Data
+        except ImportError as exc:
+            raise ImportError(
+                f"SceneGraph.to_pyg needs torch_geometric: pip install 's3g-testbed[pyg]' ({exc})"
+            ) from exc
+        edge_index, edge_attr = self.directed_edges()
+        return Data(
+            x=torch.from_numpy(self.code.copy()),
+            category=torch.from_numpy(self.category.copy()),
+            pos=torch.from_numpy(self.centroid.astype(np.float32)),
+            edge_index=torch.from_numpy(edge_index),
+            edge_attr=torch.from_numpy(edge_attr),
+            num_nodes=self.num_nodes,
+        )
+
 
 def _check_merge(merge: bool | str) -> str:
     if isinstance(merge, (bool, np.bool_)):
