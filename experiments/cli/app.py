@@ -16,7 +16,7 @@ import sys
 __all__ = ["main", "build_parser"]
 
 # Order shown in --help; a module that is not there (yet) is skipped.
-_COMMANDS = ("graph", "world", "render", "train", "classify", "demo", "nclt", "stress")
+_COMMANDS = ("graph", "world", "render", "train", "classify", "demo", "nclt", "stress", "export", "video")
 
 
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:

@@ -1,0 +1,84 @@
+"""`s3g export vpr|csv` on a tiny render: names parse back to the poses, the CSV holds every frame."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import cv2
+import numpy as np
+import pytest
+from tiny_data import SIZE, render_tiny
+
+from experiments.cli import main
+from experiments.report.vpr_export import NCLT_ORIGIN, UtmOrigin, latlon_from_utm, parse_vpr_name, utm_from_latlon
+from s3g.datasets import load_session
+
+
+@pytest.fixture(scope="module")
+def data(tmp_path_factory):
+    return render_tiny(tmp_path_factory.mktemp("export"))
+
+
+def test_utm_round_trip_and_nclt_origin():
+    # NCLT's origin lies in zone 17T, on the University of Michigan north campus.
+    assert (NCLT_ORIGIN.zone, NCLT_ORIGIN.letter) == (17, "T")
+    assert 276_000 < NCLT_ORIGIN.easting < 278_000 and 4_685_000 < NCLT_ORIGIN.northing < 4_687_000
+    lat, lon = latlon_from_utm(NCLT_ORIGIN.easting, NCLT_ORIGIN.northing, 17)
+    assert lat == pytest.approx(math.degrees(0.738167915410646), abs=1e-8)  # 1 mm
+    assert lon == pytest.approx(math.degrees(-1.46098999043982), abs=1e-8)  # 1 mm
+    # On the central meridian the easting is 500 km and 1 degree of latitude is ~110.6 km at the equator.
+    e, n, zone, _ = utm_from_latlon(1.0, -81.0)
+    assert zone == 17 and e == pytest.approx(500_000.0, abs=1e-6) and n == pytest.approx(110_579.9, abs=1.0)
+
+
+def test_vpr_names_parse_back_to_the_poses(data, tmp_path, capsys):
+    out = tmp_path / "vpr"
+    rc = main(["export", "vpr", "--data", str(data), "--database", "WI", "--queries", "SP", "--out", str(out)])
+    assert rc == 0, capsys.readouterr().err
+    for split, session in (("database", "WI"), ("queries", "SP")):
+        folder = out / "images" / "test" / split
+        names = sorted(p.name for p in folder.glob("*.jpg"))
+        frames = load_session(data, session)
+        assert len(names) == len(frames) > 0
+        by_utime = {int(n.split("@")[13]): n for n in names}  # field 13: timestamp
+        for f in frames:
+            name = by_utime[f.utime]
+            assert name.startswith("@") and name.endswith("@.jpg") and name.split("@")[14] == session
+            east, north = parse_vpr_name(name)  # as VPR-methods-evaluation reads it
+            assert abs(east - NCLT_ORIGIN.easting - f.pose[1]) <= 0.005
+            assert abs(north - NCLT_ORIGIN.northing - f.pose[0]) <= 0.005
+            img = cv2.imread(str(folder / name))
+            assert img is not None and img.shape == (SIZE[1], SIZE[0], 3)
+
+
+def test_vpr_origin_option_and_errors(data, tmp_path, capsys):
+    out = tmp_path / "v2"
+    base = ["export", "vpr", "--data", str(data), "--database", "WI", "--queries", "SP", "--out", str(out)]
+    assert main(base + ["--origin", "48.0,11.0"]) == 0
+    origin = UtmOrigin.from_latlon(48.0, 11.0)
+    assert origin.zone == 32 and origin.letter == "U"
+    name = next((out / "images" / "test" / "queries").glob("*.jpg")).name
+    assert name.split("@")[3:5] == ["32", "U"]
+    capsys.readouterr()
+    assert main(base + ["--rig", "stereo"]) == 2
+    assert "--rig" in capsys.readouterr().err
+    assert main(base + ["--origin", "north"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--origin" in err
+
+
+def test_csv_export(data, tmp_path, capsys):
+    out = tmp_path / "frames.csv"
+    rc = main(["export", "csv", "--data", str(data), "--database", "WI", "--queries", "SP", "--out", str(out)])
+    assert rc == 0
+    rows = list(csv.DictReader(out.open()))
+    wi, sp = load_session(data, "WI"), load_session(data, "SP")
+    assert len(rows) == len(wi) + len(sp)
+    assert [r["split"] for r in rows] == ["database"] * len(wi) + ["queries"] * len(sp)
+    first = rows[0]
+    assert (data / first["path"]).is_file() and first["path"].startswith("images/WI/")
+    assert float(first["x"]) == pytest.approx(wi.frames[0].pose[0], abs=1e-4)
+    assert float(first["yaw"]) == pytest.approx(wi.frames[0].pose[5], abs=1e-6)
+    classes = np.array([int(r["place_class"]) for r in rows])
+    assert classes.min() >= 0 and classes.max() < 100 and len(set(classes[: len(wi)])) > 1
