@@ -27,9 +27,9 @@ def test_utm_round_trip_and_nclt_origin():
     lat, lon = latlon_from_utm(NCLT_ORIGIN.easting, NCLT_ORIGIN.northing, 17)
     assert lat == pytest.approx(math.degrees(0.738167915410646), abs=1e-8)  # 1 mm
     assert lon == pytest.approx(math.degrees(-1.46098999043982), abs=1e-8)  # 1 mm
-    # On the central meridian the easting is 500 km and 1 degree of latitude is ~110.6 km at the equator.
+    # On the central meridian: easting 500 km; northing the meridian arc to 1 degree (110,574.4 m) times 0.9996.
     e, n, zone, _ = utm_from_latlon(1.0, -81.0)
-    assert zone == 17 and e == pytest.approx(500_000.0, abs=1e-6) and n == pytest.approx(110_579.9, abs=1.0)
+    assert zone == 17 and e == pytest.approx(500_000.0, abs=1e-6) and n == pytest.approx(0.9996 * 110_574.4, abs=1.0)
 
 
 def test_vpr_names_parse_back_to_the_poses(data, tmp_path, capsys):
