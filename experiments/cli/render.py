@@ -94,6 +94,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--depth", action="store_true", help="also write 16-bit depth PNGs in millimetres")
     p.add_argument("--egl", action="store_true", help="render with pybullet's EGL plugin (default TinyRenderer)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--color-labels",
+        action="store_true",
+        help="also write Cityscapes-palette labels_color/<session>/lb3/Cam5/<utime>_color.png companions",
+    )
     p.set_defaults(func=run)
 
 
@@ -110,6 +115,19 @@ def _executor(args: argparse.Namespace):
         executor.close()
         raise
     return executor
+
+
+def _write_metadata(out: Path, camera, sessions: list[str], color_labels: bool) -> None:
+    """Intrinsics (JSON, OpenCV YAML), TUM poses and, if asked, colour label companions."""
+    from render.metadata import write_color_labels, write_intrinsics, write_tum
+    from s3g.datasets import read_groundtruth
+
+    write_intrinsics(out, camera)
+    for name in sessions:
+        utimes, poses, _ = read_groundtruth(out / "ground_truth" / f"groundtruth_{name}.csv")
+        write_tum(out, name, utimes, poses)
+        if color_labels:
+            write_color_labels(out, name)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -154,6 +172,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         if executor is not None:
             executor.close()
+    _write_metadata(args.out, camera, sessions, args.color_labels)
     frames = ", ".join(f"{k} {v}" for k, v in summary.frames.items())
     print(
         f"{summary.root}: {sum(summary.frames.values())} frames ({frames}); rendered {summary.rendered} now; "

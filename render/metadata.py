@@ -1,0 +1,110 @@
+"""Standard metadata next to a rendered dataset: camera intrinsics, TUM poses, colour label companions.
+
+Written by ``s3g render`` after the frames (none of it enters the manifest's content hash)::
+
+    camera/Cam5.json                              # K (OpenCV pixel convention), zero distortion
+    camera/Cam5.yaml                              # the same as an OpenCV FileStorage YAML
+    ground_truth/<session>.tum                    # timestamp tx ty tz qx qy qz qw (s, m; NED)
+    labels_color/<session>/lb3/Cam5/<utime>_color.png   # Cityscapes palette (--color-labels)
+
+The colour companions live in their own folder so that ``labels/`` keeps only trainId PNGs.
+K follows OpenCV (pixel centres at integer coordinates): ``cx = W/2 - 0.5``, one half
+pixel less than :meth:`render.camera.CameraSpec.intrinsics`, which puts centres at c + 0.5.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from common.files import atomic_write_bytes, atomic_write_text
+from common.trainids import CITYSCAPES_PALETTE
+from render.camera import CameraSpec
+from render.files import CAMERA_SUBDIR
+
+__all__ = ["write_intrinsics", "write_tum", "write_color_labels", "tum_lines", "CAMERA_NAME"]
+
+CAMERA_NAME = "Cam5"
+
+
+def write_intrinsics(out: str | Path, camera: CameraSpec, name: str = CAMERA_NAME) -> tuple[Path, Path]:
+    """Write ``camera/<name>.json`` and ``camera/<name>.yaml``; returns both paths."""
+    folder = Path(out) / "camera"
+    folder.mkdir(parents=True, exist_ok=True)
+    k = camera.intrinsics()
+    k[0, 2] -= 0.5
+    k[1, 2] -= 0.5
+    dist = np.zeros((1, 5))
+    doc = {
+        "camera": name,
+        "model": "pinhole",
+        "width": camera.width,
+        "height": camera.height,
+        "K": k.tolist(),
+        "distortion_model": "plumb_bob",
+        "D": dist[0].tolist(),
+        "pixel_convention": "opencv: pixel centres at integer coordinates",
+    }
+    pj = atomic_write_text(folder / f"{name}.json", json.dumps(doc, indent=2) + "\n")
+    fs = cv2.FileStorage(".yaml", cv2.FILE_STORAGE_WRITE | cv2.FILE_STORAGE_MEMORY)
+    fs.write("image_width", camera.width)
+    fs.write("image_height", camera.height)
+    fs.write("camera_matrix", k)
+    fs.write("distortion_coefficients", dist)
+    py = atomic_write_text(folder / f"{name}.yaml", fs.releaseAndGetString())
+    return pj, py
+
+
+def _quaternion(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> np.ndarray:
+    """(N, 4) qx, qy, qz, qw of R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    cr, sr = np.cos(roll / 2), np.sin(roll / 2)
+    cp, sp = np.cos(pitch / 2), np.sin(pitch / 2)
+    cy, sy = np.cos(yaw / 2), np.sin(yaw / 2)
+    return np.stack(
+        [
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy,
+        ],
+        axis=1,
+    )
+
+
+def tum_lines(utimes: np.ndarray, poses: np.ndarray) -> str:
+    """TUM trajectory text of (N,) int64 microseconds and (N, 6) x, y, z, roll, pitch, yaw (NED, m, rad)."""
+    poses = np.asarray(poses, dtype=np.float64).reshape(-1, 6)
+    q = _quaternion(poses[:, 3], poses[:, 4], poses[:, 5])
+    head = "# timestamp tx ty tz qx qy qz qw (seconds, metres; NED x north, y east, z down)\n"
+    rows = [
+        f"{int(t) // 1_000_000}.{int(t) % 1_000_000:06d} {p[0]:.6f} {p[1]:.6f} {p[2]:.6f} "
+        f"{r[0]:.9f} {r[1]:.9f} {r[2]:.9f} {r[3]:.9f}"
+        for t, p, r in zip(utimes, poses, q, strict=True)
+    ]
+    return head + "".join(r + "\n" for r in rows)
+
+
+def write_tum(out: str | Path, session: str, utimes: np.ndarray, poses: np.ndarray) -> Path:
+    """Write ``ground_truth/<session>.tum``."""
+    return atomic_write_text(Path(out) / "ground_truth" / f"{session}.tum", tum_lines(utimes, poses))
+
+
+def write_color_labels(out: str | Path, session: str) -> int:
+    """Write a Cityscapes-palette ``<utime>_color.png`` for every label PNG of ``session``; returns the count."""
+    src = Path(out) / "labels" / session / CAMERA_SUBDIR
+    dst = Path(out) / "labels_color" / session / CAMERA_SUBDIR
+    dst.mkdir(parents=True, exist_ok=True)
+    n = 0
+    for p in sorted(src.glob("*.png")):
+        if not p.stem.isdigit():
+            continue
+        lab = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
+        if lab is None or lab.ndim != 2:
+            raise ValueError(f"{p}: not a single-channel label PNG")
+        ok, buf = cv2.imencode(".png", CITYSCAPES_PALETTE[lab][:, :, ::-1])
+        atomic_write_bytes(dst / f"{p.stem}_color.png", buf.tobytes(), fsync=False)
+        n += 1
+    return n
