@@ -32,9 +32,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from tqdm import tqdm
-
 from common.files import atomic_write_text, sweep_temp_files
+from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 from render.camera import CameraSpec
 from render.chunks import (
     ChunkTask,

@@ -30,9 +30,9 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from tqdm import tqdm
 
 from common.files import atomic_write_text
+from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 from render.camera import CameraPose, CameraSpec
 from render.chunks import write_frame
 from render.files import CAMERA_SUBDIR

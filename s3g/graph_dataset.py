@@ -31,9 +31,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from common.files import atomic_open
+from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 from common.source_hash import source_digest
 from s3g.datasets import load_session
 from s3g.encodings import predefined_regions

@@ -34,9 +34,9 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from tqdm.auto import tqdm
 
 from common.files import atomic_write_bytes, atomic_write_json
+from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 from s3g.baselines import KNNClassifier, NBNNClassifier
 from s3g.classifier import as_observations
 from s3g.errors import ModelError

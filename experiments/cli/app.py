@@ -11,12 +11,47 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "HelpFormatter"]
 
 # Order shown in --help; a module that is not there (yet) is skipped.
 _COMMANDS = ("graph", "world", "render", "train", "classify", "demo", "nclt", "stress", "export", "video")
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """Plain-text help: RST literals (double or single backticks) lose their backticks, and every
+    option that has a default and does not state one gets ``(default: X)``."""
+
+    def _plain(self, text: str) -> str:
+        return re.sub(r"``?([^`]+)``?", r"\1", text)
+
+    def _format_text(self, text: str) -> str:
+        return super()._format_text(self._plain(text))
+
+    def _expand_help(self, action: argparse.Action) -> str:
+        return self._plain(super()._expand_help(action))
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        flag = isinstance(action, (argparse._StoreConstAction, argparse._StoreTrueAction, argparse._StoreFalseAction))
+        if "default" in text or flag or action.default in (None, argparse.SUPPRESS) or not action.option_strings:
+            return text
+        return text + " (default: %(default)s)"
+
+
+class _RawHelpFormatter(HelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """:class:`HelpFormatter` keeping the description's line breaks (a module docstring)."""
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("s3g-testbed")
+    except PackageNotFoundError:
+        return "unknown (not installed)"
 
 
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
@@ -25,8 +60,11 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="s3g",
         description="Self-localization from sequential semantic scene graphs: synthetic testbed.",
+        formatter_class=HelpFormatter,
     )
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    parser.add_argument("--quiet", dest="quiet_all", action="store_true", help="no progress bars in any command")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_SubParser)
     sub.required = True
     first = next((a for a in (argv or []) if not a.startswith("-")), None)
     names = (first,) if first in _COMMANDS else _COMMANDS
@@ -46,6 +84,10 @@ def main(argv: list[str] | None = None) -> int:
         argv = sys.argv[1:]
     parser = build_parser(argv)
     args = parser.parse_args(argv)
+    if args.quiet_all:
+        from common.progress import set_quiet
+
+        set_quiet(True)
     try:
         return int(args.func(args) or 0)
     except KeyboardInterrupt:
@@ -64,6 +106,21 @@ def main(argv: list[str] | None = None) -> int:
         if isinstance(exc, WorkerLostError):
             return _error(args.command, exc)
         raise
+
+
+class _SubParser(argparse.ArgumentParser):
+    """Subcommand parsers (and theirs) share the plain-text formatter."""
+
+    def __init__(self, *args, **kwargs):
+        fmt = kwargs.get("formatter_class", HelpFormatter)
+        kwargs["formatter_class"] = _RawHelpFormatter if issubclass(fmt, argparse.RawDescriptionHelpFormatter) else fmt
+        if fmt is argparse.HelpFormatter:
+            kwargs["formatter_class"] = HelpFormatter
+        super().__init__(*args, **kwargs)
+
+    def add_subparsers(self, **kwargs):
+        kwargs.setdefault("parser_class", _SubParser)
+        return super().add_subparsers(**kwargs)
 
 
 def _error(command: str, exc: BaseException | str) -> int:

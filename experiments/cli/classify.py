@@ -31,11 +31,11 @@ def add_parser(subparsers) -> None:
     p.add_argument("--data", required=True, help="dataset root (NCLT layout)")
     p.add_argument("--session", required=True, action="append", help="session to classify (repeat for several)")
     p.add_argument("--out", default=None, help="predictions CSV (one session) or folder (several)")
-    p.add_argument("--labels-root", default=None)
-    p.add_argument("--cache-dir", default=None)
-    p.add_argument("--batch-size", type=int, default=1024)
+    p.add_argument("--labels-root", default=None, help="label folder mirroring images/ (default: DATA/labels)")
+    p.add_argument("--cache-dir", default=None, help="graph cache folder (default: DATA/cache/graphs)")
+    p.add_argument("--batch-size", type=int, default=1024, help="graphs per inference batch")
     p.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
-    p.add_argument("--no-progress", dest="progress", action="store_false")
+    p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     p.set_defaults(func=run)
 
 

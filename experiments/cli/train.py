@@ -47,17 +47,24 @@ def add_parser(subparsers) -> None:
     p.add_argument("--no-merge", dest="merge", action="store_false", help="build graphs without region merging")
     p.add_argument("--labels-root", default=None, help="label folder mirroring images/ (real NCLT)")
     p.add_argument("--cache-dir", default=None, help="graph cache folder (default DATA/cache/graphs)")
-    p.add_argument("--grid", type=int, nargs=2, default=(10, 10), metavar=("NX", "NY"), help="place grid (10 10)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--grid",
+        type=int,
+        nargs=2,
+        default=(10, 10),
+        metavar=("NX", "NY"),
+        help="place grid cells along x (north) and y (east) (default: 10 10)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="root seed of torch and the data split")
     p.add_argument("--epochs", type=int, default=_TC.epochs, help="maximum epochs (early stopping may end sooner)")
-    p.add_argument("--layers", type=int, default=2)
-    p.add_argument("--hidden", type=int, default=64)
+    p.add_argument("--layers", type=int, default=2, help="GCN layers")
+    p.add_argument("--hidden", type=int, default=64, help="GCN hidden channels")
     p.add_argument("--bases", type=int, default=None, help="basis count for edge weights (default: full)")
-    p.add_argument("--batch-size", type=int, default=_TC.batch_size)
-    p.add_argument("--lr", type=float, default=_TC.lr)
+    p.add_argument("--batch-size", type=int, default=_TC.batch_size, help="graphs per training batch")
+    p.add_argument("--lr", type=float, default=_TC.lr, help="Adam learning rate")
     p.add_argument("--patience", type=int, default=_TC.patience, help="epochs without held-out gain before stopping")
     p.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
-    p.add_argument("--no-progress", dest="progress", action="store_false")
+    p.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     p.set_defaults(func=run)
 
 

@@ -28,9 +28,8 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any, TypeVar
 
-from tqdm import tqdm
-
 from common.files import atomic_dir, atomic_write_json
+from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 
 __all__ = ["Pipeline"]
 

@@ -25,9 +25,9 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from tqdm import tqdm
 
 from common.files import atomic_write_bytes, atomic_write_text
+from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 from common.seeds import derive_seed
 from experiments.executors import InlineExecutor, LocalProcessExecutor
 from experiments.run.config import ExperimentConfig
