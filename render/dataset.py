@@ -45,6 +45,7 @@ from render.chunks import (
 )
 from render.files import CAMERA_SUBDIR
 from render.manifest import FORMAT, FORMAT_VERSION, content_sha256, label_map, session_block
+from render.metadata import write_intrinsics, write_tum
 from render.nclt import ROBOT_SPEED_MPS, groundtruth_csv
 
 __all__ = ["DatasetError", "DatasetSummary", "render_dataset", "CHUNK_FRAMES"]
@@ -212,6 +213,7 @@ def render_dataset(
     old = _prepare_root(out, world_text, settings)
     digest = hashlib.sha256(world_text.encode()).hexdigest()
     sweep_temp_files(out)
+    write_intrinsics(out, camera)
 
     blocks, tasks, all_frames, done = dict(old.get("sessions", {})), [], {}, 0
     for name in sessions:
@@ -222,6 +224,7 @@ def render_dataset(
         text = groundtruth_csv(frames.utimes, frames.ned)
         if not gt.is_file() or gt.read_text() != text:
             atomic_write_text(gt, text)
+        write_tum(out, name, frames.utimes, frames.ned)  # the same poses in TUM format
         for kind in ("images", "labels") + (("depth",) if depth else ()):
             (out / kind / name / CAMERA_SUBDIR).mkdir(parents=True, exist_ok=True)
         ut = [int(t) for t in frames.utimes]

@@ -1,6 +1,7 @@
 """Standard metadata next to a rendered dataset: camera intrinsics, TUM poses, colour label companions.
 
-Written by ``s3g render`` after the frames (none of it enters the manifest's content hash)::
+Intrinsics and TUM poses are written by :func:`render.render_dataset`, colour companions by
+``s3g render --color-labels``; none of it enters the manifest's content hash::
 
     camera/Cam5.json                              # K (OpenCV pixel convention), zero distortion
     camera/Cam5.yaml                              # the same as an OpenCV FileStorage YAML

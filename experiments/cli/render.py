@@ -118,16 +118,11 @@ def _executor(args: argparse.Namespace):
 
 
 def _write_metadata(out: Path, camera, sessions: list[str], color_labels: bool) -> None:
-    """Intrinsics (JSON, OpenCV YAML), TUM poses and, if asked, colour label companions."""
-    from render.metadata import write_color_labels, write_intrinsics, write_tum
-    from s3g.datasets import read_groundtruth
+    """Colour label companions, if asked (render_dataset writes intrinsics and TUM poses itself)."""
+    from render.metadata import write_color_labels
 
-    write_intrinsics(out, camera)
-    for name in sessions:
-        utimes, poses, _ = read_groundtruth(out / "ground_truth" / f"groundtruth_{name}.csv")
-        write_tum(out, name, utimes, poses)
-        if color_labels:
-            write_color_labels(out, name)
+    for name in sessions if color_labels else ():
+        write_color_labels(out, name)
 
 
 def run(args: argparse.Namespace) -> int:
