@@ -72,9 +72,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
 
 from common.files import atomic_open
+from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 from s3g.errors import ModelError
 from s3g.state_memory import StateMemory
 

@@ -94,6 +94,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--depth", action="store_true", help="also write 16-bit depth PNGs in millimetres")
     p.add_argument("--egl", action="store_true", help="render with pybullet's EGL plugin (default TinyRenderer)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--color-labels",
+        action="store_true",
+        help="also write Cityscapes-palette labels_color/<session>/lb3/Cam5/<utime>_color.png companions",
+    )
     p.set_defaults(func=run)
 
 
@@ -110,6 +115,14 @@ def _executor(args: argparse.Namespace):
         executor.close()
         raise
     return executor
+
+
+def _write_metadata(out: Path, camera, sessions: list[str], color_labels: bool) -> None:
+    """Colour label companions, if asked (render_dataset writes intrinsics and TUM poses itself)."""
+    from render.metadata import write_color_labels
+
+    for name in sessions if color_labels else ():
+        write_color_labels(out, name)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -158,6 +171,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         if executor is not None:
             executor.close()
+    _write_metadata(args.out, camera, sessions, args.color_labels)
     frames = ", ".join(f"{k} {v}" for k, v in summary.frames.items())
     print(
         f"{summary.root}: {sum(summary.frames.values())} frames ({frames}); rendered {summary.rendered} now; "
