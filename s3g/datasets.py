@@ -38,6 +38,7 @@ __all__ = [
 
 CAMERA_SUBDIR = Path("lb3") / "Cam5"
 _IMAGE_EXTS = (".png", ".tiff", ".tif")
+_COLUMNS = ("utime", "x", "y", "z", "roll", "pitch", "yaw")
 
 
 @dataclass(frozen=True)
@@ -106,11 +107,13 @@ def parse_groundtruth_lines(lines: Iterable[str], source: str = "<lines>") -> tu
 
     Returns:
         ``(utime, poses, n_nan)``: (M,) int64 microseconds, sorted; (M, 6) float64
-        x, y, z, roll, pitch, yaw; and the number of rows skipped for NaN.
+        x, y, z, roll, pitch, yaw; and the number of rows skipped because all six
+        pose fields are NaN (how NCLT marks a gap).
 
     Raises:
-        DatasetError: a row with other than 7 fields or a non-numeric field,
-            naming the source and line number.
+        DatasetError: a row with other than 7 fields, a non-numeric field, or a
+            NaN or infinite value in a row that is not a gap, naming the source,
+            row (line number) and column.
     """
     utimes: list[int] = []
     rows: list[list[float]] = []
@@ -127,9 +130,12 @@ def parse_groundtruth_lines(lines: Iterable[str], source: str = "<lines>") -> tu
             vals = [float(p) for p in parts[1:]]
         except ValueError:
             raise DatasetError(f"{source}:{lineno}: non-numeric field in {line[:60]!r}") from None
-        if math.isnan(t) or any(math.isnan(v) for v in vals):
+        if all(math.isnan(v) for v in vals) and math.isfinite(t):  # NCLT's marker of a gap in the solution
             n_nan += 1
             continue
+        for col, v in zip(_COLUMNS, (t, *vals), strict=True):
+            if not math.isfinite(v):
+                raise DatasetError(f"{source}: row {lineno}, column {col}: expected a finite number, got {v}")
         utimes.append(int(round(t)))
         rows.append(vals)
     ut = np.array(utimes, dtype=np.int64)

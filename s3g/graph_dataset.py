@@ -217,6 +217,21 @@ def _unpack(z: dict[str, np.ndarray]) -> list[GraphItem]:
     return items
 
 
+_CACHE_KEYS = frozenset(
+    {"utime", "pose", "regions", "size", "n_nodes", "n_edges", "centroid", "edge_index", "edge_attr", *_NODE_FIELDS}
+)
+
+
+def _check_cache(arrays: dict[str, np.ndarray], path: Path) -> None:
+    """Raise DatasetError naming ``path`` for an unknown array or a non-finite float in the cache."""
+    unknown = sorted(set(arrays) - _CACHE_KEYS)
+    if unknown:
+        raise DatasetError(f"{path}: {unknown[0]}: unknown field in graph cache; delete it to rebuild")
+    for name, a in arrays.items():
+        if a.dtype.kind == "f" and not np.isfinite(a).all():
+            raise DatasetError(f"{path}: {name}: NaN or infinite values in graph cache; delete it to rebuild")
+
+
 def _write_atomic(path: Path, arrays: dict[str, np.ndarray]) -> None:
     with atomic_open(path) as fh:
         np.savez(fh, **arrays)
@@ -262,6 +277,7 @@ def build_graph_dataset(
             try:
                 with np.load(path, allow_pickle=False) as z:
                     arrays = {k: z[k] for k in z.files}  # each z[k] re-reads the file: read once
+                _check_cache(arrays, path)
                 return GraphDataset(session, merge, tuple(_unpack(arrays)), path)
             except (OSError, KeyError, ValueError) as exc:
                 raise DatasetError(f"{path}: corrupt graph cache ({exc}); delete it to rebuild") from None

@@ -48,6 +48,10 @@ __all__ = ["TrainConfig", "TrainResult", "split_holdout", "train_gcn", "save_mod
 MODEL_FORMAT = 1
 WEIGHTS_NAME, MAP_NAME, CONFIG_NAME = "model.pt", "map.npz", "config.json"
 _BASELINES = {"knn": KNNClassifier, "nbnn": NBNNClassifier}
+#: Top-level keys of ``config.json``: those :func:`save_model` writes, then the ``extra`` keys it accepts.
+_CONFIG_KEYS = frozenset({"format", "method", "model", "grid", "weights_file", "weights_sha256", "versions"})
+EXTRA_KEYS = frozenset({"merge", "seed", "train", "hyperparameters", "result", "best_epoch", "history", "default_env"})
+_PARAM_KEYS = {"knn": {"num_classes", "k"}, "nbnn": {"features", "num_classes", "temperature"}}
 
 
 @dataclass(frozen=True)
@@ -256,6 +260,9 @@ def save_model(out_dir: str | Path, classifier, grid: PlaceGrid, extra: dict | N
         grid: the place grid that defines its classes.
         extra: more JSON-ready config (merge, hyperparameters, seed, stats...).
     """
+    unknown = sorted(set(extra or {}) - EXTRA_KEYS)
+    if unknown:
+        raise ValueError(f"save_model: extra: {unknown[0]}: unknown key (expected one of {sorted(EXTRA_KEYS)})")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     buf = io.BytesIO()
@@ -295,11 +302,18 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     if not cfg_path.is_file():
         raise ModelError(f"{cfg_path}: model file not found")
     try:
-        cfg = json.loads(cfg_path.read_text())
+        cfg = json.loads(cfg_path.read_text(), parse_constant=_no_constant, parse_float=_finite_float)
         method, params = cfg["method"], cfg["model"]
+        if not isinstance(params, dict) or not isinstance(cfg.get("grid", {}), dict):
+            raise TypeError("model and grid must be objects")
         mc = GCNConfig(**params) if method == "gcn" else None
     except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError, ValueError) as exc:
         raise ModelError(f"{cfg_path}: invalid model config ({type(exc).__name__}: {exc})") from None
+    unknown = sorted(set(cfg) - _CONFIG_KEYS - EXTRA_KEYS)
+    unknown += [f"model.{k}" for k in sorted(set(params) - _PARAM_KEYS.get(method, set(params)))]
+    unknown += [f"grid.{k}" for k in sorted(set(cfg.get("grid", {})) - set(PlaceGrid.__dataclass_fields__))]
+    if unknown:
+        raise ModelError(f"{cfg_path}: {unknown[0]}: unknown field")
     if cfg.get("format") != MODEL_FORMAT or method not in ("gcn", *_BASELINES):
         raise ModelError(
             f"{cfg_path}: format {cfg.get('format')!r} method {method!r}; expected {MODEL_FORMAT}, gcn|knn|nbnn"
@@ -314,7 +328,11 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     if method != "gcn":
         try:
             with np.load(io.BytesIO(data), allow_pickle=False) as z:
-                clf = _BASELINES[method].from_state(params, {k: z[k] for k in z.files})
+                arrays = {k: z[k] for k in z.files}
+            _check_finite(arrays, w_path)
+            clf = _BASELINES[method].from_state(params, arrays)
+        except ModelError:
+            raise
         except (OSError, KeyError, TypeError, ValueError) as exc:
             raise ModelError(f"{w_path}: map does not load or fit {cfg_path} ({type(exc).__name__}: {exc})") from None
     else:
@@ -322,6 +340,7 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
             state = torch.load(io.BytesIO(data), weights_only=True)
         except Exception as exc:  # torch raises many types for corrupt pickles/zips
             raise ModelError(f"{w_path}: unreadable weights ({type(exc).__name__}: {str(exc)[:120]})") from None
+        _check_finite(state, w_path)
         model = GCN(mc, generator=torch.Generator())  # init is overwritten; keep the global RNG untouched
         try:
             model.load_state_dict(state, strict=True)
@@ -332,3 +351,30 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     if grid.num_classes != clf.num_classes:
         raise ModelError(f"{cfg_path}: grid has {grid.num_classes} cells but the model has {clf.num_classes} classes")
     return clf, grid, cfg
+
+
+def _no_constant(name: str):
+    """``json.loads`` hook: NaN and Infinity are not JSON and never valid in a model config."""
+    raise ValueError(f"non-finite number {name}")
+
+
+def _finite_float(text: str) -> float:
+    """``json.loads`` hook: a number too large for a float (``1e999``) is as invalid as Infinity."""
+    v = float(text)
+    if not np.isfinite(v):
+        raise ValueError(f"non-finite number {text}")
+    return v
+
+
+def _check_finite(arrays, path: Path) -> None:
+    """Raise ModelError naming ``path`` and the first array or tensor that holds NaN or infinity."""
+    if not isinstance(arrays, dict):
+        return  # not a state dict: load_state_dict names what is wrong
+    for name, a in arrays.items():
+        if isinstance(a, torch.Tensor):
+            bad = (a.is_floating_point() or a.is_complex()) and not bool(torch.isfinite(a).all())
+        else:
+            a = np.asarray(a)
+            bad = a.dtype.kind in "fc" and not bool(np.isfinite(a).all())
+        if bad:
+            raise ModelError(f"{path}: {name}: NaN or infinite weights; the model is corrupt, train it again")

@@ -25,6 +25,7 @@ __all__ = ["World", "world_to_json", "world_from_json", "save_world", "load_worl
 
 SCHEMA = "s3g-world"
 SCHEMA_VERSION = 1
+_TOP_LEVEL = frozenset({"schema", "schema_version", "seed", "config", "layout", "route", "sessions"})
 
 
 @dataclass(frozen=True)
@@ -102,6 +103,9 @@ def world_from_json(text: str, source: str = "<string>"):
         ) from None
     if not isinstance(doc, dict):
         raise WorldError(f"{source}: expected a JSON object, got {type(doc).__name__}")
+    unknown = sorted(set(doc) - _TOP_LEVEL)
+    if unknown:
+        raise WorldError(f"{source}: {unknown[0]}: unknown field (expected one of {sorted(_TOP_LEVEL)})")
     if doc.get("schema") != SCHEMA:
         raise WorldError(f"{source}: schema: expected {SCHEMA!r}, got {doc.get('schema')!r}")
     if doc.get("schema_version") != SCHEMA_VERSION:

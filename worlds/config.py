@@ -152,7 +152,7 @@ class WorldConfig:
         """The named preset: ``"tiny"``, ``"campus-small"`` or ``"campus"``."""
         try:
             return PRESETS[name]
-        except KeyError:
+        except (KeyError, TypeError):  # TypeError: an unhashable value from a file
             raise WorldError(f"preset: unknown preset {name!r} (expected one of {sorted(PRESETS)})") from None
 
     def to_dict(self) -> dict:
@@ -210,7 +210,12 @@ def load_config(path: str | Path) -> WorldConfig:
         raise WorldError(f"{path}: cannot parse config: {exc}") from None
     if not isinstance(data, dict):
         raise WorldError(f"{path}: config must be a table/object, got {type(data).__name__}")
-    data = dict(data.get("world", data)) if isinstance(data.get("world"), dict) else dict(data)
+    if isinstance(data.get("world"), dict):
+        extra = sorted(set(data) - {"world"})
+        if extra:
+            raise WorldError(f"{path}: {extra[0]}: unknown field (a [world] table must be the whole config)")
+        data = data["world"]
+    data = dict(data)
     base = WorldConfig.preset(data.pop("preset")) if "preset" in data else WorldConfig()
     merged = {**base.to_dict(), **data}
     try:

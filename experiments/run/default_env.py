@@ -157,6 +157,9 @@ def _build_model(spec: DefaultSpec, data: Path, graphs: Path, out: Path, progres
     save_model(out, res.classifier, grid, {"merge": True, "seed": spec.seed, "default_env": asdict(spec)})
 
 
+_TABLE_KEYS = frozenset({"s", "place", "scores", "route_s", "route_place", "num_classes"})
+
+
 def default_tables(
     map_session: str = "WI",
     test_session: str = "SP",
@@ -178,6 +181,8 @@ def default_tables(
     if tables.is_file():
         try:
             with np.load(tables, allow_pickle=False) as z:
+                if set(z.files) != _TABLE_KEYS or not all(np.isfinite(z[k]).all() for k in ("s", "scores", "route_s")):
+                    raise ValueError("unknown fields or non-finite values")  # damaged: rebuilt below
                 return (
                     ViewTable(z["s"], z["place"], z["scores"]),
                     RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])),

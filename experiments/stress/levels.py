@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -98,6 +99,12 @@ class StressConfig:
     max_frames: int = 0
 
     def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if f.type == "float" and (isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)):
+                raise StressError(f"{f.name}: expected a finite number, got {v!r}")
+            if f.type == "int" and (isinstance(v, bool) or not isinstance(v, int)):
+                raise StressError(f"{f.name}: expected an integer, got {v!r}")
         if self.suite not in SUITES:
             raise StressError(f"suite: unknown suite {self.suite!r} (expected one of {list(SUITES)})")
         lv = self.levels

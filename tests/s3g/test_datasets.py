@@ -87,6 +87,6 @@ def test_malformed_rows_name_file_and_line(nclt):
 
 
 def test_parse_sorts_rows_and_accepts_blank_lines_and_exponents():
-    t, p, n_nan = parse_groundtruth_lines(["3,1,1,1,0,0,0", "", "1.0e0,0,0,0,0,0,0", "2,nan,1,1,1,1,1"])
+    t, p, n_nan = parse_groundtruth_lines(["3,1,1,1,0,0,0", "", "1.0e0,0,0,0,0,0,0", "2,nan,nan,nan,nan,nan,nan"])
     assert t.tolist() == [1, 3] and n_nan == 1
     np.testing.assert_array_equal(p[:, 0], [0, 1])
