@@ -30,6 +30,7 @@ import s3g.gcn
 import s3g.particle_filter
 import s3g.planner
 import s3g.training
+from common.files import atomic_open, atomic_write_bytes
 from common.seeds import derive_seed
 from common.source_hash import source_digest
 from experiments.run.config import ExperimentConfig
@@ -236,7 +237,7 @@ class Experiment:
                         )
                     clf = fitted[fk]
                 tables[score_key(method, feature, merge, edges, db, q)] = predict_all(clf, items)
-            with open(out / "scores.npz", "wb") as fh:
+            with atomic_open(out / "scores.npz") as fh:
                 np.savez(fh, **{k.replace("|", "~"): v for k, v in tables.items()})
 
         path = self.pipe.stage("scores", key, build, meta={"tables": len(reqs)})
@@ -294,7 +295,7 @@ class Experiment:
             self.pipe.stage(
                 "planners",
                 key,
-                lambda out, blob=blob: (out / "nnql.npz").write_bytes(blob),
+                lambda out, blob=blob: atomic_write_bytes(out / "nnql.npz", blob),
                 meta=dict(zip(("method", "feature", "merge", "map"), job, strict=True)),
             )
         self.pipe.add_time("planners", time.perf_counter() - t - self.pipe.timings.get("planners", 0.0))
@@ -365,7 +366,7 @@ class Experiment:
                 name = f"{meth}~{f}~{int(mg)}~{int(e)}~{pair_name((m, t))}~{pol}"
                 arrays[name + "~correct"], arrays[name + "~actions"] = st.correct, st.actions
                 arrays[name + "~rewards"] = st.rewards
-            with open(out / "episodes.npz", "wb") as fh:
+            with atomic_open(out / "episodes.npz") as fh:
                 np.savez(fh, **arrays)
 
         path = self.pipe.stage("episodes", key, build, meta={"runs": len(runs)})

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from common.files import atomic_write_bytes
 from experiments.executors import WorkerLostError
 from experiments.run.config import ExperimentConfig
 from experiments.run.protocol import (
@@ -71,7 +72,7 @@ def _episodes_job(args: tuple) -> EpisodeStats:
 
 def _write_files(out: Path, files: dict[str, bytes]) -> None:
     for name, data in files.items():
-        (out / name).write_bytes(data)
+        atomic_write_bytes(out / name, data)
 
 
 def _nnql_job(args: tuple) -> bytes:

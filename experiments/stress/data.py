@@ -238,7 +238,7 @@ class StressData:
         shutil.rmtree(dst, ignore_errors=True)
         dst.mkdir(parents=True)
         gt = self.root / "ground_truth"
-        shutil.copyfile(gt / f"groundtruth_{src}.csv", gt / f"groundtruth_{name}.csv")
+        atomic_write_bytes(gt / f"groundtruth_{name}.csv", (gt / f"groundtruth_{src}.csv").read_bytes())
         wrong = total = 0
         for f in tqdm(
             data.frames, desc=f"labels {name}", unit="img", disable=not self.progress, leave=False, file=sys.stderr
@@ -267,7 +267,7 @@ class StressData:
             shutil.rmtree(dst, ignore_errors=True)
             dst.mkdir(parents=True)
             gt = self.root / "ground_truth"
-            shutil.copyfile(gt / f"groundtruth_{src}.csv", gt / f"groundtruth_{name}.csv")
+            atomic_write_bytes(gt / f"groundtruth_{name}.csv", (gt / f"groundtruth_{src}.csv").read_bytes())
             season = self.world().session(src).season
             n = max(1, self.executor.workers if self.executor is not None else self.workers)
             for k in range(n):  # interleaved chunks: equal work per process (the sums do not depend on n)
