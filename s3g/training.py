@@ -51,7 +51,11 @@ _BASELINES = {"knn": KNNClassifier, "nbnn": NBNNClassifier}
 #: Top-level keys of ``config.json``: those :func:`save_model` writes, then the ``extra`` keys it accepts.
 _CONFIG_KEYS = frozenset({"format", "method", "model", "grid", "weights_file", "weights_sha256", "versions"})
 EXTRA_KEYS = frozenset({"merge", "seed", "train", "hyperparameters", "result", "best_epoch", "history", "default_env"})
-_PARAM_KEYS = {"knn": {"num_classes", "k"}, "nbnn": {"features", "num_classes", "temperature"}}
+_PARAM_KEYS = {
+    "gcn": set(GCNConfig.__dataclass_fields__),
+    "knn": {"num_classes", "k"},
+    "nbnn": {"features", "num_classes", "temperature"},
+}
 
 
 @dataclass(frozen=True)
@@ -306,7 +310,6 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
         method, params = cfg["method"], cfg["model"]
         if not isinstance(params, dict) or not isinstance(cfg.get("grid", {}), dict):
             raise TypeError("model and grid must be objects")
-        mc = GCNConfig(**params) if method == "gcn" else None
     except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError, ValueError) as exc:
         raise ModelError(f"{cfg_path}: invalid model config ({type(exc).__name__}: {exc})") from None
     unknown = sorted(set(cfg) - _CONFIG_KEYS - EXTRA_KEYS)
@@ -314,6 +317,10 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     unknown += [f"grid.{k}" for k in sorted(set(cfg.get("grid", {})) - set(PlaceGrid.__dataclass_fields__))]
     if unknown:
         raise ModelError(f"{cfg_path}: {unknown[0]}: unknown field")
+    try:
+        mc = GCNConfig(**params) if method == "gcn" else None
+    except (TypeError, ValueError) as exc:
+        raise ModelError(f"{cfg_path}: invalid model config ({type(exc).__name__}: {exc})") from None
     if cfg.get("format") != MODEL_FORMAT or method not in ("gcn", *_BASELINES):
         raise ModelError(
             f"{cfg_path}: format {cfg.get('format')!r} method {method!r}; expected {MODEL_FORMAT}, gcn|knn|nbnn"
