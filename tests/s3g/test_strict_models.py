@@ -6,13 +6,14 @@ import json
 import numpy as np
 import pytest
 import torch
+from place_sessions import write_session
 
 from s3g.baselines import KNNClassifier, NBNNClassifier
 from s3g.classifier import Observation
 from s3g.errors import DatasetError, ModelError
 from s3g.gcn import GCN, GCNClassifier, GCNConfig
 from s3g.graph import SceneGraph
-from s3g.graph_dataset import _check_cache
+from s3g.graph_dataset import build_graph_dataset
 from s3g.places import PlaceGrid
 from s3g.planner import NNQL, NNQLConfig
 from s3g.training import load_model, save_model
@@ -187,13 +188,20 @@ def test_planner_strict(tmp_path, change, match):
 
 
 @pytest.mark.parametrize(
-    "arrays, match",
+    "change, match",
     [
-        ({"pose": np.array([[0, np.nan, 0, 0, 0, 0]])}, "pose: NaN or infinite"),
-        ({"centroid": np.array([[np.inf, 1.0]])}, "centroid: NaN or infinite"),
-        ({"colour": np.zeros(1)}, "colour: unknown field"),
+        (
+            lambda a: {"pose": np.where(np.arange(a["pose"].size).reshape(a["pose"].shape) == 1, np.nan, a["pose"])},
+            "pose: NaN or infinite",
+        ),
+        (lambda a: {"centroid": np.full_like(a["centroid"], np.inf)}, "centroid: NaN or infinite"),
+        (lambda a: {"colour": np.zeros(1)}, "colour: unknown field"),
     ],
 )
-def test_graph_cache_strict(tmp_path, arrays, match):
-    with pytest.raises(DatasetError, match=rf"c\.npz: {match}"):
-        _check_cache(arrays, tmp_path / "c.npz")
+def test_graph_cache_strict(tmp_path, change, match):
+    write_session(tmp_path, "EX", 2)
+    ds = build_graph_dataset(tmp_path, "EX", progress=False)
+    assert ds.cache_path is not None and len(ds) == 6
+    _rewrite(ds.cache_path, **change({k: v for k, v in np.load(ds.cache_path).items()}))
+    with pytest.raises(DatasetError, match=rf"{ds.cache_path.name}: {match}"):
+        build_graph_dataset(tmp_path, "EX", progress=False)
