@@ -38,6 +38,7 @@ from common.source_hash import source_digest
 from s3g.datasets import load_session
 from s3g.encodings import predefined_regions
 from s3g.errors import DatasetError
+from s3g.file_checks import reject_non_finite, reject_unknown
 from s3g.graph import SceneGraph, build_scene_graph
 from s3g.label_io import read_label_png
 from s3g.places import PlaceGrid
@@ -224,12 +225,9 @@ _CACHE_KEYS = frozenset(
 
 def _check_cache(arrays: dict[str, np.ndarray], path: Path) -> None:
     """Raise DatasetError naming ``path`` for an unknown array or a non-finite float in the cache."""
-    unknown = sorted(set(arrays) - _CACHE_KEYS)
-    if unknown:
-        raise DatasetError(f"{path}: {unknown[0]}: unknown field in graph cache; delete it to rebuild")
-    for name, a in arrays.items():
-        if a.dtype.kind == "f" and not np.isfinite(a).all():
-            raise DatasetError(f"{path}: {name}: NaN or infinite values in graph cache; delete it to rebuild")
+    why = " in graph cache; delete it to rebuild"
+    reject_unknown(arrays, _CACHE_KEYS, path, error=DatasetError)
+    reject_non_finite(arrays, path, error=DatasetError, what=why)
 
 
 def _write_atomic(path: Path, arrays: dict[str, np.ndarray]) -> None:

@@ -86,6 +86,7 @@ from tqdm import tqdm
 
 from common.files import atomic_open
 from s3g.errors import ModelError
+from s3g.file_checks import loads_finite, reject_non_finite, reject_unknown
 from s3g.state_memory import StateMemory
 
 __all__ = ["NNQLConfig", "NNQL", "FixedStep", "RandomStep"]
@@ -345,22 +346,14 @@ class NNQL:
             raise ModelError(f"{path}: NNQL planner file not found")
         try:
             with np.load(path, allow_pickle=False) as z:
-                unknown = sorted(set(z.files) - {"meta", "x", "action", "q", "visits", "step"})
-                if unknown:
-                    raise ModelError(f"{path}: {unknown[0]}: unknown field")
-                meta = json.loads(str(z["meta"]), parse_constant=_reject_constant)
-                if not isinstance(meta, dict):
-                    raise ModelError(f"{path}: meta: expected an object, got {type(meta).__name__}")
+                reject_unknown(z.files, ("meta", "x", "action", "q", "visits", "step"), path)
+                meta = loads_finite(str(z["meta"]))
+                reject_unknown(meta, ("format", "state_dim", "num_actions", "config"), path, "meta.")
                 if meta.get("format") not in _READS:
                     raise ModelError(f"{path}: format {meta.get('format')!r}, expected one of {_READS}")
-                unknown = sorted(set(meta) - {"format", "state_dim", "num_actions", "config"})
-                if unknown:
-                    raise ModelError(f"{path}: meta.{unknown[0]}: unknown field")
                 planner = cls(meta["state_dim"], meta["num_actions"], NNQLConfig(**meta["config"]))
                 x, act, q, visits = z["x"], z["action"], z["q"], z["visits"]
-                for name, a in (("x", x), ("q", q), ("visits", visits)):
-                    if a.dtype.kind in "fc" and not np.isfinite(a).all():
-                        raise ModelError(f"{path}: {name}: NaN or infinite values; the planner is corrupt, train it again")
+                reject_non_finite({"x": x, "q": q, "visits": visits}, path, what="; the planner is corrupt")
                 step = z["step"] if "step" in z.files else np.zeros(len(act), np.int64)
                 if x.ndim != 2 or x.shape[1] != planner.state_dim:
                     raise ModelError(f"{path}: field x has shape {x.shape}, expected (n, {planner.state_dim})")
@@ -371,14 +364,9 @@ class NNQL:
                     mem.set_all(x[sel], act[sel], q[sel], visits[sel])
         except ModelError:
             raise
-        except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as exc:
+        except (OSError, ValueError, KeyError, TypeError, AttributeError, EOFError, zipfile.BadZipFile) as exc:
             raise ModelError(f"{path}: not a valid NNQL planner file ({type(exc).__name__}: {exc})") from None
         return planner
-
-
-def _reject_constant(name: str):
-    """``json.loads`` hook for planner metadata: NaN and Infinity are never valid there."""
-    raise ValueError(f"meta: non-finite number {name}")
 
 
 class FixedStep:

@@ -40,6 +40,7 @@ from common.files import atomic_write_bytes, atomic_write_json
 from s3g.baselines import KNNClassifier, NBNNClassifier
 from s3g.classifier import as_observations
 from s3g.errors import ModelError
+from s3g.file_checks import loads_finite, reject_non_finite, reject_unknown
 from s3g.gcn import GCN, GCNClassifier, GCNConfig, collate
 from s3g.places import PlaceGrid
 
@@ -51,6 +52,7 @@ _BASELINES = {"knn": KNNClassifier, "nbnn": NBNNClassifier}
 #: Top-level keys of ``config.json``: those :func:`save_model` writes, then the ``extra`` keys it accepts.
 _CONFIG_KEYS = frozenset({"format", "method", "model", "grid", "weights_file", "weights_sha256", "versions"})
 EXTRA_KEYS = frozenset({"merge", "seed", "train", "hyperparameters", "result", "best_epoch", "history", "default_env"})
+_CORRUPT = "; the model is corrupt, train it again"
 _PARAM_KEYS = {
     "gcn": set(GCNConfig.__dataclass_fields__),
     "knn": {"num_classes", "k"},
@@ -306,17 +308,15 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     if not cfg_path.is_file():
         raise ModelError(f"{cfg_path}: model file not found")
     try:
-        cfg = json.loads(cfg_path.read_text(), parse_constant=_no_constant, parse_float=_finite_float)
+        cfg = loads_finite(cfg_path.read_text())
         method, params = cfg["method"], cfg["model"]
         if not isinstance(params, dict) or not isinstance(cfg.get("grid", {}), dict):
             raise TypeError("model and grid must be objects")
     except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError, ValueError) as exc:
         raise ModelError(f"{cfg_path}: invalid model config ({type(exc).__name__}: {exc})") from None
-    unknown = sorted(set(cfg) - _CONFIG_KEYS - EXTRA_KEYS)
-    unknown += [f"model.{k}" for k in sorted(set(params) - _PARAM_KEYS.get(method, set(params)))]
-    unknown += [f"grid.{k}" for k in sorted(set(cfg.get("grid", {})) - set(PlaceGrid.__dataclass_fields__))]
-    if unknown:
-        raise ModelError(f"{cfg_path}: {unknown[0]}: unknown field")
+    reject_unknown(cfg, _CONFIG_KEYS | EXTRA_KEYS, cfg_path)
+    reject_unknown(params, _PARAM_KEYS.get(method, params), cfg_path, "model.")
+    reject_unknown(cfg.get("grid", {}), PlaceGrid.__dataclass_fields__, cfg_path, "grid.")
     try:
         mc = GCNConfig(**params) if method == "gcn" else None
     except (TypeError, ValueError) as exc:
@@ -336,7 +336,7 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
         try:
             with np.load(io.BytesIO(data), allow_pickle=False) as z:
                 arrays = {k: z[k] for k in z.files}
-            _check_finite(arrays, w_path)
+            reject_non_finite(arrays, w_path, what=_CORRUPT)
             clf = _BASELINES[method].from_state(params, arrays)
         except ModelError:
             raise
@@ -347,7 +347,7 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
             state = torch.load(io.BytesIO(data), weights_only=True)
         except Exception as exc:  # torch raises many types for corrupt pickles/zips
             raise ModelError(f"{w_path}: unreadable weights ({type(exc).__name__}: {str(exc)[:120]})") from None
-        _check_finite(state, w_path)
+        reject_non_finite(state if isinstance(state, dict) else {}, w_path, what=_CORRUPT)
         model = GCN(mc, generator=torch.Generator())  # init is overwritten; keep the global RNG untouched
         try:
             model.load_state_dict(state, strict=True)
@@ -358,30 +358,3 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     if grid.num_classes != clf.num_classes:
         raise ModelError(f"{cfg_path}: grid has {grid.num_classes} cells but the model has {clf.num_classes} classes")
     return clf, grid, cfg
-
-
-def _no_constant(name: str):
-    """``json.loads`` hook: NaN and Infinity are not JSON and never valid in a model config."""
-    raise ValueError(f"non-finite number {name}")
-
-
-def _finite_float(text: str) -> float:
-    """``json.loads`` hook: a number too large for a float (``1e999``) is as invalid as Infinity."""
-    v = float(text)
-    if not np.isfinite(v):
-        raise ValueError(f"non-finite number {text}")
-    return v
-
-
-def _check_finite(arrays, path: Path) -> None:
-    """Raise ModelError naming ``path`` and the first array or tensor that holds NaN or infinity."""
-    if not isinstance(arrays, dict):
-        return  # not a state dict: load_state_dict names what is wrong
-    for name, a in arrays.items():
-        if isinstance(a, torch.Tensor):
-            bad = (a.is_floating_point() or a.is_complex()) and not bool(torch.isfinite(a).all())
-        else:
-            a = np.asarray(a)
-            bad = a.dtype.kind in "fc" and not bool(np.isfinite(a).all())
-        if bad:
-            raise ModelError(f"{path}: {name}: NaN or infinite weights; the model is corrupt, train it again")

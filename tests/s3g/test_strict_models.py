@@ -57,24 +57,20 @@ def _baseline(tmp_path, method):
     return save_model(tmp_path / method, clf, GRID, {"merge": True})
 
 
-def _first_float(state):
-    return next(k for k, v in state.items() if v.is_floating_point())
+@pytest.mark.parametrize("which, value", [(0, float("nan")), (-1, float("inf")), (-1, float("-inf"))])
+def test_gcn_with_non_finite_weights_is_refused(tmp_path, which, value):
+    names = []
 
+    def edit(state):
+        names.append([k for k, v in state.items() if v.is_floating_point()][which])
+        state[names[0]].view(-1)[-1] = value
 
-@pytest.mark.parametrize(
-    "edit, what",
-    [
-        (lambda s: s[_first_float(s)].view(-1).__setitem__(0, float("nan")), "NaN or infinite weights"),
-        (lambda s: s[list(s)[-1]].view(-1).__setitem__(-1, float("inf")), "NaN or infinite weights"),
-        (lambda s: s[list(s)[-1]].view(-1).__setitem__(-1, float("-inf")), "NaN or infinite weights"),
-    ],
-)
-def test_gcn_with_non_finite_weights_is_refused(tmp_path, edit, what):
     d = _gcn(tmp_path, edit)
     with pytest.raises(ModelError) as exc:
         load_model(d)
-    msg = str(exc.value)
-    assert msg.startswith(str(d / "model.pt")) and what in msg and "\n" not in msg
+    assert (
+        str(exc.value) == f"{d / 'model.pt'}: {names[0]}: NaN or infinite values; the model is corrupt, train it again"
+    )
 
 
 def test_clean_gcn_loads(tmp_path):
