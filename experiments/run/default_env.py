@@ -160,6 +160,26 @@ def _build_model(spec: DefaultSpec, data: Path, graphs: Path, out: Path, progres
 _TABLE_KEYS = frozenset({"s", "place", "scores", "route_s", "route_place", "num_classes"})
 
 
+def _read_tables(path: Path) -> tuple[ViewTable, RouteMap] | None:
+    """The cached tables at ``path``, or None (deleting the file) when missing or damaged.
+
+    Damaged: unreadable, an unknown or missing array, or a NaN or infinite along-track distance or score.
+    """
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            if set(z.files) != _TABLE_KEYS or not all(np.isfinite(z[k]).all() for k in ("s", "scores", "route_s")):
+                raise ValueError("unknown fields or non-finite values")
+            return (
+                ViewTable(z["s"], z["place"], z["scores"]),
+                RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])),
+            )
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
+        path.unlink(missing_ok=True)  # a damaged cache entry is rebuilt, not fatal
+        return None
+
+
 def default_tables(
     map_session: str = "WI",
     test_session: str = "SP",
@@ -178,17 +198,9 @@ def default_tables(
             raise ValueError(f"s3g/ActiveLocalization-v0: session {name!r} not in the default's {spec.sessions}")
     cache = Path(cache_dir) if cache_dir is not None else default_cache_dir(spec)
     tables = cache / "tables" / f"{map_session}-{test_session}.npz"
-    if tables.is_file():
-        try:
-            with np.load(tables, allow_pickle=False) as z:
-                if set(z.files) != _TABLE_KEYS or not all(np.isfinite(z[k]).all() for k in ("s", "scores", "route_s")):
-                    raise ValueError("unknown fields or non-finite values")  # damaged: rebuilt below
-                return (
-                    ViewTable(z["s"], z["place"], z["scores"]),
-                    RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])),
-                )
-        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
-            tables.unlink(missing_ok=True)  # a damaged cache entry is rebuilt, not fatal
+    cached = _read_tables(tables)
+    if cached is not None:
+        return cached
     from s3g.env_data import tables_from_dataset
 
     world = _atomic_dir(cache / "world", lambda out: _build_world(spec, out))
