@@ -38,6 +38,7 @@ from common.source_hash import source_digest
 from s3g.datasets import load_session
 from s3g.encodings import predefined_regions
 from s3g.errors import DatasetError
+from s3g.file_checks import reject_non_finite, reject_unknown
 from s3g.graph import SceneGraph, build_scene_graph
 from s3g.label_io import read_label_png
 from s3g.places import PlaceGrid
@@ -217,6 +218,18 @@ def _unpack(z: dict[str, np.ndarray]) -> list[GraphItem]:
     return items
 
 
+_CACHE_KEYS = frozenset(
+    {"utime", "pose", "regions", "size", "n_nodes", "n_edges", "centroid", "edge_index", "edge_attr", *_NODE_FIELDS}
+)
+
+
+def _check_cache(arrays: dict[str, np.ndarray], path: Path) -> None:
+    """Raise DatasetError naming ``path`` for an unknown array or a non-finite float in the cache."""
+    why = " in graph cache; delete it to rebuild"
+    reject_unknown(arrays, _CACHE_KEYS, path, error=DatasetError)
+    reject_non_finite(arrays, path, error=DatasetError, what=why)
+
+
 def _write_atomic(path: Path, arrays: dict[str, np.ndarray]) -> None:
     with atomic_open(path) as fh:
         np.savez(fh, **arrays)
@@ -262,6 +275,7 @@ def build_graph_dataset(
             try:
                 with np.load(path, allow_pickle=False) as z:
                     arrays = {k: z[k] for k in z.files}  # each z[k] re-reads the file: read once
+                _check_cache(arrays, path)
                 return GraphDataset(session, merge, tuple(_unpack(arrays)), path)
             except (OSError, KeyError, ValueError) as exc:
                 raise DatasetError(f"{path}: corrupt graph cache ({exc}); delete it to rebuild") from None

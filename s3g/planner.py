@@ -76,6 +76,7 @@ import numpy as np
 from common.files import atomic_open
 from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 from s3g.errors import ModelError
+from s3g.file_checks import loads_finite, reject_non_finite, reject_unknown
 from s3g.state_memory import StateMemory
 
 __all__ = ["NNQLConfig", "NNQL", "NNQL_PRESETS", "FixedStep", "RandomStep"]
@@ -351,11 +352,14 @@ class NNQL:
             raise ModelError(f"{path}: NNQL planner file not found")
         try:
             with np.load(path, allow_pickle=False) as z:
-                meta = json.loads(str(z["meta"]))
+                reject_unknown(z.files, ("meta", "x", "action", "q", "visits", "step"), path)
+                meta = loads_finite(str(z["meta"]))
+                reject_unknown(meta, ("format", "state_dim", "num_actions", "config"), path, "meta.")
                 if meta.get("format") not in _READS:
                     raise ModelError(f"{path}: format {meta.get('format')!r}, expected one of {_READS}")
                 planner = cls(meta["state_dim"], meta["num_actions"], NNQLConfig(**meta["config"]))
                 x, act, q, visits = z["x"], z["action"], z["q"], z["visits"]
+                reject_non_finite({"x": x, "q": q, "visits": visits}, path, what="; the planner is corrupt")
                 step = z["step"] if "step" in z.files else np.zeros(len(act), np.int64)
                 if x.ndim != 2 or x.shape[1] != planner.state_dim:
                     raise ModelError(f"{path}: field x has shape {x.shape}, expected (n, {planner.state_dim})")
@@ -368,7 +372,7 @@ class NNQL:
                     mem.set_all(x[sel], act[sel], q[sel], visits[sel])
         except ModelError:
             raise
-        except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as exc:
+        except (OSError, ValueError, KeyError, TypeError, AttributeError, EOFError, zipfile.BadZipFile) as exc:
             raise ModelError(f"{path}: not a valid NNQL planner file ({type(exc).__name__}: {exc})") from None
         return planner
 

@@ -40,6 +40,7 @@ from common.progress import progress_bar as tqdm  # the one bar helper: sparse o
 from s3g.baselines import KNNClassifier, NBNNClassifier
 from s3g.classifier import as_observations
 from s3g.errors import ModelError
+from s3g.file_checks import loads_finite, reject_non_finite, reject_unknown
 from s3g.gcn import GCN, GCNClassifier, GCNConfig, collate
 from s3g.places import PlaceGrid
 
@@ -48,6 +49,15 @@ __all__ = ["TrainConfig", "TrainResult", "split_holdout", "train_gcn", "save_mod
 MODEL_FORMAT = 1
 WEIGHTS_NAME, MAP_NAME, CONFIG_NAME = "model.pt", "map.npz", "config.json"
 _BASELINES = {"knn": KNNClassifier, "nbnn": NBNNClassifier}
+#: Top-level keys of ``config.json``: those :func:`save_model` writes, then the ``extra`` keys it accepts.
+_CONFIG_KEYS = frozenset({"format", "method", "model", "grid", "weights_file", "weights_sha256", "versions"})
+EXTRA_KEYS = frozenset({"merge", "seed", "train", "hyperparameters", "result", "best_epoch", "history", "default_env"})
+_CORRUPT = "; the model is corrupt, train it again"
+_PARAM_KEYS = {
+    "gcn": set(GCNConfig.__dataclass_fields__),
+    "knn": {"num_classes", "k"},
+    "nbnn": {"features", "num_classes", "temperature"},
+}
 
 
 @dataclass(frozen=True)
@@ -256,6 +266,9 @@ def save_model(out_dir: str | Path, classifier, grid: PlaceGrid, extra: dict | N
         grid: the place grid that defines its classes.
         extra: more JSON-ready config (merge, hyperparameters, seed, stats...).
     """
+    unknown = sorted(set(extra or {}) - EXTRA_KEYS)
+    if unknown:
+        raise ValueError(f"save_model: extra: {unknown[0]}: unknown key (expected one of {sorted(EXTRA_KEYS)})")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     buf = io.BytesIO()
@@ -295,10 +308,18 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     if not cfg_path.is_file():
         raise ModelError(f"{cfg_path}: model file not found")
     try:
-        cfg = json.loads(cfg_path.read_text())
+        cfg = loads_finite(cfg_path.read_text())
         method, params = cfg["method"], cfg["model"]
-        mc = GCNConfig(**params) if method == "gcn" else None
+        if not isinstance(params, dict) or not isinstance(cfg.get("grid", {}), dict):
+            raise TypeError("model and grid must be objects")
     except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError, ValueError) as exc:
+        raise ModelError(f"{cfg_path}: invalid model config ({type(exc).__name__}: {exc})") from None
+    reject_unknown(cfg, _CONFIG_KEYS | EXTRA_KEYS, cfg_path)
+    reject_unknown(params, _PARAM_KEYS.get(method, params), cfg_path, "model.")
+    reject_unknown(cfg.get("grid", {}), PlaceGrid.__dataclass_fields__, cfg_path, "grid.")
+    try:
+        mc = GCNConfig(**params) if method == "gcn" else None
+    except (TypeError, ValueError) as exc:
         raise ModelError(f"{cfg_path}: invalid model config ({type(exc).__name__}: {exc})") from None
     if cfg.get("format") != MODEL_FORMAT or method not in ("gcn", *_BASELINES):
         raise ModelError(
@@ -314,7 +335,11 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
     if method != "gcn":
         try:
             with np.load(io.BytesIO(data), allow_pickle=False) as z:
-                clf = _BASELINES[method].from_state(params, {k: z[k] for k in z.files})
+                arrays = {k: z[k] for k in z.files}
+            reject_non_finite(arrays, w_path, what=_CORRUPT)
+            clf = _BASELINES[method].from_state(params, arrays)
+        except ModelError:
+            raise
         except (OSError, KeyError, TypeError, ValueError) as exc:
             raise ModelError(f"{w_path}: map does not load or fit {cfg_path} ({type(exc).__name__}: {exc})") from None
     else:
@@ -322,6 +347,7 @@ def load_model(model_dir: str | Path) -> tuple[GCNClassifier | KNNClassifier | N
             state = torch.load(io.BytesIO(data), weights_only=True)
         except Exception as exc:  # torch raises many types for corrupt pickles/zips
             raise ModelError(f"{w_path}: unreadable weights ({type(exc).__name__}: {str(exc)[:120]})") from None
+        reject_non_finite(state if isinstance(state, dict) else {}, w_path, what=_CORRUPT)
         model = GCN(mc, generator=torch.Generator())  # init is overwritten; keep the global RNG untouched
         try:
             model.load_state_dict(state, strict=True)
