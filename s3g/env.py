@@ -172,6 +172,7 @@ class ActiveLocalizationEnv(gym.Env):
         self._pos = 0.0
         self._frame = 0
         self._t = 0
+        self._started = False  # no episode until reset(): the particles are not initialised
 
     def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:
         belief = self.filter.belief()
@@ -209,6 +210,7 @@ class ActiveLocalizationEnv(gym.Env):
         self._frame = start
         self._pos = float(self.table.along_m[start])
         self._t = 0
+        self._started = True
         self.filter.reset(rng)
         self.filter.update(self._meas[start])
         self.filter.maybe_resample(rng)
@@ -216,6 +218,8 @@ class ActiveLocalizationEnv(gym.Env):
 
     def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Move ``action + 1`` units forward and measure the view there."""
+        if not self._started:
+            raise RuntimeError("step: no episode yet; call reset() before step()")
         if not self.action_space.contains(action):
             raise ValueError(f"step: action {action!r} not in {self.action_space}")
         if self._t >= self.horizon:

@@ -294,3 +294,12 @@ def test_env_config_equals_keywords_and_keywords_override_it():
     assert mixed.config == EnvConfig(horizon=6) and mixed.horizon == 6
     with pytest.raises(ValueError, match=r"EnvConfig\.step_m"):
         EnvConfig(step_m=0.0)
+
+
+def test_step_before_reset_is_a_clear_error():
+    table, route = _tables()
+    env = ActiveLocalizationEnv(table, route)
+    with pytest.raises(RuntimeError, match=r"call reset\(\) before step\(\)"):
+        env.step(0)
+    env.reset(seed=0)
+    env.step(0)  # fine once an episode exists
