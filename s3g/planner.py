@@ -57,11 +57,9 @@ defaults are the paper's method):
 Measured comparisons with the passive steps, the belief-feature planners and the
 oracles: ``benchmarks/bench_planning.py`` (and ``benchmarks/bench_active.py``).
 
-The nearest neighbours are exact (:class:`s3g.state_memory.StateMemory`): states
-are grouped by their argmax class and groups are read in order of a lower bound
-on their distance, so a decision reads a few hundred rows instead of all 100,000
-(a scipy cKDTree degrades to brute force in that many dimensions; see
-benchmarks/bench_active.py).
+The nearest neighbours are exact (:class:`s3g.state_memory.StateMemory`): states are grouped by
+their argmax class and groups are read in order of a lower bound on their distance, so a decision
+reads a few hundred rows instead of all 100,000 (see benchmarks/bench_active.py).
 """
 
 from __future__ import annotations
