@@ -45,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from s3g import arith
+from s3g import arith, codec_context
 from s3g.codec_models import MAX_NODES, Models, edge_bit_context, implied_edge_bits, topo_context
 from s3g.errors import CodecError
 from s3g.graph import SceneGraph
@@ -53,7 +53,9 @@ from s3g.graph import SceneGraph
 __all__ = ["GraphDescriptor", "BitCosts", "encode", "decode", "bit_costs", "MAX_NODES"]
 
 MAGIC = 0xB3
-VERSION = 1
+#: Container version written by :func:`encode`; 1 (the hand-set coder) stays decodable.
+VERSION = 2
+VERSIONS = (1, 2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -273,15 +275,28 @@ def _read_varint(data: bytes, pos: int) -> tuple[int, int]:
     raise CodecError("corrupt descriptor: size field longer than 5 bytes")
 
 
-def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None) -> bytes:
+def _check_version(version: int) -> int:
+    if version not in VERSIONS:
+        raise CodecError(f"codec_version must be one of {VERSIONS}, got {version!r}")
+    return int(version)
+
+
+def _run_walk(version: int, coder, strict: bool, d: GraphDescriptor | None, tally: dict | None) -> tuple:
+    if version == 1:
+        return _walk(coder, strict, d, tally)
+    return codec_context.walk(coder, codec_context.ContextModels(), strict, d, tally)
+
+
+def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None, version: int = VERSION) -> bytes:
+    version = _check_version(version)
     d = GraphDescriptor.from_graph(graph)
     _validate(d)
     strict = _is_strict(d)
     enc = arith.Encoder()
-    _walk(enc, strict, d, tally)
+    _run_walk(version, enc, strict, d, tally)
     payload = enc.finish()
     body = (
-        bytes([MAGIC, (VERSION << 1) | int(strict)])
+        bytes([MAGIC, (version << 1) | int(strict)])
         + _varint(d.width)
         + _varint(d.height)
         + _varint(len(payload))
@@ -290,14 +305,16 @@ def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None) -> bytes:
     return body + struct.pack(">I", zlib.crc32(body))
 
 
-def encode(graph: SceneGraph | GraphDescriptor) -> bytes:
+def encode(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION) -> bytes:
     """Encode the descriptor of ``graph`` to bytes; :func:`decode` inverts it exactly.
+
+    ``codec_version`` 2 (default) is the context-model coder, 1 the hand-set one.
 
     Raises:
         CodecError: an invalid descriptor (codes out of range, unsorted edges,
             more than ``MAX_NODES`` nodes).
     """
-    return _encode(graph, None)
+    return _encode(graph, None, codec_version)
 
 
 def decode(data: bytes) -> GraphDescriptor:
@@ -312,7 +329,7 @@ def decode(data: bytes) -> GraphDescriptor:
         raise CodecError(f"truncated descriptor: {len(data)} bytes")
     if data[0] != MAGIC:
         raise CodecError(f"not a scene-graph descriptor (first byte 0x{data[0]:02x})")
-    if data[1] >> 1 != VERSION or data[1] > 3:
+    if data[1] >> 1 not in VERSIONS or data[1] > 2 * max(VERSIONS) + 1:
         raise CodecError(f"unsupported descriptor version byte 0x{data[1]:02x}")
     strict = bool(data[1] & 1)
     width, pos = _read_varint(data, 2)
@@ -324,7 +341,7 @@ def decode(data: bytes) -> GraphDescriptor:
         raise CodecError("corrupt descriptor: CRC-32 mismatch")
     if width < 1 or height < 1:
         raise CodecError(f"corrupt descriptor: image size {width}x{height}")
-    codes, edges, attrs = _walk(arith.Decoder(data[pos : pos + length]), strict, None, None)
+    codes, edges, attrs = _run_walk(data[1] >> 1, arith.Decoder(data[pos : pos + length]), strict, None, None)
     return GraphDescriptor(
         width=width,
         height=height,
@@ -334,10 +351,10 @@ def decode(data: bytes) -> GraphDescriptor:
     )
 
 
-def bit_costs(graph: SceneGraph | GraphDescriptor) -> BitCosts:
-    """Fixed-width and entropy-coded bits of ``graph``'s descriptor, by part."""
+def bit_costs(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION) -> BitCosts:
+    """Fixed-width and entropy-coded bits of ``graph``'s descriptor, by part, under ``codec_version``."""
     tally = {"nodes": 0.0, "topology": 0.0, "edges": 0.0}
-    data = _encode(graph, tally)
+    data = _encode(graph, tally, codec_version)
     _, pos = _read_varint(data, 2)
     _, pos = _read_varint(data, pos)
     length, _ = _read_varint(data, pos)

@@ -148,9 +148,9 @@ def test_bit_costs_hand_checked(frame_train_ids) -> None:
     img[10:] = 0
     g = build_scene_graph(img)  # sky (medium range) above road (short): same grid column
     assert g.code.tolist() == [4, 120]  # rows 0 and 1 (road cy = 36.5), column 1
-    c = bit_costs(g)
+    c = bit_costs(g, codec_version=1)
     assert (c.fixed_nodes, c.fixed_topology, c.fixed_edges) == (16, 1, 3)
-    # "larger" and "above" are implied by range and row; "left of" costs 1 bit (1:1 prior).
+    # "larger" and "above" are implied by range and row; "left of" costs 1 bit (v1's 1:1 prior).
     assert c.entropy_edges == pytest.approx(1.0)
     g = build_scene_graph(frame_train_ids)
     c = bit_costs(g)

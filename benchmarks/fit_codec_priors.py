@@ -1,0 +1,140 @@
+"""Fit the version-2 codec's prior count tables and write ``s3g/codec_priors.py``.
+
+Fitting data: merged S2Gs (``build_scene_graph(labels, merge=True)``) of every
+rendered frame of ``campus-small`` worlds with seeds ``FIT_SEEDS`` (never used
+by the evaluation: ``benchmarks/bench_graph.py`` evaluates on another seed
+and on the real Cityscapes frame), all five sessions,
+a frame every 10 m, rendered at 404x308 with the default camera. The events are
+collected by running the codec's own walk with :class:`s3g.codec_context.Recorder`,
+plus merged S2Gs of ``STREET_IMAGES`` procedural street scenes of
+``bench_graph.street_labels`` drawn from seed ``STREET_SEED`` (the benchmark
+draws its own from seed 0), which look more like Cityscapes than the renders do.
+The tables count exactly the (table, context, symbol) triples the coder sees.
+Rendering is deterministic, so the tables are reproducible; ``--data`` reuses
+datasets already rendered with these settings.
+
+Usage: ``.venv/bin/python benchmarks/fit_codec_priors.py [--data D1 D2 D3] [--work DIR]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+FIT_SEEDS = (101, 202, 303)
+STREET_SEED = 4242
+STREET_IMAGES = 300
+SIZE = "404x308"
+STEP = "10"
+OUT = Path(__file__).resolve().parents[1] / "s3g" / "codec_priors.py"
+
+
+def render_world(seed: int, work: Path) -> Path:
+    """Generate the campus-small world ``seed`` and render all its sessions under ``work``."""
+    import worlds
+    from experiments.cli import main
+
+    base = work / f"fit{seed}"
+    base.mkdir(parents=True, exist_ok=True)
+    (base / "world.json").write_text(
+        worlds.generate_world(worlds.WorldConfig.preset("campus-small"), seed=seed).to_json()
+    )
+    argv = ["render", "--world", str(base / "world.json"), "--out", str(base / "DATA"), "--size", SIZE]
+    if main(argv + ["--step", STEP, "--workers", "1", "--no-progress"]) != 0:
+        raise SystemExit(f"rendering world {seed} failed")
+    return base / "DATA"
+
+
+def session_graphs(root: Path) -> list:
+    """Merged S2Gs of every frame of every session under ``root`` (sessions sorted)."""
+    from s3g.graph_dataset import build_graph_dataset
+
+    sessions = sorted(p.name for p in (root / "images").iterdir() if p.is_dir())
+    return [it.graph for s in sessions for it in build_graph_dataset(root, s, use_cache=False, progress=False)]
+
+
+def street_graphs(n: int = STREET_IMAGES) -> list:
+    """Merged S2Gs of ``n`` procedural street scenes from ``STREET_SEED``."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from bench_graph import street_labels
+
+    from common.seeds import factor_rng
+    from s3g.graph import build_scene_graph
+
+    return [build_scene_graph(street_labels(factor_rng(STREET_SEED, i))) for i in range(n)]
+
+
+def fit(graphs: list) -> dict[str, np.ndarray]:
+    """Raw count tables of the codec's events over ``graphs``."""
+    from s3g import codec_context
+    from s3g.codec import GraphDescriptor, _is_strict
+
+    rec = codec_context.Recorder()
+    for g in graphs:
+        d = GraphDescriptor.from_graph(g)
+        codec_context.walk(rec, rec, _is_strict(d), d, None)
+    return rec.counts()
+
+
+def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT) -> None:
+    """Write the tables as ``name: v v v ...`` lines of a text block that the module parses."""
+    body = []
+    for name, table in counts.items():
+        words = [f"{name}:"] + [str(v) for v in table.reshape(-1).tolist()]
+        line = ""
+        for w in words:
+            if len(line) + len(w) > 100:
+                body.append(line.rstrip())
+                line = "  "
+            line += w + " "
+        body.append(line.rstrip())
+    text = f'''"""Fitted count tables of the version-2 codec (generated: do not edit).
+
+Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of {n_graphs} rendered frames of
+campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {STEP} m, {SIZE}).
+Each table is flat, C order, shaped ``s3g.codec_context.TABLES[name]`` (context..., symbol).
+Changing any number changes the byte format of codec version 2.
+"""
+
+__all__ = ["COUNTS"]
+
+_TABLES = """
+{chr(10).join(body)}
+"""
+
+
+def _parse(text: str) -> dict[str, list[int]]:
+    out: dict[str, list[int]] = {{}}
+    name = ""
+    for word in text.split():
+        if word.endswith(":"):
+            name = word[:-1]
+            out[name] = []
+        else:
+            out[name].append(int(word))
+    return out
+
+
+COUNTS: dict[str, list[int]] = _parse(_TABLES)
+'''
+    path.write_text(text)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--data", type=Path, nargs="*", help=f"datasets already rendered for seeds {FIT_SEEDS}")
+    ap.add_argument("--work", type=Path, default=None, help="folder to render into (default: a temp folder)")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        roots = args.data or [render_world(s, args.work or Path(tmp)) for s in FIT_SEEDS]
+        graphs = [g for r in roots for g in session_graphs(r)] + street_graphs()
+    write_module(fit(graphs), len(graphs))
+    print(f"fitted on {len(graphs)} graphs from {len(roots)} datasets -> {OUT}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
