@@ -53,16 +53,20 @@ TABLES: dict[str, tuple[tuple[int, ...], int, tuple[int, ...]]] = {
     "raw": ((1,), 2, ()),
 }
 _TOTAL = 4096  # initial total of a fitted model
-_BACKOFF = 4.0  # pseudo-observations of the coarser context's distribution
-_INCREMENT = 4  # adaptation per coded symbol, in prior units
+_CAP = 64.0  # a context's fitted counts weigh at most this many observations
+_BACKOFF = 8.0  # pseudo-observations of the coarser context's distribution
+_FLOOR = 0.03  # share of a uniform distribution mixed in: no symbol costs more than log2(K / _FLOOR)
+_INCREMENT = 256  # adaptation per coded symbol, in prior units (_TOTAL / _CAP * 4)
 
 
 def prior_counts(name: str, counts: np.ndarray | None = None) -> np.ndarray:
     """(*context, K) int initial counts of table ``name`` from raw fitted counts.
 
-    Each context's distribution is ``(n + a * q) / (N + a)``, with ``q`` the
-    distribution of the coarser context (``counts`` summed over the backoff axes,
-    itself add-one smoothed), scaled to a total of about ``_TOTAL`` and at least 1.
+    A context's fitted counts ``n`` (``N`` in all) are scaled down to at most
+    ``_CAP`` observations, smoothed with ``_BACKOFF`` pseudo-observations of ``q``,
+    the add-one-smoothed distribution of the coarser context (``counts`` summed
+    over the backoff axes), mixed with ``_FLOOR`` of a uniform distribution and
+    scaled to a total of about ``_TOTAL`` (each count at least 1).
     """
     shape, k, backoff = TABLES[name]
     if counts is None:
@@ -70,7 +74,10 @@ def prior_counts(name: str, counts: np.ndarray | None = None) -> np.ndarray:
     c = np.asarray(counts, dtype=np.float64).reshape(*shape, k)
     coarse = c.sum(axis=backoff, keepdims=True) if backoff else c
     q = (coarse + 1.0) / (coarse + 1.0).sum(axis=-1, keepdims=True)
+    total = c.sum(axis=-1, keepdims=True)
+    c = c * np.minimum(1.0, _CAP / np.maximum(total, 1.0))
     p = (c + _BACKOFF * q) / (c.sum(axis=-1, keepdims=True) + _BACKOFF)
+    p = (1.0 - _FLOOR) * p + _FLOOR / k
     return np.maximum(1, np.rint(p * _TOTAL)).astype(np.int64)
 
 

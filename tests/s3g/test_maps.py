@@ -1,0 +1,91 @@
+"""Shareable maps: exact round trips, bad files, classifiers and the filter on an imported map."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from s3g.baselines import KNNClassifier, NBNNClassifier
+from s3g.codec import GraphDescriptor
+from s3g.errors import CodecError
+from s3g.graph import build_scene_graph
+from s3g.graph_dataset import GraphItem
+from s3g.maps import MAP_MAGIC, decode_map, encode_map, load_map, route_map, save_map
+from s3g.places import PlaceGrid
+
+
+def _items(n: int = 30, seed: int = 0) -> list[GraphItem]:
+    rng = np.random.default_rng(seed)
+    values = np.array([10, 8, 2, 5, 0, 1, 7, 13], dtype=np.uint8)
+    out = []
+    for k in range(n):
+        img = rng.choice(values, size=(6, 8)).astype(np.uint8).repeat(4, 0).repeat(4, 1)
+        pose = np.array([k * 1.37 + 0.1, np.sin(k) * 5.0, 0.3, 0.01, 0.02, rng.uniform(-3, 3)])
+        out.append(GraphItem(1_000_000 + 250_000 * k, pose, build_scene_graph(img), np.zeros((3, 7), np.float32)))
+    return out
+
+
+def test_roundtrip_float64_is_exact(tmp_path) -> None:
+    items = _items()
+    nbytes = save_map(tmp_path / "m.s3gm", items)
+    m = load_map(tmp_path / "m.s3gm")
+    assert nbytes == (tmp_path / "m.s3gm").stat().st_size and len(m) == len(items)
+    assert m.utimes.tolist() == [it.utime for it in items]
+    poses = np.array([it.pose for it in items])
+    np.testing.assert_array_equal(m.poses[:, [0, 1, 5]], poses[:, [0, 1, 5]])  # bit-exact
+    assert not m.poses[:, 2:5].any()  # z, roll, pitch are not stored
+    for g, it in zip(m.graphs, items, strict=True):
+        assert g == GraphDescriptor.from_graph(it.graph)
+
+
+def test_float32_and_every_and_no_edges() -> None:
+    items = _items()
+    poses = np.array([it.pose for it in items])
+    data = encode_map([it.graph for it in items], [it.utime for it in items], poses, pose_precision="float32")
+    m = decode_map(data)
+    np.testing.assert_array_equal(m.poses[:, [0, 1, 5]], poses[:, [0, 1, 5]].astype(np.float32).astype(np.float64))
+    assert (
+        decode_map(encode_map(m.graphs, m.utimes, m.poses, pose_precision="float32")).poses.tolist() == m.poses.tolist()
+    )
+    full = encode_map([it.graph for it in items], [it.utime for it in items], poses)
+    bare = decode_map(encode_map([it.graph for it in items], [it.utime for it in items], poses, edges=False))
+    assert not bare.edges and all(g.num_edges == 0 for g in bare.graphs)
+    assert [g.code.tolist() for g in bare.graphs] == [it.graph.code.tolist() for it in items]
+    assert len(encode_map([it.graph for it in items], [it.utime for it in items], poses, edges=False)) < len(full)
+    # float32 poses: 12 bytes per frame less than float64.
+    assert len(full) - len(data) == 12 * len(items)
+
+
+def test_bad_files_raise_codec_error(tmp_path) -> None:
+    items = _items(5)
+    data = encode_map([it.graph for it in items], [it.utime for it in items], np.array([it.pose for it in items]))
+    with pytest.raises(CodecError, match="not an s3g map"):
+        decode_map(b"XXXX" + data[4:])
+    for cut in range(len(data)):
+        with pytest.raises(CodecError):
+            decode_map(data[:cut])
+    for pos in range(len(MAP_MAGIC), len(data)):
+        bad = bytearray(data)
+        bad[pos] ^= 0x10
+        with pytest.raises(CodecError):
+            decode_map(bytes(bad))
+    (tmp_path / "bad.s3gm").write_bytes(data[:-1])
+    with pytest.raises(CodecError, match="bad.s3gm"):
+        load_map(tmp_path / "bad.s3gm")
+    with pytest.raises(ValueError, match="do not match"):
+        encode_map([items[0].graph], [1, 2], np.zeros((1, 6)))
+
+
+def test_classifiers_and_filter_on_imported_map(tmp_path) -> None:
+    items, queries = _items(40, seed=1), _items(15, seed=2)
+    save_map(tmp_path / "m.s3gm", items)
+    m = load_map(tmp_path / "m.s3gm")
+    grid = PlaceGrid(0.0, 60.0, -6.0, 6.0, 4, 1)
+    labels = grid.classify(np.array([it.pose[:2] for it in items]))
+    np.testing.assert_array_equal(grid.classify(m.poses[:, :2]), labels)
+    for make in (lambda obs: KNNClassifier.fit(obs, labels, 4, k=3), lambda obs: NBNNClassifier.fit(obs, labels, 4)):
+        np.testing.assert_array_equal(make(list(m)).predict_scores(queries), make(items).predict_scores(queries))
+    route = route_map(m, labels, 4)
+    steps = np.hypot(*np.diff(np.array([it.pose[:2] for it in items]), axis=0).T)
+    assert route.length == pytest.approx(steps.sum())
+    np.testing.assert_array_equal(route.place_at(route.along_m), labels)
