@@ -6,7 +6,12 @@ Prints, single-threaded (``cv2.setNumThreads(1)``):
 - the same-run floor: one ``cv2.connectedComponents`` pass (4-connectivity, no
   stats) over a binary mask of the image (its "building" category);
 - the ratio of each to the floor (target <= 5x, stretch 3x);
-- bits per S2G of the codec (fixed-width and entropy-coded, by part).
+- bits per S2G of the codec (fixed-width and entropy-coded, by part);
+- all-in bits per node (nodes + topology + edge codes, ideal code length) of merged
+  S2Gs, codec version 1 -> 2, on the synthetic images, the real frame and a rendered
+  campus-small world of seed ``HELD_OUT_SEED`` (sessions WI and SU, a frame every
+  10 m, 404x308), a seed the version-2 priors never saw
+  (``benchmarks/fit_codec_priors.py`` fits on seeds 101, 202, 303 and street seed 4242).
 
 Images: ``--images`` synthetic street scenes (sky, skyline of buildings, trees,
 poles with signs and lights, road and sidewalks, cars, people, terrain, a void
@@ -15,7 +20,7 @@ plus the bundled real Cityscapes frame upscaled to 616×808 with nearest
 neighbour. Timings are medians over ``--repeats`` per image; the machine is
 shared, so expect noise.
 
-Usage: ``.venv/bin/python benchmarks/bench_graph.py [--images 20] [--repeats 15]``
+Usage: ``.venv/bin/python benchmarks/bench_graph.py [--images 20] [--repeats 15] [--world-data DIR]``
 """
 
 from __future__ import annotations
@@ -34,6 +39,7 @@ from s3g.label_io import read_label_png
 from s3g.labels import to_categories
 
 H, W = 616, 808
+HELD_OUT_SEED = 0
 FRAME = Path(__file__).resolve().parents[1] / "tests/data/frankfurt_000000_000294_gtFine_labelTrainIds.png"
 SKY, BUILDING, ROAD, SIDEWALK, VEG, POLE, LIGHT, SIGN, CAR, PERSON, TERRAIN, FENCE = (
     10,
@@ -109,16 +115,60 @@ def _median_ms(fn, repeats: int) -> float:
     return 1e3 * float(np.median(times))
 
 
+def held_out_graphs(data: Path | None) -> list:
+    """Merged S2Gs of the held-out world (rendered into a temp folder unless ``data`` holds it)."""
+    import tempfile
+
+    import worlds
+    from experiments.cli import main as cli
+    from s3g.graph_dataset import build_graph_dataset
+
+    with tempfile.TemporaryDirectory() as tmp:
+        if data is None:
+            world = Path(tmp) / "world.json"
+            world.write_text(
+                worlds.generate_world(worlds.WorldConfig.preset("campus-small"), seed=HELD_OUT_SEED).to_json()
+            )
+            data = Path(tmp) / "DATA"
+            argv = ["render", "--world", str(world), "--sessions", "WI,SU", "--out", str(data), "--size", "404x308"]
+            if cli(argv + ["--step", "10", "--workers", "1", "--no-progress"]) != 0:
+                raise SystemExit("rendering the held-out world failed")
+        return [it.graph for s in ("WI", "SU") for it in build_graph_dataset(data, s, use_cache=False, progress=False)]
+
+
+def bits_per_node(graphs: list, version: int) -> float:
+    """All-in ideal bits per node of ``graphs`` under codec ``version``."""
+    return sum(bit_costs(g, codec_version=version).entropy_total for g in graphs) / max(
+        1, sum(g.num_nodes for g in graphs)
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--images", type=int, default=20, help="synthetic images")
     ap.add_argument("--repeats", type=int, default=15)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--world-data", type=Path, default=None, help="held-out world already rendered (WI, SU)")
+    ap.add_argument("--codec-only", action="store_true", help="skip the timings")
     args = ap.parse_args()
     cv2.setNumThreads(1)
 
     synth = [street_labels(factor_rng(args.seed, i)) for i in range(args.images)]  # = SeedSequence(seed).spawn
     real = cv2.resize(read_label_png(FRAME), (W, H), interpolation=cv2.INTER_NEAREST)
+    held = held_out_graphs(args.world_data)
+    frame = build_scene_graph(read_label_png(FRAME))
+    print("== codec all-in bits per node (nodes + topology + edge codes), merged S2Gs, version 1 -> 2")
+    for name, graphs in (
+        (f"held-out world campus-small seed {HELD_OUT_SEED}", held),
+        ("real Cityscapes frame (256x128)", [frame]),
+        (f"synthetic street scenes seed {args.seed}", [build_scene_graph(img) for img in synth]),
+    ):
+        n = sum(g.num_nodes for g in graphs) / max(1, len(graphs))
+        print(
+            f"{name}: {len(graphs)} graphs, {n:.2f} nodes: {bits_per_node(graphs, 1):.2f} -> {bits_per_node(graphs, 2):.2f}"
+        )
+    if args.codec_only:
+        return
     for name, images in (("synthetic", synth), ("real frame x nearest", [real])):
         t = {"merge": [], "no-merge": [], "absorb": [], "floor": []}
         nodes = {"merge": [], "no-merge": []}

@@ -94,8 +94,9 @@ def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT)
         body.append(line.rstrip())
     text = f'''"""Fitted count tables of the version-2 codec (generated: do not edit).
 
-Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of {n_graphs} rendered frames of
-campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {STEP} m, {SIZE}).
+Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of {n_graphs} frames: renders of
+campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {STEP} m, {SIZE}) and
+{STREET_IMAGES} procedural street scenes (``bench_graph.street_labels``, seed {STREET_SEED}).
 Each table is flat, C order, shaped ``s3g.codec_context.TABLES[name]`` (context..., symbol).
 Changing any number changes the byte format of codec version 2.
 """
