@@ -164,9 +164,8 @@ def main() -> None:
         (f"synthetic street scenes seed {args.seed}", [build_scene_graph(img) for img in synth]),
     ):
         n = sum(g.num_nodes for g in graphs) / max(1, len(graphs))
-        print(
-            f"{name}: {len(graphs)} graphs, {n:.2f} nodes: {bits_per_node(graphs, 1):.2f} -> {bits_per_node(graphs, 2):.2f}"
-        )
+        before, after = bits_per_node(graphs, 1), bits_per_node(graphs, 2)
+        print(f"{name}: {len(graphs)} graphs, {n:.2f} nodes: {before:.2f} -> {after:.2f}")
     if args.codec_only:
         return
     for name, images in (("synthetic", synth), ("real frame x nearest", [real])):
