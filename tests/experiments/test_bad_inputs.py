@@ -214,6 +214,59 @@ CASES = [
         lambda t, w: ["stress", "occlusion", "--config", str(_config(t, {"grid": [0, 3]})), "--out", str(t / "out")],
         ["grid"],
     ),
+    (
+        "export-vpr-no-data",
+        lambda t, w: [
+            "export",
+            "vpr",
+            "--data",
+            str(t / "nope"),
+            "--database",
+            "WI",
+            "--queries",
+            "SP",
+            "--out",
+            str(t / "out"),
+        ],
+        ["groundtruth_WI.csv", "not found"],
+    ),
+    (
+        "export-csv-no-data",
+        lambda t, w: [
+            "export",
+            "csv",
+            "--data",
+            str(t / "nope"),
+            "--database",
+            "WI",
+            "--queries",
+            "SP",
+            "--out",
+            str(t / "out"),
+        ],
+        ["groundtruth_WI.csv", "not found"],
+    ),
+    (
+        "video-no-data",
+        lambda t, w: ["video", "--data", str(t / "nope"), "--session", "WI", "--out", str(t / "out.gif")],
+        ["groundtruth_WI.csv", "not found"],
+    ),
+    (
+        "video-bad-suffix",
+        lambda t, w: ["video", "--data", str(t / "nope"), "--session", "WI", "--out", str(t / "out")],
+        ["--out", ".gif or .mp4"],
+    ),
+    (
+        "map-export-no-data",
+        lambda t, w: ["map", "export", "--data", str(t / "nope"), "--session", "WI", "--out", str(t / "out")],
+        ["groundtruth_WI.csv", "not found"],
+    ),
+    ("map-info-truncated", lambda t, w: ["map", "info", _w(t, "m.s3gm", b"S3GMxxxx")], ["m.s3gm", "truncated"]),
+    (
+        "map-import-truncated",
+        lambda t, w: ["map", "import", _w(t, "m.s3gm", b"S3GMxxxx"), "--out", str(t / "out")],
+        ["m.s3gm", "truncated"],
+    ),
 ]
 
 
