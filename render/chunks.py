@@ -48,6 +48,9 @@ class ChunkTask:
         depth: also write 16-bit depth PNGs.
         egl: render with the EGL plugin instead of TinyRenderer.
         utimes: the chunk's frame times, microseconds (so that complete chunks need no scene).
+        rig: the rig's folder (:func:`common.layout.rig_folder`; ``lb3`` for NCLT's Ladybug3).
+        camera_name: the camera's folder, ``Cam<k>``.
+        yaw_offset: the camera's yaw, radians, counter-clockwise of the robot's heading.
     """
 
     root: str
@@ -60,6 +63,9 @@ class ChunkTask:
     depth: bool = False
     egl: bool = False
     utimes: tuple[int, ...] = ()
+    rig: str = "lb3"
+    camera_name: str = "Cam5"
+    yaw_offset: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -88,8 +94,13 @@ class SessionFrames:
     ned: np.ndarray
 
 
-def session_frames(world, session: str, step: float, camera: CameraSpec) -> SessionFrames:
-    """Frames of ``session`` at ``step`` metres, with the camera's height/pitch overrides."""
+def session_frames(world, session: str, step: float, camera: CameraSpec, yaw_offset: float = 0.0) -> SessionFrames:
+    """Frames of ``session`` at ``step`` metres, with the camera's height/pitch overrides.
+
+    ``yaw_offset`` (radians, left of the heading) turns the camera poses; the NCLT rows
+    stay the robot's (its heading, the camera's height and pitch), as in NCLT, where one
+    ground truth serves all Ladybug cameras.
+    """
     import worlds
 
     spec = world.session(session)
@@ -99,9 +110,9 @@ def session_frames(world, session: str, step: float, camera: CameraSpec) -> Sess
     pitch = np.full(n, camera.mount_pitch) if camera.mount_pitch is not None else np.asarray(track.pitch)
     xy = np.asarray(track.xy, dtype=np.float64)
     heading = np.asarray(track.heading, dtype=np.float64)
+    yaw = heading + yaw_offset if yaw_offset else heading
     poses = tuple(
-        CameraPose(float(xy[i, 0]), float(xy[i, 1]), float(height[i]), float(heading[i]), float(pitch[i]))
-        for i in range(n)
+        CameraPose(float(xy[i, 0]), float(xy[i, 1]), float(height[i]), float(yaw[i]), float(pitch[i])) for i in range(n)
     )
     utimes = frame_utimes(session_start_utime(spec.date), track.along_m)
     return SessionFrames(utimes, poses, world_to_ned(xy, height, heading, pitch))
@@ -119,10 +130,12 @@ def load_world(path: Path):
     return worlds.World.from_json(text, source=str(path))
 
 
-def frame_files(root: Path, session: str, utime: int, depth: bool) -> list[Path]:
-    """The files one frame writes (images, depth if asked, labels)."""
+def frame_files(
+    root: Path, session: str, utime: int, depth: bool, rig: str = "lb3", camera: str = "Cam5"
+) -> list[Path]:
+    """The files one frame of one camera writes (images, depth if asked, labels)."""
     kinds = ("images", "depth", "labels") if depth else ("images", "labels")
-    return [frame_path(root, k, session, utime) for k in kinds]
+    return [frame_path(root, k, session, utime, rig, camera) for k in kinds]
 
 
 def encode_depth_mm(depth_m: np.ndarray) -> np.ndarray:
@@ -130,14 +143,15 @@ def encode_depth_mm(depth_m: np.ndarray) -> np.ndarray:
     return np.clip(np.round(depth_m.astype(np.float64) * 1000.0), 0, 65535).astype(np.uint16)
 
 
-def write_frame(root: Path, session: str, utime: int, frame: RenderedFrame, depth: bool) -> None:
+def write_frame(
+    root: Path, session: str, utime: int, frame: RenderedFrame, depth: bool, rig: str = "lb3", camera: str = "Cam5"
+) -> None:
     """Write one frame's PNGs atomically; labels last."""
-    atomic_write_bytes(frame_path(root, "images", session, utime), encode_png(frame.rgb), fsync=False)
+    paths = frame_files(root, session, utime, depth, rig, camera)
+    atomic_write_bytes(paths[0], encode_png(frame.rgb), fsync=False)
     if depth:
-        atomic_write_bytes(
-            frame_path(root, "depth", session, utime), encode_png(encode_depth_mm(frame.depth)), fsync=False
-        )
-    atomic_write_bytes(frame_path(root, "labels", session, utime), encode_png(frame.train_id), fsync=False)
+        atomic_write_bytes(paths[1], encode_png(encode_depth_mm(frame.depth)), fsync=False)
+    atomic_write_bytes(paths[-1], encode_png(frame.train_id), fsync=False)
 
 
 # Process-local cache: (key, renderer, frames). One session's scene at a time.
@@ -145,15 +159,19 @@ _STATE: dict[str, object] = {}
 
 
 def _session_state(task: ChunkTask) -> tuple[SceneRenderer, SessionFrames]:
-    key = (task.root, task.world_sha256, task.session, task.camera, task.step, task.egl)
+    key = (task.root, task.world_sha256, task.session, task.camera, task.egl)
     if _STATE.get("key") != key:
         close_cached_renderer()
         import worlds
 
         world = load_world(Path(task.root) / "world.json")
-        frames = session_frames(world, task.session, task.step, task.camera)
         scene = worlds.build_scene(world, task.session)
-        _STATE.update(key=key, renderer=SceneRenderer(scene, task.camera, egl=task.egl), frames=frames)
+        _STATE.update(key=key, world=world, renderer=SceneRenderer(scene, task.camera, egl=task.egl))
+    # The cameras of one rig share the scene and differ only in their poses.
+    frames_key = (task.step, task.yaw_offset)
+    if _STATE.get("frames_key") != frames_key:
+        frames = session_frames(_STATE["world"], task.session, task.step, task.camera, task.yaw_offset)
+        _STATE.update(frames_key=frames_key, frames=frames)
     return _STATE["renderer"], _STATE["frames"]  # type: ignore[return-value]
 
 
@@ -177,7 +195,7 @@ def render_chunk(task: ChunkTask) -> ChunkResult:
     pending = [
         i
         for i, ut in zip(range(task.start, task.stop), task.utimes, strict=True)
-        if not all(p.is_file() for p in frame_files(root, task.session, ut, task.depth))
+        if not all(p.is_file() for p in frame_files(root, task.session, ut, task.depth, task.rig, task.camera_name))
     ]
     if pending:
         renderer, frames = _session_state(task)
@@ -185,5 +203,5 @@ def render_chunk(task: ChunkTask) -> ChunkResult:
             raise ValueError(f"chunk {task.session}[{task.start}:{task.stop}]: frame times differ from the world's")
         for i in pending:
             frame = renderer.render(frames.poses[i], want_depth=task.depth)
-            write_frame(root, task.session, int(frames.utimes[i]), frame, task.depth)
+            write_frame(root, task.session, int(frames.utimes[i]), frame, task.depth, task.rig, task.camera_name)
     return ChunkResult(task.session, task.start, task.stop, len(pending), task.stop - task.start - len(pending))

@@ -1,4 +1,4 @@
-"""The dataset's on-disk paths.
+"""The dataset's on-disk paths: the one convention of :mod:`common.layout`, which ``s3g.datasets`` reads.
 
 Files are written with :mod:`common.files` (a temporary sibling, then
 ``os.replace``), so a killed run leaves either no file or a whole one; its
@@ -7,13 +7,8 @@ leftover temporary files are swept with :func:`common.files.sweep_temp_files`.
 
 from __future__ import annotations
 
-from pathlib import Path
+from common.layout import camera_subdir, frame_path
 
 __all__ = ["CAMERA_SUBDIR", "frame_path"]
 
-CAMERA_SUBDIR = Path("lb3") / "Cam5"
-
-
-def frame_path(root: Path, kind: str, session: str, utime: int) -> Path:
-    """``root/<kind>/<session>/lb3/Cam5/<utime>.png`` for kind images, labels or depth."""
-    return Path(root) / kind / session / CAMERA_SUBDIR / f"{int(utime)}.png"
+CAMERA_SUBDIR = camera_subdir()  # lb3/Cam5: NCLT's forward camera, the default rig's

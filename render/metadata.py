@@ -8,6 +8,10 @@ Intrinsics and TUM poses are written by :func:`render.render_dataset`, colour co
     ground_truth/<session>.tum                    # timestamp tx ty tz qx qy qz qw (s, m; NED)
     labels_color/<session>/lb3/Cam5/<utime>_color.png   # Cityscapes palette (--color-labels)
 
+A rig other than NCLT's Ladybug3 (:mod:`render.rigs`, :func:`common.layout.rig_meta_dir`) writes
+``camera/<rig>/Cam<k>.json|.yaml`` and ``ground_truth/<rig>/<session>.tum``; its JSON, and that
+of a Ladybug camera turned from the heading, also holds a ``mount`` block (height, pitch, yaw offset).
+
 The colour companions live in their own folder so that ``labels/`` keeps only trainId PNGs.
 K follows OpenCV (pixel centres at integer coordinates): ``cx = W/2 - 0.5``, one half
 pixel less than :meth:`render.camera.CameraSpec.intrinsics`, which puts centres at c + 0.5.
@@ -22,18 +26,20 @@ import cv2
 import numpy as np
 
 from common.files import atomic_write_bytes, atomic_write_text
+from common.layout import camera_subdir, rig_meta_dir
 from common.trainids import CITYSCAPES_PALETTE
 from render.camera import CameraSpec
-from render.files import CAMERA_SUBDIR
 
 __all__ = ["write_intrinsics", "write_tum", "write_color_labels", "tum_lines", "CAMERA_NAME"]
 
 CAMERA_NAME = "Cam5"
 
 
-def write_intrinsics(out: str | Path, camera: CameraSpec, name: str = CAMERA_NAME) -> tuple[Path, Path]:
-    """Write ``camera/<name>.json`` and ``camera/<name>.yaml``; returns both paths."""
-    folder = Path(out) / "camera"
+def write_intrinsics(
+    out: str | Path, camera: CameraSpec, name: str = CAMERA_NAME, rig: str | None = None, mount: dict | None = None
+) -> tuple[Path, Path]:
+    """Write ``camera/[<rig>/]<name>.json`` and ``.yaml``; returns both paths. ``mount`` joins the JSON."""
+    folder = rig_meta_dir(Path(out) / "camera", rig)
     folder.mkdir(parents=True, exist_ok=True)
     k = camera.intrinsics()
     k[0, 2] -= 0.5
@@ -49,6 +55,8 @@ def write_intrinsics(out: str | Path, camera: CameraSpec, name: str = CAMERA_NAM
         "D": dist[0].tolist(),
         "pixel_convention": "opencv: pixel centres at integer coordinates",
     }
+    if mount is not None:
+        doc["mount"] = mount
     pj = atomic_write_text(folder / f"{name}.json", json.dumps(doc, indent=2) + "\n")
     fs = cv2.FileStorage(".yaml", cv2.FILE_STORAGE_WRITE | cv2.FILE_STORAGE_MEMORY)
     fs.write("image_width", camera.width)
@@ -88,15 +96,17 @@ def tum_lines(utimes: np.ndarray, poses: np.ndarray) -> str:
     return head + "".join(r + "\n" for r in rows)
 
 
-def write_tum(out: str | Path, session: str, utimes: np.ndarray, poses: np.ndarray) -> Path:
-    """Write ``ground_truth/<session>.tum``."""
-    return atomic_write_text(Path(out) / "ground_truth" / f"{session}.tum", tum_lines(utimes, poses))
+def write_tum(out: str | Path, session: str, utimes: np.ndarray, poses: np.ndarray, rig: str | None = None) -> Path:
+    """Write ``ground_truth/[<rig>/]<session>.tum``."""
+    folder = rig_meta_dir(Path(out) / "ground_truth", rig)
+    folder.mkdir(parents=True, exist_ok=True)
+    return atomic_write_text(folder / f"{session}.tum", tum_lines(utimes, poses))
 
 
-def write_color_labels(out: str | Path, session: str) -> int:
+def write_color_labels(out: str | Path, session: str, rig: str | None = None, camera: str = CAMERA_NAME) -> int:
     """Write a Cityscapes-palette ``<utime>_color.png`` for every label PNG of ``session``; returns the count."""
-    src = Path(out) / "labels" / session / CAMERA_SUBDIR
-    dst = Path(out) / "labels_color" / session / CAMERA_SUBDIR
+    src = Path(out) / "labels" / session / camera_subdir(rig, camera)
+    dst = Path(out) / "labels_color" / session / camera_subdir(rig, camera)
     dst.mkdir(parents=True, exist_ok=True)
     n = 0
     for p in sorted(src.glob("*.png")):

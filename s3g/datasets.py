@@ -9,6 +9,12 @@ Layout under a dataset root::
 For real NCLT the labels are the user's segmenter output, in a separate folder
 that mirrors ``images/``: ``LABEL_ROOT/<session>/lb3/Cam5/<utime>.png``.
 
+Any camera of any rig loads the same way (:mod:`common.layout` is the one path
+convention, which the renderer writes): ``camera="Cam0"`` reads NCLT's
+``lb3/Cam0``, and ``rig="car-forward", camera="Cam0"`` reads
+``<kind>/<session>/car-forward/Cam0/`` with the rig's own
+``ground_truth/car-forward/groundtruth_<session>.csv``.
+
 Example:
     >>> import numpy as np
     >>> parse_groundtruth_lines(["1,0,0,0,0,0,0", "2,nan,nan,nan,nan,nan,nan"])[2]
@@ -24,19 +30,22 @@ from pathlib import Path
 
 import numpy as np
 
+from common.layout import camera_subdir, frame_path, rig_meta_dir
 from s3g.errors import DatasetError
 
 __all__ = [
     "Frame",
     "SessionData",
     "CAMERA_SUBDIR",
+    "camera_subdir",
+    "frame_path",
     "groundtruth_path",
     "parse_groundtruth_lines",
     "read_groundtruth",
     "load_session",
 ]
 
-CAMERA_SUBDIR = Path("lb3") / "Cam5"
+CAMERA_SUBDIR = camera_subdir()  # lb3/Cam5: NCLT's forward camera
 _IMAGE_EXTS = (".png", ".tiff", ".tif")
 _COLUMNS = ("utime", "x", "y", "z", "roll", "pitch", "yaw")
 
@@ -97,9 +106,9 @@ class SessionData:
         return np.array([f.pose for f in self.frames], dtype=np.float64).reshape(-1, 6)
 
 
-def groundtruth_path(root: str | Path, session: str) -> Path:
-    """Path of a session's ground-truth CSV under ``root``."""
-    return Path(root) / "ground_truth" / f"groundtruth_{session}.csv"
+def groundtruth_path(root: str | Path, session: str, rig: str | None = None) -> Path:
+    """Path of a session's ground-truth CSV under ``root``: ``ground_truth/[<rig>/]groundtruth_<session>.csv``."""
+    return rig_meta_dir(Path(root) / "ground_truth", rig) / f"groundtruth_{session}.csv"
 
 
 def parse_groundtruth_lines(lines: Iterable[str], source: str = "<lines>") -> tuple[np.ndarray, np.ndarray, int]:
@@ -168,6 +177,8 @@ def load_session(
     labels_root: str | Path | None = None,
     max_dt_us: int = 500_000,
     require_images: bool = False,
+    rig: str | None = None,
+    camera: str | int = "Cam5",
 ) -> SessionData:
     """Load one session's frames in time order.
 
@@ -177,15 +188,21 @@ def load_session(
         labels_root: folder mirroring ``images/`` with trainId PNGs; default ``root/labels``.
         max_dt_us: frames farther than this from every ground-truth row are dropped.
         require_images: raise when a labelled frame has no RGB image.
+        rig: the rig's name or folder (None: NCLT's Ladybug3, ``lb3``; see :mod:`common.layout`).
+        camera: ``Cam<k>`` or k (default Cam5, NCLT's forward camera).
 
     Raises:
         DatasetError: missing session, ground truth, label folder or images,
-            naming the path.
+            naming the path; a malformed rig or camera name.
     """
     root = Path(root)
-    labels_dir = (Path(labels_root) if labels_root is not None else root / "labels") / session / CAMERA_SUBDIR
-    images_dir = root / "images" / session / CAMERA_SUBDIR
-    gt_file = groundtruth_path(root, session)
+    try:
+        sub = camera_subdir(rig, camera)
+    except ValueError as exc:
+        raise DatasetError(f"session {session!r}: {exc}") from None
+    labels_dir = (Path(labels_root) if labels_root is not None else root / "labels") / session / sub
+    images_dir = root / "images" / session / sub
+    gt_file = groundtruth_path(root, session, rig)
     if not gt_file.is_file():
         raise DatasetError(f"session {session!r}: ground truth {gt_file} not found")
     if not labels_dir.is_dir():

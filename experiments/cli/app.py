@@ -20,7 +20,20 @@ from pathlib import Path
 __all__ = ["main", "build_parser", "HelpFormatter"]
 
 # Order shown in --help; a module that is not there (yet) is skipped.
-_COMMANDS = ("graph", "world", "render", "train", "classify", "demo", "nclt", "stress", "export", "video", "map")
+_COMMANDS = (
+    "graph",
+    "world",
+    "render",
+    "rigs",
+    "train",
+    "classify",
+    "demo",
+    "nclt",
+    "stress",
+    "export",
+    "video",
+    "map",
+)
 
 
 class HelpFormatter(argparse.HelpFormatter):

@@ -3,6 +3,7 @@
 Example::
 
     s3g render --world W/world.json --sessions WI,SP,SU,AU,EX --out DATA --size 616x808 --depth
+    s3g render --world W/world.json --out DATA --rig car-forward          # a second rig, same dataset
     s3g render --world W/world.json --out /shared/DATA --scheduler tcp://SCHEDULER:8786   # a Dask cluster
 """
 
@@ -45,11 +46,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="dataset folder (created or resumed)")
     p.add_argument(
+        "--rig",
+        default=None,
+        metavar="NAME",
+        help="camera rig (`s3g rigs` lists them; default nclt-cam5, NCLT Cam5 at half scale); "
+        "several rigs share one dataset, each in <kind>/<session>/<rig>/Cam<k>/ (lb3/ for nclt-*)",
+    )
+    p.add_argument(
         "--size",
         type=parse_size,
-        default=(616, 808),
+        default=None,
         metavar="WxH",
-        help="image width x height, px (default 616x808, NCLT Cam5 at half scale)",
+        help="image width x height, px, of every camera (default: the rig's; 616x808 for NCLT Cam5)",
     )
     cam = p.add_mutually_exclusive_group()
     cam.add_argument(
@@ -57,7 +65,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         type=float,
         default=None,
         metavar="PX",
-        help="focal length, px (default 199.7 at 808 px height, scaled with --size)",
+        help="focal length, px (default: the rig's, 199.7 at 808 px height for NCLT Cam5, scaled with --size)",
     )
     cam.add_argument("--fov", type=float, default=None, metavar="DEG", help="vertical field of view, degrees")
     p.add_argument(
@@ -65,14 +73,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         type=float,
         default=None,
         metavar="M",
-        help="camera height above ground, m (default: the session's, 1.5 m)",
+        help="camera height above ground, m (default: the rig's; the session's 1.5 m for NCLT)",
     )
     p.add_argument(
         "--pitch",
         type=float,
         default=None,
         metavar="DEG",
-        help="camera pitch, degrees, positive up (default: the session's)",
+        help="camera pitch, degrees, positive up (default: the rig's; the session's for NCLT)",
     )
     p.add_argument(
         "--far",
@@ -97,7 +105,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--color-labels",
         action="store_true",
-        help="also write Cityscapes-palette labels_color/<session>/lb3/Cam5/<utime>_color.png companions",
+        help="also write Cityscapes-palette labels_color/<session>/<rig>/Cam<k>/<utime>_color.png companions",
     )
     p.set_defaults(func=run)
 
@@ -117,20 +125,23 @@ def _executor(args: argparse.Namespace):
     return executor
 
 
-def _write_metadata(out: Path, camera, sessions: list[str], color_labels: bool) -> None:
+def _write_metadata(out: Path, rig, sessions: list[str], color_labels: bool) -> None:
     """Colour label companions, if asked (render_dataset writes intrinsics and TUM poses itself)."""
     from render.metadata import write_color_labels
 
     for name in sessions if color_labels else ():
-        write_color_labels(out, name)
+        for cam in rig.camera_names:
+            write_color_labels(out, name, rig.name, cam)
 
 
 def run(args: argparse.Namespace) -> int:
-    from render import CameraSpec, render_dataset
-    from render.camera import MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, NCLT_CAM5_FOCAL_HALF
+    from render import render_dataset
+    from render.camera import MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE
     from render.chunks import load_world
+    from render.rigs import get_rig
 
-    w, h = args.size
+    rig = get_rig(args.rig)
+    w, h = args.size or (rig.cameras[0].spec.width, rig.cameras[0].spec.height)
     if max(w, h) > MAX_IMAGE_SIDE or w * h > MAX_IMAGE_PIXELS:
         raise ValueError(f"--size: {w}x{h} exceeds the limit ({MAX_IMAGE_SIDE} px a side, {MAX_IMAGE_PIXELS} pixels)")
     if not (math.isfinite(args.step) and args.step > 0):
@@ -139,15 +150,13 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--workers: expected >= 1, got {args.workers}")
     if args.chunk_frames is not None and args.chunk_frames < 1:
         raise ValueError(f"--chunk-frames: expected >= 1, got {args.chunk_frames}")
+    focal = args.focal  # None: the rig's, its field of view kept at any --size
     if args.fov is not None:
         focal = (h / 2) / math.tan(math.radians(args.fov) / 2) if 0 < args.fov < 180 else -1.0
         if focal <= 0:
             raise ValueError(f"--fov: expected 0..180 degrees, got {args.fov}")
-    else:
-        # The default keeps NCLT's field of view at any size.
-        focal = args.focal if args.focal is not None else NCLT_CAM5_FOCAL_HALF * h / 808
     pitch = None if args.pitch is None else math.radians(args.pitch)
-    camera = CameraSpec(width=w, height=h, focal_px=focal, mount_height=args.height, mount_pitch=pitch, far=args.far)
+    rig = rig.with_overrides(size=args.size, focal_px=focal, height=args.height, pitch=pitch, far=args.far)
     if args.sessions is None:
         sessions = list(load_world(args.world).session_names) if args.world.is_file() else []
     else:
@@ -159,7 +168,7 @@ def run(args: argparse.Namespace) -> int:
             args.world,
             sessions,
             args.out,
-            camera=camera,
+            rig=rig,
             step=args.step,
             workers=args.workers,
             depth=args.depth,
@@ -171,7 +180,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         if executor is not None:
             executor.close()
-    _write_metadata(args.out, camera, sessions, args.color_labels)
+    _write_metadata(args.out, rig, sessions, args.color_labels)
     frames = ", ".join(f"{k} {v}" for k, v in summary.frames.items())
     print(
         f"{summary.root}: {sum(summary.frames.values())} frames ({frames}); rendered {summary.rendered} now; "
