@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.out
     if out.exists() and not out.is_dir():
         raise OSError(f"--out {out}: exists and is not a folder")
-    pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=8)
+    pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=9)
     world, root, wkey = render_world(cfg, pipe)
     src = DataSource(
         "synthetic",

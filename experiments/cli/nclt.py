@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     torch.set_num_threads(1)  # tiny graph batches: threads cost more than they gain (see experiments.cli.demo)
     meta = {"root": str(args.root.resolve()), "labels": str(args.labels.resolve())}
     src = DataSource("nclt", args.root, args.labels, dict(zip(cfg.sessions, dates, strict=True)), meta)
-    pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=6)
+    pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=7)
     exp = Experiment(src, cfg, pipe).run()
     write_outputs(exp, out, pipe)
     if not args.quiet:

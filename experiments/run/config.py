@@ -31,12 +31,13 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from experiments.run.config_types import ConfigError
+from experiments.run.config_types import coerce_value as _coerce
 from s3g.env import EnvConfig
 from s3g.gcn import GCNConfig
 from s3g.particle_filter import FilterConfig
@@ -46,10 +47,6 @@ from s3g.training import TrainConfig
 
 __all__ = ["ExperimentConfig", "ConfigError", "PRESETS", "SECTIONS", "load_config", "resolve_config", "MAX_COUNT"]
 MAX_COUNT = 1_000_000  #: upper limit of every count (episodes per pair, NNQL episodes, kNN k, bootstrap, frames)
-
-
-class ConfigError(ValueError):
-    """A config file or value is invalid; the message names the file, field and value."""
 
 
 DEFAULT_PAIRS: tuple[tuple[str, str], ...] = (("WI", "SP"), ("SP", "SU"), ("SU", "AU"), ("AU", "WI"))
@@ -95,6 +92,11 @@ class ExperimentConfig:
         nnql_episodes: NNQL training episodes per (method, feature, merge, map season).
         nnql: NNQL hyper-parameters; the experiment explores and learns faster than the s3g
             defaults (``epsilon`` 0.2, ``alpha`` 0.2).
+        planning_episodes: paired episodes per pair of the ``planning`` stage (headline cell).
+        planning_train_episodes: training episodes of each fitted-Q planner there (the learning curves show
+            the plateau; ``nnql-paper`` keeps ``nnql_episodes``).
+        planning_seeds: training seeds of every learned planner there (results give each seed's figures).
+        planning_curve: training budgets of the learning curves (first pair, first seed).
         bootstrap: bootstrap resamples for the confidence intervals.
         ci_level: confidence level of the intervals.
         speed_frames: frames timed for the ms-per-S2G figures.
@@ -120,6 +122,10 @@ class ExperimentConfig:
     fixed_step_m: int = 5
     nnql_episodes: int = 150
     nnql: NNQLConfig = NNQLConfig(epsilon=0.2, alpha=0.2)
+    planning_episodes: int = 300
+    planning_train_episodes: int = 400
+    planning_seeds: tuple[int, ...] = (0, 1)
+    planning_curve: tuple[int, ...] = (50, 100, 200, 400, 800)
     bootstrap: int = 1000
     ci_level: float = 0.95
     speed_frames: int = 100
@@ -251,48 +257,6 @@ def _section(sec: str, val: Any, current: Any, source: str) -> Any:
         raise ConfigError(f"{source}: {where}{shown}: {msg}") from None
 
 
-def _coerce(key: str, val: Any, typ: Any, source: str) -> Any:
-    typ = str(typ)
-    if typ.endswith(" | None"):
-        if val is None:
-            return None
-        typ = typ[: -len(" | None")]
-    try:
-        if typ == "bool":
-            if not isinstance(val, bool):
-                raise TypeError
-            return val
-        if typ == "int":
-            if isinstance(val, bool) or not float(val).is_integer():
-                raise TypeError
-            return int(val)
-        if typ == "float":
-            if isinstance(val, bool) or not math.isfinite(float(val)):
-                raise TypeError
-            return float(val)
-        if typ == "str":
-            if not isinstance(val, str):
-                raise TypeError
-            return val
-        if typ == "tuple[int, int]":
-            out = tuple(_coerce(key, v, "int", source) for v in val)
-            if len(out) != 2:
-                raise TypeError
-            return out
-        if typ == "tuple[str, ...]":
-            if isinstance(val, str):
-                val = [v for v in val.split(",") if v]
-            return tuple(str(v) for v in val)
-        if typ == "tuple[tuple[str, str], ...]":
-            out = tuple(tuple(str(x) for x in p) for p in val)
-            if any(len(p) != 2 for p in out):
-                raise TypeError
-            return out
-    except (TypeError, ValueError, ConfigError):
-        raise ConfigError(f"{source}: {key}: expects {typ}, got {val!r}") from None
-    raise ConfigError(f"{source}: {key}: field type {typ} is not loadable from a config")
-
-
 def _validate(c: ExperimentConfig) -> None:
     def bad(field_: str, why: str) -> ConfigError:
         node: Any = c
@@ -312,9 +276,25 @@ def _validate(c: ExperimentConfig) -> None:
         raise bad("render_size", "each side must be in 8..8192 px")
     if min(c.grid) < 1 or c.grid[0] * c.grid[1] > MAX_GRID_CELLS:
         raise bad("grid", f"cells must be >= 1 and nx * ny <= {MAX_GRID_CELLS}")
-    for k, lo in (("episodes_per_pair", 1), ("knn_k", 1), ("bootstrap", 1), ("speed_frames", 1), ("nnql_episodes", 0)):
+    for k, lo in (
+        ("episodes_per_pair", 1),
+        ("knn_k", 1),
+        ("bootstrap", 1),
+        ("speed_frames", 1),
+        ("nnql_episodes", 0),
+        ("planning_episodes", 1),
+        ("planning_train_episodes", 1),
+    ):
         if not lo <= getattr(c, k) <= MAX_COUNT:
             raise bad(k, f"must be in {lo}..{MAX_COUNT}")
+    if (
+        not c.planning_seeds
+        or not c.planning_curve
+        or not 1 <= min(c.planning_curve) <= max(c.planning_curve) <= MAX_COUNT
+    ):
+        raise bad(
+            "planning_seeds" if not c.planning_seeds else "planning_curve", f"needs >= 1 entry, each in 1..{MAX_COUNT}"
+        )
     if c.workers < 0:
         raise bad("workers", "must be >= 0")
     if c.render_step_m <= 0:
@@ -342,6 +322,10 @@ PRESETS: dict[str, dict[str, Any]] = {
         "fixed_step_m": 3,
         "filter": {"num_particles": 300},
         "nnql_episodes": 30,
+        "planning_episodes": 20,
+        "planning_train_episodes": 40,
+        "planning_seeds": (0,),
+        "planning_curve": (20, 40),
         "bootstrap": 200,
         "speed_frames": 20,
     },

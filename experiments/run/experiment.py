@@ -43,6 +43,7 @@ from experiments.run.jobs import (
     score_key,
 )
 from experiments.run.pipeline import Pipeline
+from experiments.run.planning import PlanningRun, run_planning
 from experiments.run.protocol import (
     SessionTable,
     pair_name,
@@ -99,6 +100,7 @@ class Experiment:
         self.planner_keys: dict[tuple[str, str, bool, str], str] = {}
         self.episodes: dict[str, EpisodeStats] = {}
         self.baselines_fitted: dict[str, object] = {}
+        self.planning: PlanningRun | None = None
 
     # ------------------------------------------------------------------ graphs
     def build_graphs(self) -> None:
@@ -387,4 +389,5 @@ class Experiment:
         self.compute_scores()
         self.train_planners()
         self.evaluate()
+        self.planning = run_planning(self)
         return self

@@ -76,7 +76,13 @@ def session_table(name: str, utime: np.ndarray, xy: np.ndarray, place: np.ndarra
 
 
 def make_env(
-    test: SessionTable, test_scores: np.ndarray, route: SessionTable, cfg: ExperimentConfig
+    test: SessionTable,
+    test_scores: np.ndarray,
+    route: SessionTable,
+    cfg: ExperimentConfig,
+    *,
+    obs: str = "rr",
+    reward: str = "final",
 ) -> ActiveLocalizationEnv:
     """The active-localization env of one pair.
 
@@ -85,11 +91,13 @@ def make_env(
         test_scores: (N_test, C) float32 classifier scores of the query frames.
         route: the map session, whose route the filter tracks.
         cfg: experiment config (its ``env`` and ``filter`` sections).
+        obs: the env's observation, ``"rr"`` (the paper) or ``"belief"`` (belief features).
+        reward: ``"final"`` (the paper) or ``"every"`` viewpoint.
     """
     c = test_scores.shape[1]
     table = ViewTable(test.along_m, test.place, test_scores)
     rmap = RouteMap(route.along_m, route.place, c)
-    return ActiveLocalizationEnv(table, rmap, filter_config=cfg.filter, config=cfg.env)
+    return ActiveLocalizationEnv(table, rmap, filter_config=cfg.filter, config=cfg.env, obs=obs, reward=reward)
 
 
 def run_episodes(env: ActiveLocalizationEnv, policy, n: int, seed: int) -> EpisodeStats:

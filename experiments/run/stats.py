@@ -24,7 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 from scipy import stats as _st
 
-__all__ = ["mean_of_pair_means", "bootstrap_ci", "t_interval"]
+__all__ = ["mean_of_pair_means", "bootstrap_ci", "paired_bootstrap_ci", "t_interval"]
 
 
 def _check(groups: Sequence[np.ndarray]) -> list[np.ndarray]:
@@ -65,6 +65,41 @@ def bootstrap_ci(
     reps /= len(groups)
     lo, hi = np.quantile(reps, [(1.0 - level) / 2.0, (1.0 + level) / 2.0])
     return float(lo), float(hi)
+
+
+def paired_bootstrap_ci(
+    a: Sequence[np.ndarray],
+    b: Sequence[np.ndarray],
+    *,
+    rng: np.random.Generator,
+    n_boot: int = 1000,
+    level: float = 0.95,
+) -> tuple[float, float, float]:
+    """Stratified paired bootstrap of the mean-of-pair-means difference ``a - b``.
+
+    Episode ``i`` of pair ``p`` was run under both policies (same start frame and filter
+    randomness), so a replicate resamples episode indices within each pair and takes
+    both policies' scores at those indices: the bootstrap of the per-episode differences.
+
+    Args:
+        a: per pair, (E_p,) float episode scores of the first policy.
+        b: per pair, (E_p,) float episode scores of the second, on the same episodes.
+        rng: source of the resampling indices.
+        n_boot: number of bootstrap replicates.
+        level: confidence level.
+
+    Returns:
+        ``(lo, mean, hi)``: the interval bounds and the observed mean difference.
+
+    Raises:
+        ValueError: different numbers of pairs or of episodes in a pair.
+    """
+    a, b = _check(a), _check(b)
+    if len(a) != len(b) or any(x.size != y.size for x, y in zip(a, b, strict=False)):
+        raise ValueError("paired bootstrap: both policies need the same pairs and episodes")
+    diffs = [x - y for x, y in zip(a, b, strict=True)]
+    lo, hi = bootstrap_ci(diffs, rng=rng, n_boot=n_boot, level=level)
+    return lo, mean_of_pair_means(diffs), hi
 
 
 def t_interval(values: Sequence[float], *, level: float = 0.95) -> tuple[float, float]:
