@@ -29,8 +29,8 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
-from experiments.run.stats import bootstrap_ci  # noqa: E402
 
+from experiments.run.stats import bootstrap_ci  # noqa: E402
 from s3g.belief import MassRule  # noqa: E402
 from s3g.env import ActiveLocalizationEnv  # noqa: E402
 from s3g.episodes import ViewTable, evaluate, learning_curve  # noqa: E402

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["report_markdown"]
+from experiments.report.tables import PAPER
+
+__all__ = ["report_markdown", "planning_lines"]
 
 
 def _get(cells: list[dict], **kw) -> dict:
@@ -105,6 +107,8 @@ def report_markdown(res: dict, timings: dict, plots: dict[str, str], table_a: st
         f"({bm['container_bits']:.0f} with the container) per S2G with merging; paper "
         f"{paper_bits['nodes']} bits of nodes + {paper_bits['edges']} of edges."
     )
+    if "planning" in res:
+        lines += planning_lines(res)
     lines += [
         "",
         table_a.split("\n", 2)[2] if table_a.startswith("# ") else table_a,
@@ -126,3 +130,47 @@ def report_markdown(res: dict, timings: dict, plots: dict[str, str], table_a: st
         "",
     ]
     return "\n".join(lines)
+
+
+def _verdict(d: list[float]) -> str:
+    return "CI above zero" if d[0] > 0 else "CI below zero" if d[2] < 0 else "CI includes zero"
+
+
+def planning_lines(res: dict) -> list[str]:
+    """The planning result, one line per metric, beside the paper's VPR -> VPR+VP figures."""
+    pl = res["planning"]
+    pol, bl, bp, bo = pl["policies"], pl["best_learned"], pl["best_passive"], pl["best_oracle"]
+    c = pl["cell"]
+    cell = f"{c['method'].upper()}, {c['feature'].upper()}, {'merge' if c['merge'] else 'no merge'}"
+    out = [
+        "",
+        f"## Viewpoint planning ({cell}; {pol[bl]['episodes_per_pair']} paired episodes per pair; "
+        "[planning.md](planning.md))",
+        "",
+    ]
+    for metric, name in (("all", "All viewpoints"), ("final", "Final viewpoint")):
+        d = pl[f"delta_{metric}_pct"]
+        g = pl["gap_closed_final"]
+        gap = "" if metric == "all" else f"; gap to the oracle closed: {'n/a' if g is None else f'{100 * g:.0f} %'}"
+        out.append(
+            f"- {name}: best learned `{bl}` {pol[bl][f'{metric}_top1_pct']:.1f} % vs best passive `{bp}` "
+            f"{pol[bp][f'{metric}_top1_pct']:.1f} %: Δ {d[1]:+.1f} points [{d[0]:+.1f}, {d[2]:+.1f}] "
+            f"({_verdict(d)}){gap}; oracle `{bo}` {pol[bo][f'{metric}_top1_pct']:.1f} %."
+        )
+    pp = pol["nnql-paper"]
+    vpr = PAPER["table_a"].get(("gcn", "vpr", "brs", True))
+    vp = PAPER["table_a"].get(("gcn", "vpr+vp", "brs", True))
+    out.append(
+        f"- The paper's planner `nnql-paper` here: {pp['all_top1_pct']:.1f} % all, {pp['final_top1_pct']:.1f} % final"
+        + (
+            f" (Δ all {pp['delta_all_pct'][1]:+.1f}, Δ final {pp['delta_final_pct'][1]:+.1f} points)"
+            if bp != "nnql-paper"
+            else ""
+        )
+        + (
+            f". Paper (NCLT, GCN BRS merge): VPR {vpr:.1f} -> VPR+VP {vp:.1f} % (all viewpoints)."
+            if vpr and vp
+            else "."
+        )
+    )
+    return out

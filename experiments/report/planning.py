@@ -163,7 +163,8 @@ def planning_markdown(pl: dict[str, Any]) -> str:
         f"Δ = policy − best passive (`{pl['best_passive']}`), in points, {pl['ci_method']}. Gap closed = "
         f"(policy − passive) / (`{pl['best_oracle']}` − passive), final viewpoint. Rule: {pl['rule']}. "
         f"Learned: trained on the map season, {len(pl['policies'][pl['best_learned']]['per_seed_final_pct'])} "
-        f"seeds each (figures are seed means); fitted Q {pl['training']['fitted_q_episodes']} episodes, nnql-paper "
+        f"training seed(s) each (figures are seed means); fitted Q {pl['training']['fitted_q_episodes']} "
+        "episodes, nnql-paper "
         f"{pl['training']['nnql_paper_episodes']}.",
         "",
         "| Policy | Kind | All viewpoints % | Final viewpoint % | Δ all | Δ final | Gap closed (final) "

@@ -5,7 +5,8 @@
 - ``top1_vs_viewpoint.png``: top-1 against viewpoint index, VPR vs VPR+VP, per method;
 - ``s2g_overlays.png``: the S2G of the same place in each season (the paper's S2G figure);
 - ``planned_moves.png``: before/after views of moves the NNQL planner chose;
-- ``season_confusion.png``: single-view top-1 for every (database season, query season).
+- ``season_confusion.png``: single-view top-1 for every (database season, query season);
+- ``planning_curves.png``: the learned planners' top-1 against training episodes, passive and oracle lines.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ __all__ = [
     "plot_overlays",
     "plot_planned_moves",
     "plot_confusion",
+    "plot_planning_curves",
     "save_figure",
 ]
 
@@ -194,4 +196,28 @@ def plot_confusion(res: dict, path: Path) -> Path:
     axes[2].set_xlabel("query season")
     for i, v in enumerate(sc["gcn"]):
         axes[2].text(i, v + 1, f"{v:.0f}", ha="center", fontsize=8)
+    return save_figure(fig, path)
+
+
+def plot_planning_curves(res: dict, path: Path) -> Path:
+    """Learned planners' top-1 (all viewpoints, final viewpoint) vs training episodes, one panel per metric.
+
+    The best passive baseline and the best oracle (on every pair, so only a guide) are horizontal lines.
+    """
+    pl = res["planning"]
+    lc = pl["learning_curves"]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for ax, metric in zip(axes, ("all", "final"), strict=True):
+        for name, pts in lc["planners"].items():
+            ax.plot([p["episodes"] for p in pts], [p[f"{metric}_top1_pct"] for p in pts], "o-", label=name)
+        for key, style in (("best_passive", ":"), ("best_oracle", "--")):
+            ref = pl["policies"][pl[key]]
+            ax.axhline(ref[f"{metric}_top1_pct"], ls=style, color="0.4", lw=1, label=f"{pl[key]} (all pairs)")
+        ax.axvline(pl["training"]["chosen_budget"], color="0.75", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_xlabel("training episodes")
+        ax.set_title(f"{'all viewpoints' if metric == 'all' else 'final viewpoint'}, {lc['pair']}")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("top-1 %")
     return save_figure(fig, path)

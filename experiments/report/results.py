@@ -17,6 +17,7 @@ import numpy as np
 
 from common.seeds import derive_seed
 from experiments.report.markdown import report_markdown
+from experiments.report.planning import learned_cell, planning_results
 from experiments.report.tables import PAPER
 from experiments.run.experiment import GCN_SPECS, METHODS, TABLE_A_COMBOS, Experiment
 from experiments.run.protocol import pair_name, summarize_cell
@@ -97,8 +98,9 @@ def build_results(exp: Experiment, *, graph_stats: dict, bit_stats: dict) -> dic
             e = meth == "gcn"
             for mode, pol in (("vpr", passive), ("vpr+vp", "nnql")):
                 cell = _cell(exp, meth, f, mg, e, pol, (meth, f, int(mg), pol))
+                name = "nnql-paper" if pol == "nnql" else pol
                 table_a.append(
-                    {"method": meth, "mode": mode, "feature": f, "merge": mg, "edges": e, "policy": pol, **cell}
+                    {"method": meth, "mode": mode, "feature": f, "merge": mg, "edges": e, "policy": name, **cell}
                 )
             other = "fixed" if passive == "random" else "random"
             fixed.append(
@@ -111,6 +113,8 @@ def build_results(exp: Experiment, *, graph_stats: dict, bit_stats: dict) -> dic
                     **_cell(exp, meth, f, mg, e, other, (meth, f, int(mg), other)),
                 }
             )
+    planning = planning_results(exp.planning, cfg)
+    table_a.append(_learned_table_a(exp, planning["best_learned"]))
     tb_specs = {"brs": ("brs", True, True), "grid": ("grid", True, False), "3hot": ("3hot", True, True)}
     rows, per_feat = [], {}
     for p in cfg.pairs:
@@ -199,6 +203,7 @@ def build_results(exp: Experiment, *, graph_stats: dict, bit_stats: dict) -> dic
             "mean": mean,
         },
         "edge_ablation": edge,
+        "planning": planning,
         "graph_stats": {
             **graph_stats,
             "paper": {
@@ -212,6 +217,34 @@ def build_results(exp: Experiment, *, graph_stats: dict, bit_stats: dict) -> dic
     }
     res["expectations"] = expectations(res)
     return res
+
+
+def _learned_table_a(exp: Experiment, name: str) -> dict:
+    """Table A's VPR+VP cell of the best learned planner: the planning stage's episodes, headline cell."""
+    from experiments.run.planning import PLANNING_CELL
+    from experiments.run.stats import bootstrap_ci, mean_of_pair_means, t_interval
+
+    meth, f, mg, e = PLANNING_CELL
+    cfg, lc = exp.cfg, learned_cell(exp.planning, name)
+    rng = np.random.default_rng(derive_seed(cfg.seed, "bootstrap", meth, f, int(mg), name, bits=32))
+    lo, hi = bootstrap_ci(lc["groups"], rng=rng, n_boot=cfg.bootstrap, level=cfg.ci_level)
+    means = [float(g.mean()) for g in lc["groups"]]
+    tlo, thi = t_interval(means, level=cfg.ci_level)
+    return {
+        "method": meth,
+        "mode": "vpr+vp",
+        "feature": f,
+        "merge": mg,
+        "edges": e,
+        "policy": name,
+        "learned": True,
+        "episodes_per_pair": int(lc["groups"][0].size),
+        "top1_pct": round(100 * mean_of_pair_means(lc["groups"]), 3),
+        "ci95_pct": [round(100 * lo, 3), round(100 * hi, 3)],
+        "t95_pct": [round(100 * max(tlo, 0.0), 3), round(100 * min(thi, 1.0), 3)],
+        "per_pair_pct": {p: round(100 * m, 3) for p, m in zip(exp.planning.correct, means, strict=True)},
+        "by_viewpoint_pct": [round(100 * float(v), 3) for v in np.mean(lc["by_viewpoint"], axis=0)],
+    }
 
 
 def _seeds(exp: Experiment) -> dict:
@@ -249,7 +282,7 @@ def _data(exp: Experiment) -> dict:
 
 
 def _get(cells: list[dict], **kw) -> dict:
-    return next(c for c in cells if all(c[k] == v for k, v in kw.items()))
+    return next(c for c in cells if all(c[k] == v for k, v in kw.items()) and not c.get("learned"))
 
 
 def expectations(res: dict) -> list[dict]:
@@ -299,7 +332,7 @@ def expectations(res: dict) -> list[dict]:
 def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str] | None = None) -> dict:
     """Compute the extra figures and write every output of a finished run into ``out_dir``.
 
-    Writes ``results.json``, ``timings.json``, ``table_a.md``, ``table_b.md``,
+    Writes ``results.json``, ``timings.json``, ``table_a.md``, ``table_b.md``, ``planning.md``,
     ``plots/*.png`` and ``report.md``, each atomically. Returns the results dict.
 
     Args:
@@ -312,6 +345,7 @@ def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str]
 
     from common.files import atomic_write_json, atomic_write_text
     from experiments.report import figures, plots
+    from experiments.report.planning import planning_markdown
     from experiments.report.tables import table_a_markdown, table_b_markdown
 
     out = Path(out_dir)
@@ -320,6 +354,7 @@ def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str]
     res = build_results(exp, graph_stats=figures.graph_stats(exp), bit_stats=figures.bit_stats(exp))
     speed = figures.speed_figures(exp, n=exp.cfg.speed_frames)
     ta, tb = table_a_markdown(res), table_b_markdown(res)
+    atomic_write_text(out / "planning.md", planning_markdown(res["planning"]))
     atomic_write_json(out / "results.json", res)
     atomic_write_text(out / "table_a.md", ta)
     atomic_write_text(out / "table_b.md", tb)
@@ -330,6 +365,7 @@ def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str]
     )
     made["S2G overlays per season"] = plots.plot_overlays(exp, out / "plots" / "s2g_overlays.png")
     made["Before/after views of planned moves"] = plots.plot_planned_moves(exp, out / "plots" / "planned_moves.png")
+    made["Planner learning curves"] = plots.plot_planning_curves(res, out / "plots" / "planning_curves.png")
     made["Confusion between seasons"] = plots.plot_confusion(res, out / "plots" / "season_confusion.png")
     rel = {k: str(Path(v).relative_to(out)) for k, v in made.items()}
     timings = {

@@ -106,25 +106,44 @@ def table_a_markdown(results: dict[str, Any]) -> str:
         f"Pairs (map -> test): {', '.join(f'{m}->{t}' for m, t in proto['pairs'])}. "
         f"{proto['episodes_per_pair']} episodes per pair, {proto['viewpoints_per_episode']} viewpoints each; "
         f"top-1 at every viewpoint. Brackets: {proto['ci_method']}.",
-        f"VPR = passive ({proto['passive_desc']}); VPR+VP = the NNQL viewpoint planner. "
-        "Both fuse the views with the same particle filter.",
+        f"VPR = passive ({proto['passive_desc']}); VPR+VP = a viewpoint planner: nnql-paper is the paper's "
+        "NNQL (RR state, final-viewpoint reward), the best learned planner is chosen in planning.md. "
+        "All fuse the views with the same particle filter.",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
     ]
+    paper_cells = [c for c in cells if not c.get("learned")]
+    learned = [c for c in cells if c.get("learned")]
     for method in METHODS:
         for mode in MODES:
-            row = [METHOD_NAMES[method], MODE_NAMES[mode]]
+            row = [
+                METHOD_NAMES[method],
+                MODE_NAMES[mode] + (" (nnql-paper, the paper's planner)" if mode != "vpr" else ""),
+            ]
             for merge, feat in COLUMNS:
-                cell = _find(cells, method=method, mode=mode, feature=feat, merge=merge)
+                cell = _find(paper_cells, method=method, mode=mode, feature=feat, merge=merge)
                 row += [format_cell(cell), paper_table_a(method, mode, feat, merge)]
             lines.append("| " + " | ".join(row) + " |")
-    lines += [
+        for name in dict.fromkeys(c["policy"] for c in learned if c["method"] == method):
+            row = [METHOD_NAMES[method], f"VPR+VP ({name}, best learned planner)"]
+            for merge, feat in COLUMNS:
+                cell = _find(learned, method=method, policy=name, feature=feat, merge=merge)
+                row += [format_cell(cell) if cell else "not run", BLANK_IN_PAPER]
+            lines.append("| " + " | ".join(row) + " |")
+    notes = [
         "",
         "Paper values: NCLT, mean over its four pairs (arXiv:2109.04569); "
         f"{BLANK_IN_PAPER} = the paper left the cell empty.",
-        "",
     ]
+    if learned:
+        c = learned[0]
+        notes.append(
+            f"Best learned planner row: headline cell only ({METHOD_NAMES[c['method']]}, {c['feature'].upper()}, "
+            f"{'merge' if c['merge'] else 'no merge'}), from the planning stage's {c['episodes_per_pair']} "
+            "paired episodes per pair, seed mean (see planning.md); other cells are not run."
+        )
+    lines += [*notes, ""]
     return "\n".join(lines)
 
 
