@@ -7,6 +7,7 @@ import json
 import pytest
 
 from experiments.cli import main
+from experiments.run.planning import LEARNED
 
 
 @pytest.fixture(scope="module")
@@ -18,21 +19,49 @@ def quick_run(tmp_path_factory):
 
 def test_quick_demo_writes_every_output(quick_run):
     out = quick_run
-    for name in ("results.json", "timings.json", "table_a.md", "table_b.md", "report.md"):
+    for name in ("results.json", "timings.json", "table_a.md", "table_b.md", "report.md", "planning.md"):
         assert (out / name).stat().st_size > 0, name
-    for name in ("map", "routes", "top1_vs_viewpoint", "s2g_overlays", "planned_moves", "season_confusion"):
+    for name in (
+        "map",
+        "routes",
+        "top1_vs_viewpoint",
+        "s2g_overlays",
+        "planned_moves",
+        "season_confusion",
+        "planning_curves",
+    ):
         assert (out / "plots" / f"{name}.png").read_bytes()[:4] == b"\x89PNG", name
     res = json.loads((out / "results.json").read_text())
     assert res["data"]["source"] == "synthetic" and res["config"]["name"] == "quick"
     assert set(res["data"]["sessions"]) == {"EX", "WI", "SP", "SU", "AU"}
     assert res["seeds"]["root"] == 0 and res["seeds"]["world"] == 0
     assert res["software"]["numpy"] and res["software"]["torch"]
-    assert len(res["table_a"]["cells"]) == 24
+    assert len(res["table_a"]["cells"]) == 25  # 24 cells + the best learned planner on the headline cell
     assert res["graph_stats"]["merge"]["nodes_mean"] < res["graph_stats"]["no_merge"]["nodes_mean"]
     bits = res["bits_per_s2g"]["merge"]
     assert bits["entropy_total"] < bits["fixed_total"]
     report = (out / "report.md").read_text()
     assert "Which of the paper's findings reproduce" in report and "plots/map.png" in report
+    pl = res["planning"]
+    assert pl["cell"] == {"method": "gcn", "feature": "brs", "merge": True}
+    assert {"random", "fixed-5", "nnql-paper", "fq-final", "fq-every", "oracle-greedy", "oracle-beam"} == set(
+        pl["policies"]
+    )
+    for name, row in pl["policies"].items():
+        assert row["kind"] == ("oracle" if name.startswith("oracle") else "learned" if name in LEARNED else "passive")
+        assert row["episodes"] == 4 * 20 and 0 <= row["final_top1_pct"] <= 100
+    assert pl["policies"][pl["best_passive"]]["kind"] == "passive"
+    assert pl["policies"][pl["best_learned"]]["kind"] == "learned"
+    lo, mu, hi = pl["delta_final_pct"]
+    assert lo <= mu <= hi
+    bl, bp, bo = (pl["policies"][pl[k]]["final_top1_pct"] for k in ("best_learned", "best_passive", "best_oracle"))
+    if bo > bp:
+        assert pl["gap_closed_final"] == pytest.approx((bl - bp) / (bo - bp), abs=1e-3)
+    assert [p["episodes"] for p in pl["learning_curves"]["planners"]["fq-final"]] == [20, 40]
+    table_a = (out / "table_a.md").read_text()
+    assert "VPR+VP (nnql-paper, the paper's planner)" in table_a
+    assert f"VPR+VP ({pl['best_learned']}, best learned planner)" in table_a
+    assert "Viewpoint planning" in report and "VPR 18.9 -> VPR+VP 30.6" in report
     # the expectation lines state the computed outcome, whichever it is
     for e in res["expectations"]:
         assert e["claim"] in report
@@ -43,7 +72,7 @@ def test_second_run_reuses_every_stage_and_gives_same_bytes(quick_run):
     assert main(["demo", "--quick", "--out", str(quick_run), "--quiet"]) == 0
     assert (quick_run / "results.json").read_bytes() == before
     hits = {h.split("/")[0] for h in json.loads((quick_run / "timings.json").read_text())["cache_hits"]}
-    assert {"world", "render", "models", "scores", "planners", "episodes"} <= hits
+    assert {"world", "render", "models", "scores", "planners", "episodes", "planning"} <= hits
 
 
 def test_changed_nnql_k_retrains_planners_but_reuses_gcns(quick_run, tmp_path):
@@ -60,6 +89,7 @@ def test_changed_nnql_k_retrains_planners_but_reuses_gcns(quick_run, tmp_path):
     hits = [h.split("/")[0] for h in json.loads((out / "timings.json").read_text())["cache_hits"]]
     assert hits.count("models") == 7 and "scores" in hits  # the GCN stage key ignores nnql
     assert "planners" not in hits and "episodes" not in hits  # a stale planner is never reused
+    assert "planning" not in hits  # nnql-paper is retrained there too
 
 
 def test_bad_config_is_one_line_error(tmp_path, capsys):
