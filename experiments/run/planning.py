@@ -195,7 +195,7 @@ def run_planning(exp) -> PlanningRun:
             for name, v in train_seeds.items()
         ]
         work = len(pairs) * cfg.planning_episodes * (cfg.env.horizon + 1) * 20
-        done = list(parallel_map(_dispatch, jobs, exp.workers(work)))
+        done = list(pipe.bar(parallel_map(_dispatch, jobs, exp.workers(work)), "planning", len(jobs), "job"))
         blob = {}
         for n, res in zip(names, done[: len(pairs)], strict=True):
             blob.update({f"{n}~{k}": v for k, v in res.items()})
