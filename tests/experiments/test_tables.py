@@ -97,7 +97,11 @@ def test_table_a_every_cell_and_paper_column():
     # column order: S merge, BRS merge, S no-merge, BRS no-merge; GCN VPR S merge = 60 + 1
     assert gcn_vpr[2] == "61.0 [59.0, 63.0]" and gcn_vpr[4] == "71.0 [69.0, 73.0]" and gcn_vpr[6] == "60.0 [58.0, 62.0]"
     knn_vp = [c.strip() for c in rows[3].strip("|").split("|")]
-    assert knn_vp[:2] == ["kNN", "VPR+VP"] and knn_vp[3] == BLANK_IN_PAPER and knn_vp[5] == BLANK_IN_PAPER
+    assert (
+        knn_vp[:2] == ["kNN", "VPR+VP (nnql-paper, the paper's planner)"]
+        and knn_vp[3] == BLANK_IN_PAPER
+        and knn_vp[5] == BLANK_IN_PAPER
+    )
     # The paper's figures (shared/paper/README.md): GCN VPR 11.7, 18.9, 12.0, 19.1; NBNN VPR 1.3, 3.4, 1.4, 3.5.
     assert gcn_vpr[3::2] == ["11.7", "18.9", "12.0", "19.1"]
     nbnn_vpr = [c.strip() for c in rows[4].strip("|").split("|")]
@@ -105,6 +109,22 @@ def test_table_a_every_cell_and_paper_column():
     gcn_vp = [c.strip() for c in rows[1].strip("|").split("|")]
     # The paper has VPR+VP only for GCN, BRS, merge (30.6).
     assert gcn_vp[3::2] == [BLANK_IN_PAPER, "30.6", BLANK_IN_PAPER, BLANK_IN_PAPER]
+
+
+def test_table_a_best_learned_row_headline_cell_only():
+    res = _results()
+    learned = {"method": "gcn", "mode": "vpr+vp", "feature": "brs", "merge": True, "policy": "fq-final"}
+    res["table_a"]["cells"].append({**learned, "learned": True, "episodes_per_pair": 300, **_cell(88.0)})
+    rows = _rows(table_a_markdown(res))
+    assert len(rows) == 7
+    cols = [c.strip() for c in rows[2].strip("|").split("|")]
+    assert cols[:2] == ["GCN", "VPR+VP (fq-final, best learned planner)"]
+    assert cols[2::2] == ["not run", "88.0 [86.0, 90.0]", "not run", "not run"]
+    assert cols[3::2] == [BLANK_IN_PAPER] * 4
+    # the paper planner's row still shows its own cell, not the learned one
+    gcn_vp = [c.strip() for c in rows[1].strip("|").split("|")]
+    assert gcn_vp[1] == "VPR+VP (nnql-paper, the paper's planner)" and gcn_vp[4] == "76.0 [74.0, 78.0]"
+    assert "headline cell only" in table_a_markdown(res) and "300" in table_a_markdown(res)
 
 
 def test_table_b_rows():
