@@ -87,6 +87,7 @@ def planning_results(run, cfg) -> dict[str, Any]:
             "final_top1_pct": _pct(mean[k]["final"]),
             "episodes": n * len(pairs),
             "episodes_per_pair": n,
+            "per_pair_all_pct": {p: _pct(c.mean()) for p, c in zip(pairs, _scores(run.correct, k), strict=True)},
             "per_pair_final_pct": {
                 p: _pct(c[:, -1].mean()) for p, c in zip(pairs, _scores(run.correct, k), strict=True)
             },

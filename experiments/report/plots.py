@@ -202,7 +202,8 @@ def plot_confusion(res: dict, path: Path) -> Path:
 def plot_planning_curves(res: dict, path: Path) -> Path:
     """Learned planners' top-1 (all viewpoints, final viewpoint) vs training episodes, one panel per metric.
 
-    The best passive baseline and the best oracle (on every pair, so only a guide) are horizontal lines.
+    Horizontal lines: the best passive baseline and the best oracle on the same pair and episodes;
+    the vertical line marks the fitted-Q training budget of the planning stage.
     """
     pl = res["planning"]
     lc = pl["learning_curves"]
@@ -211,10 +212,13 @@ def plot_planning_curves(res: dict, path: Path) -> Path:
         for name, pts in lc["planners"].items():
             ax.plot([p["episodes"] for p in pts], [p[f"{metric}_top1_pct"] for p in pts], "o-", label=name)
         for key, style in (("best_passive", ":"), ("best_oracle", "--")):
-            ref = pl["policies"][pl[key]]
-            ax.axhline(ref[f"{metric}_top1_pct"], ls=style, color="0.4", lw=1, label=f"{pl[key]} (all pairs)")
+            ref = pl["policies"][pl[key]][f"per_pair_{metric}_pct"][lc["pair"]]
+            ax.axhline(ref, ls=style, color="0.4", lw=1, label=pl[key])
         ax.axvline(pl["training"]["chosen_budget"], color="0.75", lw=0.8)
+        budgets = [p["episodes"] for p in next(iter(lc["planners"].values()))]
         ax.set_xscale("log")
+        ax.set_xticks(budgets, [str(b) for b in budgets])
+        ax.minorticks_off()
         ax.set_xlabel("training episodes")
         ax.set_title(f"{'all viewpoints' if metric == 'all' else 'final viewpoint'}, {lc['pair']}")
         ax.grid(alpha=0.3)
