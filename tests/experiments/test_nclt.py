@@ -70,7 +70,9 @@ def test_outputs_and_schema(first_run):
     # The CSV's NaN row is skipped: every label frame is kept (60 frames per session).
     assert all(v["frames"] == 60 for v in res["data"]["sessions"].values())
     cells = res["table_a"]["cells"]
-    assert len(cells) == 3 * 2 * 4  # methods x modes x (feature, merge) columns: every cell filled
+    # methods x modes x (feature, merge) columns, every cell filled, + the best learned planner's headline cell
+    assert len(cells) == 3 * 2 * 4 + 1 and sum(bool(c.get("learned")) for c in cells) == 1
+    assert res["planning"]["cell"] == {"method": "gcn", "feature": "brs", "merge": True}
     for c in cells:
         lo, hi = c["ci95_pct"]
         assert 0.0 <= lo <= c["top1_pct"] <= hi <= 100.0
