@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from experiments.cli import main
@@ -65,6 +66,18 @@ def test_quick_demo_writes_every_output(quick_run):
     # the expectation lines state the computed outcome, whichever it is
     for e in res["expectations"]:
         assert e["claim"] in report
+
+
+def test_planning_policies_share_the_episodes(quick_run):
+    """Viewpoint 0 comes before any move: the same start frame and particles give the same outcome under every
+    policy and training seed, episode by episode."""
+    (path,) = (quick_run / "cache" / "planning").glob("*/planning.npz")
+    with np.load(path) as z:
+        for pair in ("WI-SP", "SP-SU", "SU-AU", "AU-WI"):
+            first = [z[k].reshape(-1, *z[k].shape[-2:])[:, :, 0] for k in z.files if k.startswith(pair + "~")]
+            assert len(first) == 7
+            assert all((f == first[0][0]).all() for f in first)
+            assert first[0][0].shape == (20,)
 
 
 def test_second_run_reuses_every_stage_and_gives_same_bytes(quick_run):
