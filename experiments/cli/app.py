@@ -21,6 +21,7 @@ __all__ = ["main", "build_parser", "HelpFormatter"]
 
 # Order shown in --help; a module that is not there (yet) is skipped.
 _COMMANDS = ("graph", "world", "render", "train", "classify", "demo", "nclt", "stress", "export", "video", "map")
+_COMMANDS += ("segment",)  # the learned segmenter
 
 
 class HelpFormatter(argparse.HelpFormatter):

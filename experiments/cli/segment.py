@@ -1,0 +1,149 @@
+"""``s3g segment``: train the small learned segmenter, apply it to a session, score it per season.
+
+Example::
+
+    s3g segment train --data DATA --session EX --out models/seg --size 154x202 --epochs 30
+    s3g segment apply --model models/seg --data DATA --session WI --out LABELS
+    s3g segment eval --model models/seg --data DATA --sessions EX,WI,SP,SU,AU --out reports/seg
+
+``apply`` writes ``LABELS/<session>/lb3/Cam5/<utime>.png`` (trainIds at the label
+resolution), a folder that ``--labels-root`` / ``labels_root`` reads like a user
+segmenter's output. ``eval`` writes ``segmentation.json``, ``segmentation.md`` and one
+confusion plot per session.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from dataclasses import asdict
+from pathlib import Path
+
+import torch
+
+from common.files import atomic_write_json, atomic_write_text
+from experiments.cli.render import parse_size
+from s3g.segment_eval import apply_session, evaluate_session, iou_scores
+from s3g.segment_train import SegTrainConfig, load_training_frames, split_frames, train_segnet
+from s3g.segmenter import SegmenterConfig, load_segnet, save_segnet
+
+__all__ = ["add_parser", "run_train", "run_apply", "run_eval"]
+
+_TC = SegTrainConfig()
+_MC = SegmenterConfig()
+MAX_EPOCHS = 100_000
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser("segment", help="train, apply and score the small learned segmenter")
+    sub = p.add_subparsers(dest="segment_command", metavar="ACTION", required=True)
+    t = sub.add_parser("train", help="train on one session's RGB frames and ground-truth trainIds")
+    t.add_argument("--data", required=True, help="dataset root (NCLT layout, with images/ and labels/)")
+    t.add_argument("--session", required=True, help="training session name")
+    t.add_argument("--out", required=True, help="model folder to write (model.pt + config.json)")
+    t.add_argument(
+        "--size", type=parse_size, default=(_MC.width, _MC.height), help="model input WIDTHxHEIGHT (default 154x202)"
+    )
+    t.add_argument("--epochs", type=int, default=_TC.epochs, help="training epochs")
+    t.add_argument("--seed", type=int, default=0, help="seed of weights, shuffling and augmentation")
+    t.add_argument("--batch", type=int, default=_TC.batch_size, help="frames per batch")
+    t.add_argument("--lr", type=float, default=_TC.lr, help="peak Adam learning rate (one-cycle schedule)")
+    t.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
+    t.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
+    t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    t.set_defaults(func=run_train)
+    a = sub.add_parser("apply", help="write a session's predicted trainId PNGs into a folder mirroring images/")
+    a.add_argument("--model", required=True, help="segmenter folder from `s3g segment train`")
+    a.add_argument("--data", required=True, help="dataset root (NCLT layout)")
+    a.add_argument("--session", required=True, help="session(s) to segment, comma-separated")
+    a.add_argument("--out", required=True, help="label folder to write: OUT/<session>/lb3/Cam5/<utime>.png")
+    a.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
+    a.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    a.set_defaults(func=run_apply)
+    e = sub.add_parser("eval", help="per-session mIoU (trainIds and categories), per-class IoU, confusion plots")
+    e.add_argument("--model", required=True, help="segmenter folder from `s3g segment train`")
+    e.add_argument("--data", required=True, help="dataset root (NCLT layout, with ground-truth labels/)")
+    e.add_argument("--sessions", required=True, help="sessions to score, comma-separated (e.g. EX,WI,SP,SU,AU)")
+    e.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
+    e.add_argument("--out", default=None, help="folder for segmentation.json, segmentation.md and confusion plots")
+    e.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
+    e.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    e.set_defaults(func=run_eval)
+
+
+def _sessions(text: str, flag: str) -> list[str]:
+    names = [s.strip() for s in text.split(",") if s.strip()]
+    if not names or len(set(names)) != len(names):
+        raise ValueError(f"{flag}: expected distinct comma-separated session names, got {text!r}")
+    return names
+
+
+def _threads(n: int) -> None:
+    if n < 0:
+        raise ValueError(f"--threads: expected >= 0, got {n}")
+    if n > 0:
+        torch.set_num_threads(n)
+
+
+def run_train(args: argparse.Namespace) -> int:
+    for name in ("epochs", "batch"):
+        if not 1 <= getattr(args, name) <= MAX_EPOCHS:
+            raise ValueError(f"--{name}: must be in 1..{MAX_EPOCHS}, got {getattr(args, name)}")
+    if not (args.lr > 0 and args.lr < 10):
+        raise ValueError(f"--lr: expected a number in (0, 10), got {args.lr}")
+    if args.seed < 0:
+        raise ValueError(f"--seed: expected a non-negative integer, got {args.seed}")
+    _threads(args.threads)
+    torch.manual_seed(args.seed)  # the one global seed; training also forks its own
+    mc = SegmenterConfig(width=args.size[0], height=args.size[1])
+    tc = SegTrainConfig(epochs=args.epochs, batch_size=args.batch, lr=args.lr)
+    images, labels = load_training_frames(
+        args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress
+    )
+    t0 = time.perf_counter()
+    model, history = train_segnet(images, labels, mc, tc, seed=args.seed, progress=args.progress)
+    seconds = time.perf_counter() - t0
+    tr, va = split_frames(len(images), tc.val_fraction, tc.val_gap)
+    train = {"data": str(args.data), "session": args.session, "frames": len(images), "train_frames": int(tr.size)}
+    train.update(val_frames=int(va.size), threads=torch.get_num_threads(), seconds=round(seconds, 1))
+    extra = {"seed": args.seed, "train": train, "hyperparameters": asdict(tc), "history": history}
+    out = save_segnet(args.out, model, extra)
+    last = history[-1]
+    val = "" if "val_miou" not in last else f", held-out mIoU {last['val_miou']:.3f} (categories "
+    val += "" if "val_miou" not in last else f"{last['val_category_miou']:.3f})"
+    print(f"trained segmenter on {args.session}: {len(images)} frames, {len(history)} epochs in {seconds:.0f} s{val}")
+    print(f"-> {out}")
+    return 0
+
+
+def run_apply(args: argparse.Namespace) -> int:
+    _threads(args.threads)
+    model, _ = load_segnet(args.model)
+    for session in _sessions(args.session, "--session"):
+        n = apply_session(model, args.data, session, args.out, progress=args.progress)
+        print(f"segmented {session}: {n} frames -> {Path(args.out) / session}")
+    return 0
+
+
+def run_eval(args: argparse.Namespace) -> int:
+    from experiments.report.segment_report import plot_confusion, segmentation_markdown
+
+    sessions = _sessions(args.sessions, "--sessions")
+    _threads(args.threads)
+    model, cfg = load_segnet(args.model)
+    confs = {
+        s: evaluate_session(model, args.data, s, labels_root=args.labels_root, progress=args.progress) for s in sessions
+    }
+    scores = {s: iou_scores(c) for s, c in confs.items()}
+    md = segmentation_markdown(scores, model=str(args.model), train_session=cfg.get("train", {}).get("session"))
+    print(md, end="")
+    if args.out is not None:
+        out = Path(args.out)
+        record = {"model": str(args.model), "data": str(args.data), "sessions": scores}
+        record["confusion"] = {s: c.tolist() for s, c in confs.items()}
+        atomic_write_json(out / "segmentation.json", record)
+        atomic_write_text(out / "segmentation.md", md)
+        for s, c in confs.items():
+            plot_confusion(c, out / f"confusion_{s}.png", title=f"{s}: mIoU {scores[s]['miou'] or 0:.3f}")
+        print(f"-> {out}")
+    return 0

@@ -1,0 +1,175 @@
+"""Scoring a segmenter against ground truth, and writing its labels as a folder that mirrors ``images/``.
+
+Scores come from a confusion matrix ``[truth, prediction]`` over the 19 trainIds,
+void pixels (255 in either) left out. Per-class IoU is ``TP / (TP + FP + FN)``; the
+mean IoU averages the classes present in the ground truth or the prediction (a class
+absent from both has no IoU). The category scores regroup the matrix into the 7 S2G
+categories (:data:`s3g.labels.CATEGORIES`) first.
+
+Example:
+    >>> import numpy as np
+    >>> t = np.array([[0, 0], [8, 8]], np.uint8); p = np.array([[0, 8], [8, 8]], np.uint8)
+    >>> s = iou_scores(confusion(p, t))
+    >>> round(s["miou"], 4), s["per_class"]["road"], round(s["per_class"]["vegetation"], 4)
+    (0.5833, 0.5, 0.6667)
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from common.files import atomic_write_bytes
+from common.progress import progress_bar
+from common.trainids import TRAIN_ID_NAMES
+from s3g.datasets import CAMERA_SUBDIR, load_session
+from s3g.errors import DatasetError, ImageError
+from s3g.label_io import read_label_png
+from s3g.labels import CATEGORIES, TRAIN_ID_TO_CATEGORY
+from s3g.segmenter import predict_train_ids
+
+__all__ = [
+    "confusion",
+    "category_confusion",
+    "iou_scores",
+    "read_rgb",
+    "session_images",
+    "evaluate_session",
+    "apply_session",
+]
+
+_N = 19
+_IMAGE_EXTS = (".png", ".tiff", ".tif")
+_TO_CAT = np.array([TRAIN_ID_TO_CATEGORY[i] for i in range(_N)], dtype=np.int64)
+
+
+def confusion(pred: np.ndarray, truth: np.ndarray, num_classes: int = _N) -> np.ndarray:
+    """(num_classes, num_classes) int64 pixel counts ``[truth, pred]``; void (>= num_classes) in either left out.
+
+    Raises:
+        ValueError: the shapes differ.
+    """
+    p, t = np.asarray(pred), np.asarray(truth)
+    if p.shape != t.shape:
+        raise ValueError(f"confusion: prediction {p.shape} and truth {t.shape} differ in shape")
+    p, t = p.ravel().astype(np.int64), t.ravel().astype(np.int64)
+    keep = (p < num_classes) & (t < num_classes) & (p >= 0) & (t >= 0)
+    idx = t[keep] * num_classes + p[keep]
+    return np.bincount(idx, minlength=num_classes * num_classes).reshape(num_classes, num_classes)
+
+
+def category_confusion(conf: np.ndarray) -> np.ndarray:
+    """(7, 7) int64: a 19 x 19 trainId confusion regrouped into the S2G categories."""
+    out = np.zeros((len(CATEGORIES), len(CATEGORIES)), dtype=np.int64)
+    np.add.at(out, (_TO_CAT[:, None], _TO_CAT[None, :]), np.asarray(conf, dtype=np.int64))
+    return out
+
+
+def _ious(conf: np.ndarray) -> np.ndarray:
+    tp = np.diag(conf).astype(np.float64)
+    union = conf.sum(0) + conf.sum(1) - tp
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(union > 0, tp / np.maximum(union, 1), np.nan)
+
+
+def _mean(v: np.ndarray) -> float | None:
+    return float(np.nanmean(v)) if np.isfinite(v).any() else None
+
+
+def iou_scores(conf: np.ndarray) -> dict:
+    """Scores of a 19 x 19 confusion matrix.
+
+    Returns:
+        a JSON-ready dict: ``miou`` and ``category_miou`` (None when nothing was scored),
+        ``pixel_acc``, ``per_class`` (trainId name -> IoU or None when absent from both),
+        ``per_category`` (category -> IoU or None) and ``pixels`` (scored pixels).
+    """
+    conf = np.asarray(conf, dtype=np.int64)
+    cat = category_confusion(conf)
+    iou, ciou = _ious(conf), _ious(cat)
+    total = int(conf.sum())
+
+    def named(names, values):
+        return {n: (None if np.isnan(v) else float(v)) for n, v in zip(names, values, strict=True)}
+
+    return {
+        "miou": _mean(iou),
+        "category_miou": _mean(ciou),
+        "pixel_acc": float(np.trace(conf) / total) if total else None,
+        "per_class": named(TRAIN_ID_NAMES[:_N], iou),
+        "per_category": named(CATEGORIES, ciou),
+        "pixels": total,
+    }
+
+
+def session_images(root, session: str) -> list[Path]:
+    """The RGB images of a session, ``root/images/<session>/lb3/Cam5/<utime>.png|.tiff``, in time order.
+
+    Raises:
+        DatasetError: the folder is missing or holds no image.
+    """
+    folder = Path(root) / "images" / session / CAMERA_SUBDIR
+    if not folder.is_dir():
+        raise DatasetError(f"session {session!r}: image folder {folder} not found")
+    found = [p for p in folder.iterdir() if p.suffix.lower() in _IMAGE_EXTS and p.stem.isdigit()]
+    paths = sorted(found, key=lambda p: int(p.stem))  # numeric: utimes of different lengths stay in time order
+    if not paths:
+        raise DatasetError(f"session {session!r}: no images in {folder}")
+    return paths
+
+
+def read_rgb(path) -> np.ndarray:
+    """(H, W, 3) uint8 RGB of an image file.
+
+    Raises:
+        ImageError: missing or unreadable file, naming it.
+    """
+    img = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    if img is None:
+        raise ImageError(f"{path}: not a readable image")
+    return np.ascontiguousarray(img[:, :, ::-1])
+
+
+def evaluate_session(model, root, session: str, *, labels_root=None, progress: bool = True) -> np.ndarray:
+    """The 19 x 19 confusion of ``model`` over a session's frames, predicted at the label resolution.
+
+    Args:
+        model: a :class:`~s3g.segmenter.SegNet`.
+        root: dataset root (NCLT layout).
+        session: session name.
+        labels_root: ground-truth folder mirroring ``images/`` (default ``root/labels``).
+        progress: a bar over frames.
+    """
+    data = load_session(root, session, labels_root=labels_root, require_images=True)
+    conf = np.zeros((_N, _N), dtype=np.int64)
+    for f in progress_bar(data.frames, desc=f"eval {session}", unit="frame", disable=not progress, leave=False):
+        truth = read_label_png(f.label_path)
+        conf += confusion(predict_train_ids(model, read_rgb(f.image_path), truth.shape), truth)
+    return conf
+
+
+def _label_size(root, session: str, image: Path) -> tuple[int, int]:
+    """(H, W) of the session's ground-truth label PNGs when there are any, else of its images."""
+    folder = Path(root) / "labels" / session / CAMERA_SUBDIR
+    first = next((p for p in sorted(folder.glob("*.png")) if p.stem.isdigit()), None) if folder.is_dir() else None
+    return read_label_png(first).shape if first is not None else read_rgb(image).shape[:2]
+
+
+def apply_session(model, root, session: str, out_root, *, progress: bool = True) -> int:
+    """Segment every image of a session into ``out_root/<session>/lb3/Cam5/<utime>.png``; returns the count.
+
+    The PNGs are 8-bit greyscale trainIds at the resolution of the dataset's label
+    PNGs (the image size when the session has none), with the images' file stems, so
+    ``out_root`` serves as ``labels_root`` wherever a label folder is read.
+    """
+    paths = session_images(root, session)
+    hw = _label_size(root, session, paths[0])
+    out_dir = Path(out_root) / session / CAMERA_SUBDIR
+    for p in progress_bar(paths, desc=f"segment {session}", unit="frame", disable=not progress):
+        ok, buf = cv2.imencode(".png", predict_train_ids(model, read_rgb(p), hw))
+        if not ok:
+            raise OSError(f"{p}: PNG encoding of the predicted labels failed")
+        atomic_write_bytes(out_dir / f"{p.stem}.png", buf.tobytes(), fsync=False)
+    return len(paths)

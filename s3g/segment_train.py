@@ -1,0 +1,213 @@
+"""Training the :class:`~s3g.segmenter.SegNet` on a session's RGB frames and ground-truth trainIds.
+
+Frames and labels are resized once to the model's input size (RGB with area
+averaging, labels nearest). Validation: the middle ``val_fraction`` of the session's
+frames, in time order, one contiguous block (neighbouring frames see nearly the same
+scene, so an interleaved split would leak near-duplicates), with ``val_gap`` frames on
+each side used for neither part.
+
+Augmentation, drawn from a numpy Generator keyed ``("segment", "augment")`` under the
+seed: a random crop (a share ``crop_min``..1 of each side, resized back), a horizontal
+flip, and colour jitter (brightness, contrast, saturation, and per-channel gains that
+shift hue and white balance). Weights are initialised from the torch RNG seeded with
+the seed inside a forked RNG state, so the caller's RNG is untouched; batches are
+shuffled by the same numpy Generator. On CPU with deterministic algorithms the same
+seed and thread count give identical weights.
+
+Loss: cross-entropy over the 19 trainIds, void (255) ignored. Adam, cosine learning-rate
+decay; the weights of the last epoch are kept (the record holds every epoch's loss and
+held-out mIoU).
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import torch
+from torch.nn import functional as F
+
+from common.progress import progress_bar
+from common.seeds import factor_rng
+from s3g.datasets import load_session
+from s3g.errors import DatasetError
+from s3g.label_io import read_label_png
+from s3g.labels import VOID
+from s3g.segment_eval import confusion, iou_scores, read_rgb
+from s3g.segmenter import SegmenterConfig, SegNet, predict_train_ids
+
+__all__ = ["SegTrainConfig", "load_training_frames", "augment", "split_frames", "train_segnet"]
+
+
+@dataclass(frozen=True)
+class SegTrainConfig:
+    """Optimizer, schedule, validation split and augmentation strength."""
+
+    epochs: int = 30
+    batch_size: int = 8
+    lr: float = 5e-3
+    weight_decay: float = 1e-4
+    val_fraction: float = 0.15
+    val_gap: int = 2
+    crop_min: float = 0.6
+    jitter: float = 0.3
+
+    def __post_init__(self) -> None:
+        if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
+            raise ValueError(f"SegTrainConfig: need epochs >= 1, batch_size >= 1, val_gap >= 0; got {self}")
+        if not (self.lr > 0 and self.weight_decay >= 0 and 0 <= self.val_fraction < 1):
+            raise ValueError(f"SegTrainConfig: need lr > 0, weight_decay >= 0, 0 <= val_fraction < 1; got {self}")
+        if not (0 < self.crop_min <= 1 and 0 <= self.jitter < 1):
+            raise ValueError(f"SegTrainConfig: need 0 < crop_min <= 1, 0 <= jitter < 1; got {self}")
+
+
+def load_training_frames(
+    root, session: str, config: SegmenterConfig, *, labels_root=None, progress: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
+    """A session's frames at the model's input size: ``(N, h, w, 3)`` uint8 RGB and ``(N, h, w)`` uint8 trainIds.
+
+    Raises:
+        DatasetError: the session is missing, or a labelled frame has no RGB image.
+    """
+    data = load_session(root, session, labels_root=labels_root, require_images=True)
+    size = (config.width, config.height)
+    images = np.empty((len(data), config.height, config.width, 3), dtype=np.uint8)
+    labels = np.empty((len(data), config.height, config.width), dtype=np.uint8)
+    bar = progress_bar(data.frames, desc=f"load {session}", unit="frame", disable=not progress, leave=False)
+    for i, f in enumerate(bar):
+        images[i] = cv2.resize(read_rgb(f.image_path), size, interpolation=cv2.INTER_AREA)
+        labels[i] = cv2.resize(read_label_png(f.label_path), size, interpolation=cv2.INTER_NEAREST)
+    return images, labels
+
+
+def augment(
+    rgb: np.ndarray, train_ids: np.ndarray, rng: np.random.Generator, config: SegTrainConfig = SegTrainConfig()
+) -> tuple[np.ndarray, np.ndarray]:
+    """One random crop, flip and colour jitter of a frame; the labels follow the geometry exactly.
+
+    Args:
+        rgb: (H, W, 3) uint8.
+        train_ids: (H, W) uint8.
+        rng: the augmentation Generator.
+        config: ``crop_min`` and ``jitter``.
+
+    Returns:
+        ``(rgb, train_ids)`` of the same shapes and dtypes (new arrays).
+    """
+    h, w = train_ids.shape
+    s = rng.uniform(config.crop_min, 1.0)
+    ch, cw = max(2, int(round(h * s))), max(2, int(round(w * s)))
+    y0, x0 = int(rng.integers(0, h - ch + 1)), int(rng.integers(0, w - cw + 1))
+    img = cv2.resize(rgb[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_LINEAR)
+    lab = cv2.resize(train_ids[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_NEAREST)
+    if rng.random() < 0.5:
+        img, lab = img[:, ::-1], lab[:, ::-1]
+    j = config.jitter
+    x = img.astype(np.float32)
+    x *= rng.uniform(1 - j, 1 + j)  # brightness
+    mean = x.mean()
+    x = (x - mean) * rng.uniform(1 - j, 1 + j) + mean  # contrast
+    grey = x.mean(axis=2, keepdims=True)
+    x = (x - grey) * rng.uniform(1 - j, 1 + j) + grey  # saturation
+    x *= rng.uniform(1 - j / 3, 1 + j / 3, size=3).astype(np.float32)  # per-channel gains: hue, white balance
+    return np.clip(x + 0.5, 0, 255).astype(np.uint8), np.ascontiguousarray(lab)
+
+
+def split_frames(n: int, fraction: float, gap: int) -> tuple[np.ndarray, np.ndarray]:
+    """Indices ``(train, val)`` of ``n`` time-ordered frames: the middle block held out, ``gap`` unused each side.
+
+    Example:
+        >>> [a.tolist() for a in split_frames(10, 0.2, 1)]
+        [[0, 1, 2, 6, 7, 8, 9], [4, 5]]
+    """
+    m = int(round(fraction * n))
+    if m < 1 or n - m - 2 * gap < 1:
+        return np.arange(n), np.arange(0)
+    a = (n - m) // 2
+    idx = np.arange(n)
+    keep = (idx < a - gap) | (idx >= a + m + gap)
+    return idx[keep], idx[a : a + m]
+
+
+@contextlib.contextmanager
+def _deterministic():
+    before = torch.are_deterministic_algorithms_enabled()
+    torch.use_deterministic_algorithms(True, warn_only=True)
+    try:
+        yield
+    finally:
+        torch.use_deterministic_algorithms(before)
+
+
+def _val_scores(model: SegNet, images: np.ndarray, labels: np.ndarray) -> dict:
+    conf = np.zeros((19, 19), dtype=np.int64)
+    for img, lab in zip(images, labels, strict=True):
+        conf += confusion(predict_train_ids(model, img, lab.shape), lab)
+    s = iou_scores(conf)
+    return {"val_miou": s["miou"], "val_category_miou": s["category_miou"], "val_pixel_acc": s["pixel_acc"]}
+
+
+def train_segnet(
+    images: np.ndarray,
+    labels: np.ndarray,
+    model_config: SegmenterConfig,
+    train_config: SegTrainConfig = SegTrainConfig(),
+    *,
+    seed: int,
+    progress: bool = True,
+) -> tuple[SegNet, list[dict]]:
+    """Train a segmenter; returns ``(model in eval mode, per-epoch records)``.
+
+    Args:
+        images: (N, h, w, 3) uint8 RGB at the model's input size, in time order.
+        labels: (N, h, w) uint8 trainIds (255 void).
+        model_config: architecture and input size.
+        train_config: optimizer, schedule, split and augmentation.
+        seed: seeds weights, shuffling and augmentation.
+        progress: a bar over epochs with loss, held-out mIoU, rate and ETA.
+
+    Raises:
+        ValueError: shapes that do not match each other or the model's input size.
+    """
+    tc = train_config
+    want = (model_config.height, model_config.width)
+    if images.ndim != 4 or images.shape[1:] != (*want, 3) or labels.shape != images.shape[:3]:
+        raise ValueError(f"train_segnet: images {images.shape} and labels {labels.shape} do not fit input size {want}")
+    if len(images) == 0:
+        raise DatasetError("train_segnet: no training frames")
+    tr, va = split_frames(len(images), tc.val_fraction, tc.val_gap)
+    rng = factor_rng(int(seed), "segment", "augment")
+    with torch.random.fork_rng():
+        torch.manual_seed(int(seed))
+        model = SegNet(model_config)
+    opt = torch.optim.Adam(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
+    steps = tc.epochs * -(-tr.size // tc.batch_size)
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=tc.lr, total_steps=steps, pct_start=0.15)
+    history: list[dict] = []
+    bar = progress_bar(range(1, tc.epochs + 1), desc="segment train", unit="ep", disable=not progress)
+    with _deterministic():
+        for epoch in bar:
+            model.train()
+            order = tr[rng.permutation(tr.size)]
+            tot, n = 0.0, 0
+            for a in range(0, order.size, tc.batch_size):
+                pairs = [augment(images[i], labels[i], rng, tc) for i in order[a : a + tc.batch_size]]
+                x = torch.from_numpy(np.stack([p[0] for p in pairs]).transpose(0, 3, 1, 2).copy()).float() / 255.0
+                y = torch.from_numpy(np.stack([p[1] for p in pairs]).astype(np.int64))
+                if bool((y == VOID).all()):
+                    continue
+                loss = F.cross_entropy(model(x), y, ignore_index=VOID)
+                opt.zero_grad()
+                loss.backward()
+                opt.step()
+                sched.step()
+                tot, n = tot + loss.item() * len(pairs), n + len(pairs)
+            model.eval()
+            rec = {"epoch": epoch, "train_loss": tot / max(n, 1)}
+            if va.size:
+                rec.update(_val_scores(model, images[va], labels[va]))
+            history.append(rec)
+            bar.set_postfix(loss=f"{rec['train_loss']:.3f}", val_miou=f"{rec.get('val_miou', float('nan')):.3f}")
+    return model.eval(), history

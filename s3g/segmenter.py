@@ -1,0 +1,251 @@
+"""A small learned semantic segmenter: RGB frames to Cityscapes trainIds, in plain torch.
+
+:class:`SegNet` is a compact encoder-decoder for the CPU: a strided 3x3 stem, three
+stages of depthwise-separable convolutions (each halves the resolution), and a
+decoder that upsamples bilinearly and fuses the encoder's skip connections, ending
+in 19 trainId logits. Its input is RGB in [0, 1]; it normalises internally. It is
+fully convolutional but is trained and run at one input size
+(:attr:`SegmenterConfig.width` x :attr:`SegmenterConfig.height`): a frame is resized
+to it, and the logits are resized bilinearly to the label resolution before the
+argmax (:func:`predict_train_ids`). Training lives in :mod:`s3g.segment_train`;
+speed is measured by ``benchmarks/bench_segment.py``.
+
+A model folder holds ``model.pt`` (``torch.save`` of the state dict, loaded with
+``weights_only=True``, strict keys, NaN refused) and ``config.json`` (architecture,
+SHA-256 of ``model.pt``, versions, and the training record). Both are written
+atomically; :func:`load_segnet` refuses a corrupt or foreign folder with one
+:class:`~s3g.errors.ModelError` line.
+
+Example:
+    >>> import numpy as np, torch
+    >>> cfg = SegmenterConfig(width=20, height=16)
+    >>> with torch.random.fork_rng():
+    ...     _ = torch.manual_seed(0)
+    ...     net = SegNet(cfg).eval()
+    >>> predict_train_ids(net, np.zeros((8, 10, 3), np.uint8), (4, 5)).shape
+    (4, 5)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from common.files import atomic_write_bytes, atomic_write_json
+from s3g.errors import ModelError
+from s3g.file_checks import loads_finite, reject_non_finite, reject_unknown
+
+__all__ = [
+    "SegmenterConfig",
+    "SegNet",
+    "NUM_TRAIN_IDS",
+    "SEGMENTER_FORMAT",
+    "to_input",
+    "predict_train_ids",
+    "save_segnet",
+    "load_segnet",
+]
+
+NUM_TRAIN_IDS = 19
+SEGMENTER_FORMAT = 1
+WEIGHTS_NAME, CONFIG_NAME = "model.pt", "config.json"
+#: ImageNet statistics: a conventional normalisation, no pretrained weights behind it.
+_MEAN, _STD = (0.485, 0.456, 0.406), (0.229, 0.224, 0.225)
+_CONFIG_KEYS = frozenset({"format", "method", "model", "weights_file", "weights_sha256", "versions"})
+#: Keys of the training record that :func:`save_segnet` accepts beside the config.
+EXTRA_KEYS = frozenset({"seed", "train", "hyperparameters", "history", "result"})
+_MAX_SIDE, _MAX_CHANNELS = 4096, 512
+
+
+@dataclass(frozen=True)
+class SegmenterConfig:
+    """Architecture and input size of a :class:`SegNet`.
+
+    Attributes:
+        width, height: model input size, pixels; frames are resized to it.
+        channels: channels of the stem and the three encoder stages (each stage halves the resolution).
+        num_classes: output logits (the 19 Cityscapes trainIds).
+    """
+
+    width: int = 154
+    height: int = 202
+    channels: tuple[int, ...] = (16, 32, 48, 64)
+    num_classes: int = NUM_TRAIN_IDS
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "channels", tuple(int(c) for c in self.channels))
+        if not (8 <= int(self.width) <= _MAX_SIDE and 8 <= int(self.height) <= _MAX_SIDE):
+            raise ValueError(
+                f"SegmenterConfig: width and height must be in 8..{_MAX_SIDE}, got {self.width}x{self.height}"
+            )
+        if len(self.channels) != 4 or not all(1 <= c <= _MAX_CHANNELS for c in self.channels):
+            raise ValueError(f"SegmenterConfig.channels: expected 4 values in 1..{_MAX_CHANNELS}, got {self.channels}")
+        if int(self.num_classes) != NUM_TRAIN_IDS:
+            raise ValueError(f"SegmenterConfig.num_classes: must be {NUM_TRAIN_IDS}, got {self.num_classes}")
+
+    def to_dict(self) -> dict:
+        """JSON-ready fields (channels as a list)."""
+        d = asdict(self)
+        d["channels"] = list(self.channels)
+        return d
+
+
+def _conv_bn(cin: int, cout: int, k: int, stride: int = 1, groups: int = 1) -> list[nn.Module]:
+    return [nn.Conv2d(cin, cout, k, stride, k // 2, groups=groups, bias=False), nn.BatchNorm2d(cout), nn.ReLU()]
+
+
+def _sep(cin: int, cout: int, stride: int = 1) -> nn.Sequential:
+    """A depthwise 3x3 (strided or not) then a pointwise 1x1, each with BatchNorm and ReLU."""
+    return nn.Sequential(*_conv_bn(cin, cin, 3, stride, groups=cin), *_conv_bn(cin, cout, 1))
+
+
+class SegNet(nn.Module):
+    """The encoder-decoder. Call with ``(B, 3, H, W)`` float32 RGB in [0, 1]; returns ``(B, 19, H, W)`` logits.
+
+    The weights are drawn from the global torch RNG: seed it (or fork it) first.
+    """
+
+    def __init__(self, config: SegmenterConfig) -> None:
+        super().__init__()
+        self.config = config
+        c0, c1, c2, c3 = config.channels
+        self.stem = nn.Sequential(*_conv_bn(3, c0, 3, 2))  # 1/2
+        self.enc1 = nn.Sequential(_sep(c0, c1, 2), _sep(c1, c1))  # 1/4
+        self.enc2 = nn.Sequential(_sep(c1, c2, 2), _sep(c2, c2))  # 1/8
+        self.enc3 = nn.Sequential(_sep(c2, c3, 2), _sep(c3, c3))  # 1/16
+        self.dec2 = nn.Sequential(*_conv_bn(c3 + c2, c2, 1), _sep(c2, c2))
+        self.dec1 = nn.Sequential(*_conv_bn(c2 + c1, c1, 1), _sep(c1, c1))
+        self.dec0 = nn.Sequential(*_conv_bn(c1 + c0, c1, 1), _sep(c1, c1))
+        self.head = nn.Conv2d(c1, config.num_classes, 1)
+        self.register_buffer("mean", torch.tensor(_MEAN).view(1, 3, 1, 1), persistent=False)
+        self.register_buffer("std", torch.tensor(_STD).view(1, 3, 1, 1), persistent=False)
+
+    @staticmethod
+    def _up(x: torch.Tensor, like: torch.Tensor) -> torch.Tensor:
+        return F.interpolate(x, size=like.shape[-2:], mode="bilinear", align_corners=False)
+
+    def forward_low(self, x: torch.Tensor) -> torch.Tensor:
+        """Logits at half the input resolution, ``(B, 19, ceil(H/2), ceil(W/2))``."""
+        x = (x - self.mean) / self.std
+        s0 = self.stem(x)
+        s1 = self.enc1(s0)
+        s2 = self.enc2(s1)
+        y = self.enc3(s2)
+        y = self.dec2(torch.cat([self._up(y, s2), s2], 1))
+        y = self.dec1(torch.cat([self._up(y, s1), s1], 1))
+        y = self.dec0(torch.cat([self._up(y, s0), s0], 1))
+        return self.head(y)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return F.interpolate(self.forward_low(x), size=x.shape[-2:], mode="bilinear", align_corners=False)
+
+
+def to_input(rgb: np.ndarray, config: SegmenterConfig) -> np.ndarray:
+    """(H, W, 3) uint8 RGB -> (3, height, width) float32 in [0, 1] at the model's input size."""
+    if rgb.shape[:2] != (config.height, config.width):
+        rgb = cv2.resize(rgb, (config.width, config.height), interpolation=cv2.INTER_AREA)
+    return np.ascontiguousarray(rgb.transpose(2, 0, 1), dtype=np.float32) / np.float32(255.0)
+
+
+def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | None = None) -> np.ndarray:
+    """Segment one frame: ``(H, W, 3)`` uint8 RGB -> ``out_hw`` (default ``(H, W)``) uint8 trainIds 0..18.
+
+    The logits are resized bilinearly to ``out_hw`` before the argmax.
+    """
+    rgb = np.asarray(rgb)
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise ValueError(f"predict_train_ids: expected (H, W, 3) uint8 RGB, got {rgb.dtype} {rgb.shape}")
+    out_hw = tuple(rgb.shape[:2]) if out_hw is None else tuple(int(v) for v in out_hw)
+    x = torch.from_numpy(to_input(rgb, model.config))[None]
+    with torch.inference_mode():
+        logits = F.interpolate(model.forward_low(x), size=out_hw, mode="bilinear", align_corners=False)
+    return logits[0].argmax(0).to(torch.uint8).numpy()
+
+
+def save_segnet(out_dir: str | Path, model: SegNet, extra: dict | None = None) -> Path:
+    """Write a model folder (``model.pt`` + ``config.json``) into ``out_dir``, atomically; returns it.
+
+    Args:
+        out_dir: the folder (created).
+        model: the trained net.
+        extra: the JSON-ready training record (keys in :data:`EXTRA_KEYS`).
+    """
+    unknown = sorted(set(extra or {}) - EXTRA_KEYS)
+    if unknown:
+        raise ValueError(f"save_segnet: extra: {unknown[0]}: unknown key (expected one of {sorted(EXTRA_KEYS)})")
+    buf = io.BytesIO()
+    torch.save(model.state_dict(), buf)
+    data = buf.getvalue()
+    cfg = {
+        "format": SEGMENTER_FORMAT,
+        "method": "segnet",
+        "model": model.config.to_dict(),
+        "weights_file": WEIGHTS_NAME,
+        "weights_sha256": hashlib.sha256(data).hexdigest(),
+        "versions": {"torch": torch.__version__, "numpy": np.__version__},
+        **(extra or {}),
+    }
+    out = Path(out_dir)
+    atomic_write_bytes(out / WEIGHTS_NAME, data)
+    atomic_write_json(out / CONFIG_NAME, cfg)
+    return out
+
+
+def load_segnet(model_dir: str | Path) -> tuple[SegNet, dict]:
+    """Load a folder written by :func:`save_segnet`: ``(model in eval mode, config dict)``.
+
+    Raises:
+        ModelError: missing files, unreadable JSON or weights, unknown fields, a format
+            or checksum mismatch, NaN weights, or weights that do not fit the config.
+    """
+    d = Path(model_dir)
+    cfg_path = d / CONFIG_NAME
+    if not cfg_path.is_file():
+        raise ModelError(f"{cfg_path}: segmenter model file not found")
+    try:
+        cfg = loads_finite(cfg_path.read_text())
+        if not isinstance(cfg, dict) or not isinstance(cfg.get("model"), dict):
+            raise TypeError("expected an object with a 'model' object")
+    except (json.JSONDecodeError, UnicodeDecodeError, TypeError, ValueError) as exc:
+        raise ModelError(f"{cfg_path}: invalid segmenter config ({type(exc).__name__}: {exc})") from None
+    reject_unknown(cfg, _CONFIG_KEYS | EXTRA_KEYS, cfg_path)
+    reject_unknown(cfg["model"], SegmenterConfig.__dataclass_fields__, cfg_path, "model.")
+    if cfg.get("format") != SEGMENTER_FORMAT or cfg.get("method") != "segnet":
+        raise ModelError(
+            f"{cfg_path}: format {cfg.get('format')!r} method {cfg.get('method')!r}; "
+            f"expected {SEGMENTER_FORMAT}, segnet (is this a place-classifier model?)"
+        )
+    try:
+        mc = SegmenterConfig(**cfg["model"])
+    except (TypeError, ValueError) as exc:
+        raise ModelError(f"{cfg_path}: invalid segmenter config ({type(exc).__name__}: {exc})") from None
+    w_path = d / WEIGHTS_NAME
+    if not w_path.is_file():
+        raise ModelError(f"{w_path}: segmenter model file not found")
+    data = w_path.read_bytes()
+    if hashlib.sha256(data).hexdigest() != cfg.get("weights_sha256"):
+        raise ModelError(f"{w_path}: checksum does not match {cfg_path} (corrupt or from another model)")
+    try:
+        state = torch.load(io.BytesIO(data), weights_only=True)
+    except Exception as exc:  # torch raises many types for corrupt pickles/zips
+        raise ModelError(f"{w_path}: unreadable weights ({type(exc).__name__}: {str(exc)[:120]})") from None
+    if not isinstance(state, dict):
+        raise ModelError(f"{w_path}: expected a state dict, got {type(state).__name__}")
+    reject_non_finite(state, w_path, what="; the model is corrupt, train it again")
+    with torch.random.fork_rng():  # the init is overwritten; keep the caller's RNG untouched
+        model = SegNet(mc)
+    try:
+        model.load_state_dict(state, strict=True)
+    except (RuntimeError, TypeError, AttributeError) as exc:
+        msg = str(exc).replace("\n", " ")[:200]
+        raise ModelError(f"{w_path}: weights do not match config {cfg_path} ({msg})") from None
+    return model.eval(), cfg
