@@ -1,0 +1,160 @@
+"""The learned segmenter: scores on hand-computed cases, overfitting, determinism, and its model files."""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from common.trainids import CITYSCAPES_PALETTE
+from s3g.errors import ModelError
+from s3g.segment_eval import category_confusion, confusion, iou_scores
+from s3g.segment_train import SegTrainConfig, augment, split_frames, train_segnet
+from s3g.segmenter import SegmenterConfig, SegNet, load_segnet, predict_train_ids, save_segnet
+
+torch.set_num_threads(1)
+
+CLASSES = (0, 2, 8, 10, 13)  # road, building, vegetation, sky, car
+
+
+def _synthetic(n: int = 8, h: int = 40, w: int = 32, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Frames where each pixel's colour (its class's Cityscapes colour, plus noise) determines its class."""
+    rng = np.random.default_rng(seed)
+    labels = np.empty((n, h, w), dtype=np.uint8)
+    for k in range(n):
+        lab = np.full((h, w), 10, np.uint8)
+        lab[h // 2 :] = 0
+        for c in (2, 8, 13):
+            y, x = rng.integers(0, h - 10), rng.integers(0, w - 10)
+            lab[y : y + rng.integers(6, 14), x : x + rng.integers(6, 14)] = c
+        lab[0, :3] = 255  # void pixels are ignored
+        labels[k] = lab
+    rgb = CITYSCAPES_PALETTE[labels].astype(np.int16) + rng.integers(-12, 13, size=(*labels.shape, 3))
+    return np.clip(rgb, 0, 255).astype(np.uint8), labels
+
+
+def test_iou_hand_computed_4x4():
+    truth = np.array([[0, 0, 2, 2], [0, 0, 2, 2], [8, 8, 8, 8], [255, 255, 10, 10]], np.uint8)
+    pred = np.array([[0, 0, 0, 2], [0, 0, 2, 2], [8, 8, 2, 8], [8, 0, 10, 11]], np.uint8)
+    s = iou_scores(confusion(pred, truth))
+    # road: TP 4, FP 1 (0,2), FN 0 -> 4/5; building: TP 3, FP 1 (2,2), FN 1 -> 3/5
+    # vegetation: TP 3, FN 1 -> 3/4; sky: TP 1, FN 1 -> 1/2; person (11): FP 1 -> 0; void pixels left out.
+    assert s["per_class"]["road"] == pytest.approx(4 / 5)
+    assert s["per_class"]["building"] == pytest.approx(3 / 5)
+    assert s["per_class"]["vegetation"] == pytest.approx(3 / 4)
+    assert s["per_class"]["sky"] == pytest.approx(1 / 2)
+    assert s["per_class"]["person"] == 0.0
+    assert s["per_class"]["car"] is None  # in neither: not averaged
+    assert s["miou"] == pytest.approx((4 / 5 + 3 / 5 + 3 / 4 + 1 / 2 + 0) / 5)
+    assert s["pixels"] == 14 and s["pixel_acc"] == pytest.approx(11 / 14)
+    # Categories: road, building, tree, sky, others (person). others: TP 0, FP 1 -> 0.
+    assert s["per_category"]["road"] == pytest.approx(4 / 5)
+    assert s["per_category"]["others"] == 0.0
+    assert s["category_miou"] == pytest.approx((4 / 5 + 3 / 5 + 3 / 4 + 1 / 2 + 0) / 5)
+
+
+def test_category_confusion_merges_trainids():
+    truth = np.array([0, 1, 6, 7, 13], np.uint8)  # road, sidewalk (road), light, sign (sign), car
+    pred = np.array([1, 0, 7, 6, 14], np.uint8)  # confused only within a category
+    cat = category_confusion(confusion(pred, truth))
+    assert np.array_equal(cat, np.diag(np.diag(cat))) and cat.sum() == 5
+    s = iou_scores(confusion(pred, truth))
+    assert s["category_miou"] == 1.0 and s["miou"] == 0.0
+
+
+def test_split_and_augment_keep_labels_aligned():
+    tr, va = split_frames(20, 0.2, 2)
+    assert va.tolist() == [8, 9, 10, 11] and not set(tr) & set(range(6, 14))
+    rgb, lab = _synthetic(1)
+    a, b = augment(rgb[0], lab[0], np.random.default_rng(3), SegTrainConfig(jitter=0.0))
+    assert a.shape == rgb[0].shape and b.shape == lab[0].shape and a.dtype == np.uint8
+    # No colour jitter: each augmented pixel's colour still names its (augmented) label.
+    nearest = np.argmin(
+        ((a[..., None, :].astype(int) - CITYSCAPES_PALETTE[list(CLASSES)].astype(int)) ** 2).sum(-1), -1
+    )
+    keep = b != 255
+    assert (np.array(CLASSES)[nearest][keep] == b[keep]).mean() > 0.97
+
+
+def test_overfits_a_tiny_set():
+    images, labels = _synthetic(8)
+    cfg = SegmenterConfig(width=32, height=40)
+    tc = SegTrainConfig(epochs=60, batch_size=4, lr=2e-2, val_fraction=0.0, jitter=0.1, crop_min=0.8)
+    model, history = train_segnet(images, labels, cfg, tc, seed=0, progress=False)
+    assert history[-1]["train_loss"] < history[0]["train_loss"] / 4
+    conf = sum(confusion(predict_train_ids(model, im), lab) for im, lab in zip(images, labels, strict=True))
+    s = iou_scores(conf)
+    assert s["miou"] > 0.9 and s["pixel_acc"] > 0.97, s  # what errs are boundary pixels of small boxes
+    assert set(np.unique(predict_train_ids(model, images[0]))) <= set(CLASSES)
+
+
+def _trained(seed: int, tmp_path, name: str):
+    images, labels = _synthetic(4, 24, 16)
+    cfg = SegmenterConfig(width=16, height=24)
+    tc = SegTrainConfig(epochs=2, batch_size=2, val_fraction=0.0)
+    model, history = train_segnet(images, labels, cfg, tc, seed=seed, progress=False)
+    return save_segnet(tmp_path / name, model, {"seed": seed, "history": history})
+
+
+def test_same_seed_same_weight_bytes(tmp_path):
+    before = torch.random.get_rng_state()
+    a, b, c = _trained(1, tmp_path, "a"), _trained(1, tmp_path, "b"), _trained(2, tmp_path, "c")
+    assert torch.equal(before, torch.random.get_rng_state())  # the caller's RNG is untouched
+    assert (a / "model.pt").read_bytes() == (b / "model.pt").read_bytes()
+    assert (a / "model.pt").read_bytes() != (c / "model.pt").read_bytes()
+
+
+def test_save_load_round_trip_and_refusals(tmp_path):
+    d = _trained(0, tmp_path, "m")
+    model, cfg = load_segnet(d)
+    assert cfg["model"]["width"] == 16 and cfg["seed"] == 0 and not model.training
+    x = np.random.default_rng(0).integers(0, 256, (24, 16, 3), dtype=np.uint8)
+    state = torch.load(io.BytesIO((d / "model.pt").read_bytes()), weights_only=True)
+    with torch.random.fork_rng():
+        ref = SegNet(model.config)
+    ref.load_state_dict(state)
+    assert np.array_equal(predict_train_ids(model, x), predict_train_ids(ref.eval(), x))
+
+    w = d / "model.pt"
+    good = w.read_bytes()
+    w.write_bytes(good[: len(good) // 2])
+    with pytest.raises(ModelError, match="checksum") as exc:
+        load_segnet(d)
+    assert "\n" not in str(exc.value)
+
+    def rewrite(data: bytes, **changes) -> None:
+        w.write_bytes(data)
+        c = json.loads((d / "config.json").read_text())
+        c["weights_sha256"] = hashlib.sha256(data).hexdigest()
+        c.update(changes)
+        (d / "config.json").write_text(json.dumps(c))
+
+    rewrite(good[: len(good) // 2])
+    with pytest.raises(ModelError, match="unreadable weights"):
+        load_segnet(d)
+    bad = dict(state)
+    bad["head.bias"] = torch.full_like(state["head.bias"], float("nan"))
+    buf = io.BytesIO()
+    torch.save(bad, buf)
+    rewrite(buf.getvalue())
+    with pytest.raises(ModelError, match="head.bias: NaN"):
+        load_segnet(d)
+    extra = dict(state, surplus=torch.zeros(1))
+    buf = io.BytesIO()
+    torch.save(extra, buf)
+    rewrite(buf.getvalue())
+    with pytest.raises(ModelError, match="do not match"):
+        load_segnet(d)
+    rewrite(good, colour="blue")
+    with pytest.raises(ModelError, match="colour: unknown field"):
+        load_segnet(d)
+    rewrite(good, colour=None)
+    with pytest.raises(ModelError):
+        load_segnet(d)
+    (d / "config.json").write_text("{not json")
+    with pytest.raises(ModelError, match="invalid segmenter config"):
+        load_segnet(d)
