@@ -1,0 +1,105 @@
+"""``s3g segment train/apply/eval`` on a tiny render."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import torch
+from tiny_data import SIZE, render_tiny
+
+from experiments.cli import main
+from s3g.datasets import load_session
+from s3g.label_io import read_label_png
+from s3g.segment_eval import confusion, iou_scores
+
+torch.set_num_threads(1)
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    base = tmp_path_factory.mktemp("segment")
+    data = render_tiny(base)
+    model = base / "seg"
+    argv = ["segment", "train", "--data", str(data), "--session", "WI", "--out", str(model), "--size", "40x52"]
+    assert main(argv + ["--epochs", "2", "--batch", "4", "--threads", "1", "--no-progress"]) == 0
+    return base, data, model
+
+
+def test_train_writes_model_and_record(trained):
+    _, _, model = trained
+    cfg = json.loads((model / "config.json").read_text())
+    assert cfg["model"]["width"] == SIZE[0] and cfg["model"]["height"] == SIZE[1]
+    assert [h["epoch"] for h in cfg["history"]] == [1, 2] and cfg["seed"] == 0
+    assert cfg["train"]["session"] == "WI" and cfg["train"]["train_frames"] + cfg["train"]["val_frames"] > 0
+
+
+def test_apply_mirrors_images(trained):
+    base, data, model = trained
+    out = base / "LABELS"
+    argv = ["segment", "apply", "--model", str(model), "--data", str(data), "--session", "SP", "--out", str(out)]
+    assert main(argv + ["--no-progress"]) == 0
+    images = sorted(p.relative_to(data / "images").with_suffix(".png") for p in (data / "images").rglob("*.png"))
+    written = sorted(p.relative_to(out) for p in out.rglob("*.png"))
+    assert written == [p for p in images if p.parts[0] == "SP"] and written
+    for rel in written:
+        pred, truth = read_label_png(out / rel), read_label_png(data / "labels" / rel)
+        assert pred.dtype == np.uint8 and pred.shape == truth.shape
+        assert set(np.unique(pred).tolist()) <= set(range(19)) | {255}
+    sess = load_session(data, "SP", labels_root=out)  # the folder serves as labels_root
+    assert len(sess) == len(written)
+
+
+def test_eval_matches_applied_labels(trained, capsys):
+    base, data, model = trained
+    out, report = base / "LABELS2", base / "report"
+    assert (
+        main(["segment", "apply", "--model", str(model), "--data", str(data), "--session", "WI,SP", "--out", str(out)])
+        == 0
+    )
+    capsys.readouterr()
+    argv = ["segment", "eval", "--model", str(model), "--data", str(data), "--sessions", "WI,SP", "--out", str(report)]
+    assert main(argv + ["--no-progress"]) == 0
+    printed = capsys.readouterr().out
+    rec = json.loads((report / "segmentation.json").read_text())
+    for s in ("WI", "SP"):
+        conf = sum(
+            confusion(read_label_png(f.label_path), read_label_png(data / "labels" / f.label_path.relative_to(out)))
+            for f in load_session(data, s, labels_root=out)
+        )
+        expect = iou_scores(conf)
+        assert rec["sessions"][s]["miou"] == pytest.approx(expect["miou"])
+        assert rec["sessions"][s]["category_miou"] == pytest.approx(expect["category_miou"])
+        assert (report / f"confusion_{s}.png").read_bytes()[:4] == b"\x89PNG"
+        assert f"| {s} | {expect['miou']:.3f} |" in printed
+    assert "| WI |" in (report / "segmentation.md").read_text()
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        ["apply", "--session", "NOPE", "--out", "{base}/x"],
+        ["eval", "--sessions", "WI,WI"],
+        ["eval", "--sessions", "NOPE"],
+    ],
+)
+def test_bad_input_one_line(trained, capsys, extra):
+    base, data, model = trained
+    argv = ["segment", extra[0], "--model", str(model), "--data", str(data), *[a.format(base=base) for a in extra[1:]]]
+    assert main(argv + ["--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("s3g segment: error:") and "\n" not in err
+
+
+def test_corrupt_model_and_bad_train_args(trained, tmp_path, capsys):
+    _, data, model = trained
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "config.json").write_text((model / "config.json").read_text())
+    (bad / "model.pt").write_bytes((model / "model.pt").read_bytes()[:100])
+    assert main(["segment", "eval", "--model", str(bad), "--data", str(data), "--sessions", "WI"]) == 2
+    assert "checksum" in capsys.readouterr().err
+    argv = ["segment", "train", "--data", str(data), "--session", "WI", "--out", str(tmp_path / "m"), "--epochs", "0"]
+    assert main(argv) == 2
+    assert "--epochs" in capsys.readouterr().err and not (tmp_path / "m").exists()
