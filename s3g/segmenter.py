@@ -167,8 +167,11 @@ def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | 
     out_hw = tuple(rgb.shape[:2]) if out_hw is None else tuple(int(v) for v in out_hw)
     x = torch.from_numpy(to_input(rgb, model.config))[None]
     with torch.inference_mode():
-        logits = F.interpolate(model.forward_low(x), size=out_hw, mode="bilinear", align_corners=False)
-    return logits[0].argmax(0).to(torch.uint8).numpy()
+        low = model.forward_low(x)[0].permute(1, 2, 0).contiguous().numpy()
+    # cv2's bilinear resize of channels-last logits is torch's (align_corners=False), several times faster,
+    # and the argmax over the contiguous last axis avoids torch's strided channel reduction.
+    logits = cv2.resize(low, (out_hw[1], out_hw[0]), interpolation=cv2.INTER_LINEAR)
+    return logits.reshape(*out_hw, -1).argmax(-1).astype(np.uint8)
 
 
 def save_segnet(out_dir: str | Path, model: SegNet, extra: dict | None = None) -> Path:
