@@ -33,6 +33,7 @@ _COMMANDS = (
     "export",
     "video",
     "map",
+    "segment",
 )
 
 
