@@ -48,9 +48,15 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     vpr.add_argument(
         "--rig",
-        default="default",
+        default=None,
         metavar="NAME",
-        help="camera rig (default: %(default)s; this dataset format has one camera, so only 'default' exists)",
+        help="camera rig whose frames to export (s3g rigs lists them; default: NCLT's Ladybug3, lb3)",
+    )
+    vpr.add_argument(
+        "--camera",
+        default=None,
+        metavar="CamK",
+        help="camera of the rig (default: the rig's forward camera, Cam5 for NCLT's Ladybug3)",
     )
     vpr.add_argument("--quality", type=int, default=95, metavar="Q", help="JPEG quality 1..100 (default %(default)s)")
     vpr.set_defaults(func=run)
@@ -63,6 +69,20 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     table.add_argument("--out", type=Path, required=True, metavar="FILE.csv", help="CSV file to write")
     table.add_argument("--grid", default="10x10", metavar="NXxNY", help="place grid cells (default %(default)s)")
     table.set_defaults(func=run)
+
+
+def _rig_camera(rig: str | None, camera: str | None) -> tuple[str | None, str]:
+    """(rig name, camera name) of ``--rig``/``--camera``; the forward camera (yaw offset 0) by default."""
+    if rig is None:
+        return None, camera or "Cam5"
+    from render.rigs import get_rig
+
+    r = get_rig(rig)  # ValueError naming the rig and the known ones
+    if camera is None:
+        camera = next(c.name for c in r.cameras if c.yaw_offset == 0.0) if r.cameras else "Cam0"
+    elif camera not in r.camera_names:
+        raise ValueError(f"--camera: rig {rig!r} has cameras {list(r.camera_names)}, not {camera!r}")
+    return r.name, camera
 
 
 def _origin(text: str | None):
@@ -92,12 +112,13 @@ def run(args: argparse.Namespace) -> int:
         n = export_csv(args.data, args.database, args.queries, args.out, nx=nx, ny=ny)
         print(f"{args.out}: {n} frames", file=sys.stdout)
         return 0
-    if args.rig != "default":
-        raise ValueError(f"--rig: unknown rig {args.rig!r}; this dataset has only the default camera")
+    rig, camera = _rig_camera(args.rig, args.camera)
     if not 1 <= args.quality <= 100:
         raise ValueError(f"--quality: expected 1..100, got {args.quality}")
     origin = _origin(args.origin)
-    counts = export_vpr(args.data, args.database, args.queries, args.out, origin=origin, quality=args.quality)
+    counts = export_vpr(
+        args.data, args.database, args.queries, args.out, origin=origin, quality=args.quality, rig=rig, camera=camera
+    )
     print(
         f"{args.out}: {counts['database']} database and {counts['queries']} query images "
         f"(UTM zone {origin.zone}{origin.letter})",

@@ -174,9 +174,20 @@ def _jpeg(path: Path | None, session: str, utime: int, quality: int) -> bytes:
 
 
 def export_vpr(
-    data: str | Path, database: str, queries: str, out: str | Path, *, origin: UtmOrigin = NCLT_ORIGIN, quality=95
+    data: str | Path,
+    database: str,
+    queries: str,
+    out: str | Path,
+    *,
+    origin: UtmOrigin = NCLT_ORIGIN,
+    quality=95,
+    rig: str | None = None,
+    camera: str = "Cam5",
 ) -> dict[str, int]:
     """Write ``database`` and ``queries`` sessions of ``data`` as ``OUT/images/test/{database,queries}``.
+
+    ``rig`` and ``camera`` pick the frames (see :func:`s3g.datasets.load_session`); the poses
+    are the rig's ground truth.
 
     Returns:
         frames written per folder, ``{"database": n, "queries": m}``.
@@ -188,7 +199,7 @@ def export_vpr(
     for split, session in (("database", database), ("queries", queries)):
         folder = Path(out) / "images" / "test" / split
         folder.mkdir(parents=True, exist_ok=True)
-        frames = load_session(data, session, require_images=True)
+        frames = load_session(data, session, require_images=True, rig=rig, camera=camera)
         for f in frames:
             atomic_write_bytes(
                 folder / vpr_name(origin, f.pose, f.utime, session), _jpeg(f.image_path, session, f.utime, quality)

@@ -74,7 +74,9 @@ def test_vpr_origin_option_and_errors(data, tmp_path, capsys):
     assert name.split("@")[3:5] == ["32", "U"]
     capsys.readouterr()
     assert main(base + ["--rig", "stereo"]) == 2
-    assert "--rig" in capsys.readouterr().err
+    assert "stereo" in capsys.readouterr().err
+    assert main(base + ["--rig", "car-forward", "--camera", "Cam3"]) == 2
+    assert "Cam3" in capsys.readouterr().err
     assert main(base + ["--origin", "north"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--origin" in err
@@ -99,3 +101,20 @@ def test_csv_export(data, tmp_path, capsys):
 def test_coordinate_text_matches_the_downloader():
     # The doctest values of VPR-datasets-downloader's format_coord.
     assert _coord(1.1, 3, 3) == "001.100" and _coord(-0.123, 3, 3) == "-00.123"
+
+
+def test_vpr_export_of_a_second_rig(tmp_path, capsys):
+    data = render_tiny(tmp_path)
+    rc = main(
+        ["render", "--world", str(tmp_path / "world.json"), "--sessions", "WI,SP", "--out", str(data)]
+        + ["--rig", "ground-robot", "--size", "32x24", "--step", "6", "--workers", "1", "--depth", "--no-progress"]
+    )
+    assert rc == 0, capsys.readouterr().err
+    out = tmp_path / "vpr-robot"
+    argv = ["export", "vpr", "--data", str(data), "--database", "WI", "--queries", "SP", "--out", str(out)]
+    assert main(argv + ["--rig", "ground-robot"]) == 0, capsys.readouterr().err
+    names = sorted((out / "images" / "test" / "queries").glob("*.jpg"))
+    frames = load_session(data, "SP", rig="ground-robot", camera="Cam0")
+    assert len(names) == len(frames) > 0
+    img = cv2.imread(str(names[0]))
+    assert img.shape == (24, 32, 3)  # the rig's frames, not the default camera's 52x40
