@@ -267,6 +267,37 @@ CASES = [
         lambda t, w: ["map", "import", _w(t, "m.s3gm", b"S3GMxxxx"), "--out", str(t / "out")],
         ["m.s3gm", "truncated"],
     ),
+    (
+        "segment-train-no-data",
+        lambda t, w: ["segment", "train", "--data", str(t / "nope"), "--session", "EX", "--out", str(t / "out")],
+        ["groundtruth_EX.csv", "not found"],
+    ),
+    (
+        "segment-apply-no-model",
+        lambda t, w: [
+            "segment",
+            "apply",
+            "--model",
+            str(t / "m"),
+            "--data",
+            str(t),
+            "--session",
+            "WI",
+            "--out",
+            str(t / "out"),
+        ],
+        ["config.json", "not found"],
+    ),
+    (
+        "segment-eval-no-model",
+        lambda t, w: ["segment", "eval", "--model", str(t / "m"), "--data", str(t), "--sessions", "WI"],
+        ["config.json", "not found"],
+    ),
+    (
+        "render-unknown-rig",
+        lambda t, w: ["render", "--world", str(w), "--out", str(t / "out"), "--rig", "nope"],
+        ["nope"],
+    ),
 ]
 
 
