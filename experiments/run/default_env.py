@@ -16,6 +16,12 @@ simulator side. :func:`make_env`:
   ``~/.cache/s3g``) in ``default-env/<hash of DefaultSpec>/`` and reused;
   ``map_session=``/``test_session=`` pick another pair among the rendered
   sessions (the same session twice gives the planner's training env).
+  A cold build holds an exclusive ``fcntl.flock`` on ``<cache>.lock`` beside the
+  cache folder, so that the workers of a ``gymnasium.vector.AsyncVectorEnv`` build
+  the data once: the first builds, the others wait and then read its tables.
+
+``s3g.BELIEF_ENV_ID`` (``obs="belief"``) has the same entry point and the same three
+argument sets.
 
 Example:
     >>> import numpy as np, gymnasium
@@ -31,10 +37,13 @@ Example:
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import json
 import os
 import zipfile
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -157,33 +166,40 @@ def _build_model(spec: DefaultSpec, data: Path, graphs: Path, out: Path, progres
     save_model(out, res.classifier, grid, {"merge": True, "seed": spec.seed, "default_env": asdict(spec)})
 
 
-def default_tables(
-    map_session: str = "WI",
-    test_session: str = "SP",
-    *,
-    spec: DefaultSpec = DefaultSpec(),
-    cache_dir: str | Path | None = None,
-    progress: bool = True,
-) -> tuple[ViewTable, RouteMap]:
-    """The embedded default's (test ViewTable, map RouteMap), building what is not cached.
+@contextlib.contextmanager
+def _build_lock(cache: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``<cache>.lock`` (beside ``cache``) while building it.
 
-    Raises:
-        ValueError: a session that the spec does not render.
+    ``flock`` locks are released by the kernel when the holder dies, so a killed
+    build never leaves the others waiting; the lock file itself stays (empty).
     """
-    for name in (map_session, test_session):
-        if name not in spec.sessions:
-            raise ValueError(f"s3g/ActiveLocalization-v0: session {name!r} not in the default's {spec.sessions}")
-    cache = Path(cache_dir) if cache_dir is not None else default_cache_dir(spec)
-    tables = cache / "tables" / f"{map_session}-{test_session}.npz"
-    if tables.is_file():
+    lock = cache.with_name(cache.name + ".lock")
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock, "a+b") as fh:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
         try:
-            with np.load(tables, allow_pickle=False) as z:
-                return (
-                    ViewTable(z["s"], z["place"], z["scores"]),
-                    RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])),
-                )
-        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
-            tables.unlink(missing_ok=True)  # a damaged cache entry is rebuilt, not fatal
+            yield
+        finally:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_UN)
+
+
+def _read_tables(path: Path) -> tuple[ViewTable, RouteMap] | None:
+    """The cached tables, or None when absent; a damaged entry is removed (and rebuilt), not fatal."""
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            return (
+                ViewTable(z["s"], z["place"], z["scores"]),
+                RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])),
+            )
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
+        path.unlink(missing_ok=True)
+        return None
+
+
+def _build_tables(spec: DefaultSpec, cache: Path, map_session: str, test_session: str, progress: bool) -> Path:
+    """Build what is missing of world, data and model under ``cache``, then the pair's tables file."""
     from s3g.env_data import tables_from_dataset
 
     world = _atomic_dir(cache / "world", lambda out: _build_world(spec, out))
@@ -195,6 +211,7 @@ def default_tables(
     table, route = tables_from_dataset(
         data, map_session, test_session, model, cache_dir=cache / "graphs", progress=progress
     )
+    tables = cache / "tables" / f"{map_session}-{test_session}.npz"
     with atomic_open(tables) as fh:
         np.savez(
             fh,
@@ -205,7 +222,40 @@ def default_tables(
             route_place=route.place,
             num_classes=np.int64(route.num_classes),
         )
-    return table, route
+    return tables
+
+
+def default_tables(
+    map_session: str = "WI",
+    test_session: str = "SP",
+    *,
+    spec: DefaultSpec = DefaultSpec(),
+    cache_dir: str | Path | None = None,
+    progress: bool = True,
+) -> tuple[ViewTable, RouteMap]:
+    """The embedded default's (test ViewTable, map RouteMap), building what is not cached.
+
+    A build runs under the cache's file lock (see the module docstring): concurrent
+    callers build once and all return the same tables.
+
+    Raises:
+        ValueError: a session that the spec does not render.
+    """
+    for name in (map_session, test_session):
+        if name not in spec.sessions:
+            raise ValueError(f"s3g/ActiveLocalization-v0: session {name!r} not in the default's {spec.sessions}")
+    cache = Path(cache_dir) if cache_dir is not None else default_cache_dir(spec)
+    tables = cache / "tables" / f"{map_session}-{test_session}.npz"
+    found = _read_tables(tables)
+    if found is not None:
+        return found
+    with _build_lock(cache):
+        found = _read_tables(tables)  # another process may have built it while this one waited
+        if found is None:
+            found = _read_tables(_build_tables(spec, cache, map_session, test_session, progress))
+    if found is None:
+        raise OSError(f"{tables}: the tables just built cannot be read")
+    return found
 
 
 def make_env(**kwargs: Any) -> ActiveLocalizationEnv:
