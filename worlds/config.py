@@ -129,6 +129,11 @@ class WorldConfig:
     route_closed: bool = True
     ground_resolution: float = 0.25
     mesh_tile: float = 50.0
+    #: Landmark-sparse stretches (:mod:`worlds.landmarks`): share of the route with no building
+    #: within ``landmark_clearance`` m, in gaps of ``landmark_gap_length`` m. 0 = none.
+    landmark_gaps: float = 0.0
+    landmark_gap_length: float = 60.0
+    landmark_clearance: float = 20.0
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -177,6 +182,13 @@ class WorldConfig:
             )
         if self.ground_resolution > 1.0:
             raise WorldError(f"config: ground_resolution: must be <= 1 m, got {self.ground_resolution!r}")
+        for name, lo, hi in (("landmark_gaps", 0.0, 1.0), ("landmark_gap_length", 10.0, 1000.0)):
+            if not lo <= getattr(self, name) <= hi:
+                raise WorldError(f"config: {name}: must be in [{lo}, {hi}], got {getattr(self, name)!r}")
+        if not 0.0 <= self.landmark_clearance <= MAX_WORLD_SIDE:
+            raise WorldError(
+                f"config: landmark_clearance: must be in [0, {MAX_WORLD_SIDE}], got {self.landmark_clearance!r}"
+            )
 
     @staticmethod
     def preset(name: str) -> WorldConfig:
@@ -187,8 +199,16 @@ class WorldConfig:
             raise WorldError(f"preset: unknown preset {name!r} (expected one of {sorted(PRESETS)})") from None
 
     def to_dict(self) -> dict:
-        """All fields as a plain dict (what :func:`load_config` reads back)."""
-        return dataclasses.asdict(self)
+        """All fields as a plain dict (what :func:`load_config` reads back).
+
+        The landmark fields (added after generator version 3) are left out while at their
+        defaults, so that a world without gaps keeps its bytes.
+        """
+        out = dataclasses.asdict(self)
+        for f in dataclasses.fields(self):
+            if f.name.startswith("landmark_") and out[f.name] == f.default:
+                del out[f.name]
+        return out
 
 
 PRESETS: dict[str, WorldConfig] = {

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
+
 from common.seeds import factor_rng
 from worlds.buildings import place_buildings
 from worlds.codec import SCHEMA_VERSION, World
@@ -25,6 +27,7 @@ from worlds.furniture import (
     place_signs,
     place_trees,
 )
+from worlds.landmarks import clear_stretches, gap_stretches
 from worlds.layout import Layout
 from worlds.route import generate_route
 from worlds.seeding import check_seed
@@ -89,4 +92,14 @@ def generate_world(config: WorldConfig, seed: int, sessions: tuple[SessionSpec, 
     seed = check_seed(seed)
     layout = generate_layout(config, seed)
     route = generate_route(layout.nodes, layout.roads, config, factor_rng(seed, "layout", "route"))
+    if config.landmark_gaps > 0:  # the route never depends on the buildings: clear them afterwards
+        pts = np.asarray(route.points)
+        gaps = gap_stretches(pts, config.landmark_gaps, config.landmark_gap_length, factor_rng(seed, "layout", "gaps"))
+        keep = clear_stretches(layout.buildings, pts, gaps, config.landmark_clearance)
+        # Entrance paths are made one per building, in the buildings' order.
+        layout = dataclasses.replace(
+            layout,
+            buildings=tuple(b for b, k in zip(layout.buildings, keep, strict=True) if k),
+            sidewalks=tuple(p for p, k in zip(layout.sidewalks, keep, strict=True) if k),
+        )
     return World(config, seed, layout, route, default_sessions(seed) if sessions is None else tuple(sessions))
