@@ -1,8 +1,13 @@
-"""``s3g stress occlusion|drift|segnoise``: sweep one cause of failure and plot top-1 against its level.
+"""``s3g stress occlusion|drift|segnoise|landmarks``: sweep one cause of failure and plot top-1 against its level.
 
 Levels are numbers in [0, 1] (0 = clean, 1 = the heaviest setting) or names:
 occlusion none, light, moderate, heavy, extreme; drift none, small, medium, large,
-extreme; segnoise none, mild, moderate, strong, severe.
+extreme; segnoise none, mild, moderate, strong, severe; landmarks none, few, half,
+most, strong.
+
+Every level evaluates four policies on the same episodes: the random step (VPR),
+a fixed 10 m step, the paper's NNQL planner (VPR+VP) and fitted Q on belief features
+(VPR+VP belief, --fq-episodes training episodes); the report adds their VP gain.
 
 - occlusion: up to --occ-density occluders per 100 m (cars, pedestrians, bicycles),
   clearance to the camera shrinking from 3 m to 0.3 m; logs the per-frame occlusion
@@ -13,6 +18,9 @@ extreme; segnoise none, mild, moderate, strong, severe.
 - segnoise: the segmentation-error model on the cached ground-truth labels of the
   queries; --segmenter FILE.pt (TorchScript) or module:function adds a row with
   your segmenter run on the rendered RGB and its per-season agreement.
+- landmarks: every session re-rendered in a world where a share `level` of the route
+  lies in gaps of --gap-length m with no building within --clearance m (open fields,
+  tree-lined roads); level 0 is the clean sessions.
 
 Writes OUT/stress_<suite>.csv, OUT/stress_<suite>.png, OUT/stress_<suite>.json and
 OUT/stress.md (one section per suite run into OUT). Everything is cached under
@@ -41,11 +49,11 @@ def add_parser(sub) -> None:
     """Register ``s3g stress``."""
     p = sub.add_parser(
         "stress",
-        help="stress sweeps: occlusion, viewpoint drift, segmentation noise",
+        help="stress sweeps: occlusion, viewpoint drift, segmentation noise, landmark sparsity",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("suite", metavar="SUITE", help="occlusion, drift or segnoise")
+    p.add_argument("suite", metavar="SUITE", help="occlusion, drift, segnoise or landmarks")
     p.add_argument("--preset", default="campus-small", help="experiment preset: quick, campus-small, campus")
     p.add_argument("--config", type=Path, default=None, help="TOML/JSON experiment config over the preset")
     p.add_argument("--levels", default="0,0.25,0.5,0.75,1", help="comma-separated levels (default: %(default)s)")
@@ -69,6 +77,13 @@ def add_parser(sub) -> None:
         "--lead-vehicle",
         action="store_true",
         help="occlusion: also a car driving ahead, 20 m (level 0+) to 4 m (level 1) from the camera",
+    )
+    p.add_argument("--gap-length", type=float, default=60.0, help="landmarks: gap length, metres (default 60)")
+    p.add_argument(
+        "--clearance", type=float, default=20.0, help="landmarks: no building this close to a gap, metres (default 20)"
+    )
+    p.add_argument(
+        "--fq-episodes", type=int, default=400, help="training episodes of the fitted-Q belief planner (default 400)"
     )
     p.add_argument("--segmenter", default=None, help="TorchScript file or module:function, RGB -> trainIds")
     p.add_argument("--confusion", type=Path, default=None, help="JSON per-season confusion matrix for segnoise")
@@ -131,6 +146,9 @@ def run(args: argparse.Namespace) -> int:
         drift_factor=args.factor,
         confusion=str(args.confusion) if args.confusion else None,
         segmenter=args.segmenter,
+        landmark_gap_length=args.gap_length,
+        landmark_clearance=args.clearance,
+        fq_episodes=args.fq_episodes,
         workers=args.workers,
         max_frames=max(0, args.max_frames),
     )

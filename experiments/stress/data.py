@@ -9,6 +9,7 @@ Layout (NCLT, as :mod:`render.dataset` writes it, plus the stress logs)::
     ROOT/stress/occlusion_<session>.csv              # per-frame occlusion ratio
     ROOT/stress/drift_<session>.csv                  # per-frame drift of the query vs its map
     ROOT/stress/<session>.done                       # the variant's key, written last
+    ROOT/stress/world_lm<level>_<hash>.json          # a landmarks level's sparser world
 
 A variant whose ``.done`` holds its key is never rebuilt; a changed setting (level,
 camera, step, code inputs in the key) gives a new key and a rebuild.
@@ -17,6 +18,7 @@ camera, step, code inputs in the key) gives a new key and a rebuild.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import os
 import shutil
@@ -33,7 +35,7 @@ from experiments.executors import InlineExecutor, LocalProcessExecutor
 from experiments.run.config import ExperimentConfig
 from experiments.run.pipeline import Pipeline
 from experiments.run.source import render_world
-from experiments.stress.levels import drift_at, occluders_at
+from experiments.stress.levels import drift_at, landmarks_at, occluders_at
 from experiments.stress.segmenter import label_agreement, load_segmenter
 from experiments.stress.segnoise import SegNoise, apply_segnoise, load_confusion
 from experiments.stress.sessions import Variant, read_drift_csv, render_variant
@@ -111,6 +113,8 @@ class StressData:
         self.step = float(base.render_step_m)
         self._world = None
         self.root = Path()
+        #: level -> {session: folder} of the sessions a level replaces besides the queries (landmarks).
+        self.replaced: dict[float, dict[str, str]] = {}
 
     def prepare_clean(self) -> None:
         """Render (or find) the clean sessions of ``base.sessions``, shared by every suite and level."""
@@ -156,11 +160,22 @@ class StressData:
     def _mark(self, name: str, key: str) -> None:
         atomic_write_text(self.root / "stress" / f"{name}.done", key)
 
-    def _render(self, variants: list[Variant]) -> None:
+    def _render(self, variants: list[Variant], capped: set[str] | None = None) -> None:
+        """Render the variants not yet done; ``max_frames`` caps those in ``capped`` (None: all)."""
         todo = [v for v in variants if not self._done(v.name, self._key({"variant": v.key()}))]
         if not todo:
             return
-        jobs = [(str(self.root), str(self.world_path), v, self.camera, self.step, self.max_frames) for v in todo]
+        jobs = [
+            (
+                str(self.root),
+                str(self.world_path),
+                v,
+                self.camera,
+                self.step,
+                self.max_frames if capped is None or v.name in capped else 0,
+            )
+            for v in todo
+        ]
         bar = tqdm(
             total=len(jobs),
             desc="stress sessions",
@@ -213,6 +228,8 @@ class StressData:
                     v.name,
                     {k: float(np.mean(log[k])) for k in ("lateral_m", "heading_deg", "height_m", "pitch_deg")},
                 )
+        elif cfg.suite == "landmarks":
+            self._landmarks(cfg, levels, out)
         else:
             model = SegNoise(severity=0.0, **({"confusion": load_confusion(cfg.confusion)} if cfg.confusion else {}))
             todo = []
@@ -226,6 +243,37 @@ class StressData:
             for lv, t, name, _ in todo:
                 out[lv][t] = (name, {"pixel_error": errs[name]})
         return out
+
+    def _landmarks(self, cfg, levels: list[float], out: dict) -> None:
+        """Every session of ``base`` re-rendered in each level's sparser world (level 0: the clean ones)."""
+        from worlds import generate_world
+        from worlds.landmarks import landmark_free_fraction
+
+        world = self.world()
+        tests = [t for _, t in cfg.pairs]
+        sessions = sorted({self.base.train_session, *[s for p in cfg.pairs for s in p]})
+        variants, names = [], {}
+        for lv in levels:
+            w = world
+            if lv > 0:
+                w = generate_world(
+                    dataclasses.replace(world.config, **landmarks_at(cfg, lv)), world.seed, world.sessions
+                )
+                text = w.to_json()
+                rel = f"stress/world_lm{level_tag(lv)}_{hashlib.sha256(text.encode()).hexdigest()[:12]}.json"
+                if not (self.root / rel).is_file():
+                    atomic_write_text(self.root / rel, text)
+                names[lv] = {s: f"{s}_lm{level_tag(lv)}" for s in sessions}
+                variants += [Variant(names[lv][s], s, world=rel) for s in sessions]
+                self.replaced[lv] = dict(names[lv])
+            pts = np.asarray(w.route.points)
+            measured = {
+                "landmark_free": landmark_free_fraction(w.layout.buildings, pts, cfg.landmark_clearance),
+                "buildings": float(len(w.layout.buildings)),
+            }
+            for t in tests:
+                out[lv][t] = (names[lv][t] if lv > 0 else t, measured)
+        self._render(variants, capped={n for lv in names for t, n in names[lv].items() if t in tests})
 
     # --------------------------------------------------------------- labels
     def _label_variant(self, src: str, name: str, key: str, make) -> float:

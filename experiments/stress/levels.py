@@ -14,6 +14,11 @@ A suite is a knob with a measured level in [0, 1] (0 = clean, 1 = the suite's he
   cached ground-truth labels (nothing is re-rendered); with a user segmenter
   (:mod:`experiments.stress.segmenter`) one more row runs it on the queries' rendered RGB.
   Measured: the fraction of query pixels whose label differs from the ground truth.
+- ``landmarks``: the whole world (every session: training, map and query) regenerated with
+  ``WorldConfig.landmark_gaps = level`` (:mod:`worlds.landmarks`): that share of the route in
+  gaps of ``landmark_gap_length`` m with no building within ``landmark_clearance`` m.
+  Level 0 is the clean sessions themselves (as segnoise's). Measured: the fraction of
+  route points with no building within the clearance, and the building count.
 """
 
 from __future__ import annotations
@@ -39,14 +44,16 @@ __all__ = [
     "parse_levels",
     "occluders_at",
     "drift_at",
+    "landmarks_at",
 ]
 
-SUITES = ("occlusion", "drift", "segnoise")
+SUITES = ("occlusion", "drift", "segnoise", "landmarks")
 #: Named levels per suite.
 LEVEL_NAMES: dict[str, dict[str, float]] = {
     "occlusion": {"none": 0.0, "light": 0.25, "moderate": 0.5, "heavy": 0.75, "extreme": 1.0},
     "drift": {"none": 0.0, "small": 0.25, "medium": 0.5, "large": 0.75, "extreme": 1.0},
     "segnoise": dict(SEGNOISE_PRESETS),
+    "landmarks": {"none": 0.0, "few": 0.25, "half": 0.5, "most": 0.75, "strong": 1.0},
 }
 DRIFT_FACTORS = ("all", "lateral", "heading", "height", "pitch")
 
@@ -60,7 +67,7 @@ class StressConfig:
     """One stress sweep.
 
     Attributes:
-        suite: ``occlusion``, ``drift`` or ``segnoise``.
+        suite: ``occlusion``, ``drift``, ``segnoise`` or ``landmarks``.
         levels: sorted levels in [0, 1].
         pairs: (map season, test season) pairs; the test sessions are stressed.
         feature, merge: the graph features and region merging of the curves (Table A's column).
@@ -72,6 +79,9 @@ class StressConfig:
         drift_lateral, drift_heading_deg, drift_height, drift_pitch_deg: drift at level 1.
         confusion: optional JSON confusion matrix for the segnoise model.
         segmenter: optional TorchScript file or ``module:function`` run on the queries' RGB.
+        landmark_gap_length, landmark_clearance: the landmarks suite's gap length and building
+            clearance, metres (:class:`worlds.WorldConfig` fields of the same names).
+        fq_episodes: training episodes of the fitted-Q belief planner (every suite).
         workers: render processes (0 = one per CPU core).
         max_frames: cap on the frames of each stressed query (0 = the whole route; for smoke runs).
     """
@@ -94,6 +104,9 @@ class StressConfig:
     drift_pitch_deg: float = -5.0
     confusion: str | None = None
     segmenter: str | None = None
+    landmark_gap_length: float = 60.0
+    landmark_clearance: float = 20.0
+    fq_episodes: int = 400
     workers: int = 0
     max_frames: int = 0
 
@@ -118,6 +131,10 @@ class StressConfig:
             raise StressError("occlusion: expected occ_density >= 0 and 0 <= occ_gap_near <= occ_gap_far")
         if not 1.0 <= self.lead_gap_near <= self.lead_gap_far:
             raise StressError("occlusion: expected 1 <= lead_gap_near <= lead_gap_far metres")
+        if not (10.0 <= self.landmark_gap_length <= 1000.0 and self.landmark_clearance >= 0):
+            raise StressError("landmarks: expected gap length in [10, 1000] m and clearance >= 0 m")
+        if self.fq_episodes < 1:
+            raise StressError(f"fq_episodes: expected >= 1, got {self.fq_episodes}")
 
     def to_dict(self) -> dict:
         return json.loads(json.dumps(dataclasses.asdict(self)))
@@ -172,3 +189,12 @@ def drift_at(cfg: StressConfig, level: float) -> DriftSpec:
         height=level * cfg.drift_height * on["height"],
         pitch=float(np.radians(level * cfg.drift_pitch_deg)) * on["pitch"],
     )
+
+
+def landmarks_at(cfg: StressConfig, level: float) -> dict[str, float]:
+    """The :class:`worlds.WorldConfig` fields of ``level``: a share ``level`` of the route in gaps."""
+    return {
+        "landmark_gaps": float(level),
+        "landmark_gap_length": cfg.landmark_gap_length,
+        "landmark_clearance": cfg.landmark_clearance,
+    }

@@ -25,12 +25,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from common.files import atomic_write_bytes, atomic_write_text  # noqa: E402
+from experiments.stress.levels import SUITES  # noqa: E402
 
 __all__ = ["write_outputs", "breaking_level", "MEASURES"]
 
 _METHOD = {"gcn": "GCN", "knn": "kNN", "nbnn": "NBNN"}
 _COLOUR = {"gcn": "tab:blue", "knn": "tab:orange", "nbnn": "tab:green"}
-_STYLE = {"VPR": "--", "VPR+VP": "-"}
+_STYLE = {"VPR": "--", "VPR fixed-10": ":", "VPR+VP": "-", "VPR+VP belief": "-."}
+#: Planner label -> its name in the VP-gain table and plot.
+_PLANNER = {"VPR+VP": "nnql-paper", "VPR+VP belief": "fq-belief"}
 #: Measured columns per suite, with their display format.
 MEASURES = {
     "occlusion": (("occlusion_ratio", "{:.1%} hidden"),),
@@ -41,6 +44,7 @@ MEASURES = {
         ("pitch_deg", "{:+.1f}°"),
     ),
     "segnoise": (("pixel_error", "{:.1%} px wrong"),),
+    "landmarks": (("landmark_free", "{:.0%} free"), ("buildings", "{:.0f} bldg")),
 }
 
 
@@ -68,11 +72,13 @@ def _curves(rows: list[dict]) -> dict[tuple[str, str], list[dict]]:
 def _csv(res: dict) -> str:
     keys = [k for k, _ in MEASURES[res["suite"]]]
     head = ["suite", "level", "label", *keys, "method", "policy", "top1_pct", "ci_lo_pct", "ci_hi_pct"]
+    head += ["gain_lo_pct", "gain_pct", "gain_hi_pct"]
     lines = [",".join(head)]
     for r in res["rows"]:
         vals = [r["suite"], "" if r["level"] is None else f"{r['level']:g}", r["label"]]
         vals += [f"{r[k]:.6g}" for k in keys] + [r["method"], r["policy"]]
         vals += [f"{r[k]:.3f}" for k in ("top1_pct", "ci_lo_pct", "ci_hi_pct")]
+        vals += [f"{v:.3f}" for v in r["gain_pct"]] if "gain_pct" in r else ["", "", ""]
         lines.append(",".join(vals))
     return "\n".join(lines) + "\n"
 
@@ -82,11 +88,11 @@ def _measured(res: dict, r: dict) -> str:
 
 
 def _plot(res: dict) -> bytes:
-    """One panel per method: top-1 vs level, VPR dashed and VPR+VP solid, each with its 95 % CI band."""
+    """One column per method: top-1 vs level (each policy with its 95 % CI band), and below it VP gain vs level."""
     curves = _curves(res["rows"])
     methods = [m for m in _METHOD if any(k[0] == m for k in curves)]
     fig, axes = plt.subplots(
-        1, max(1, len(methods)), figsize=(3.3 * max(1, len(methods)), 3.6), sharey=True, squeeze=False
+        2, max(1, len(methods)), figsize=(3.3 * max(1, len(methods)), 6.4), sharey="row", squeeze=False
     )
     first = next(iter(curves.values()), [])
     ticks = [r["level"] for r in first]
@@ -98,7 +104,7 @@ def _plot(res: dict) -> bytes:
         for r in first
     ]
     for ax, meth in zip(axes[0], methods, strict=False):
-        for pol in ("VPR", "VPR+VP"):
+        for pol in _STYLE:
             rs = curves.get((meth, pol))
             if not rs:
                 continue
@@ -117,8 +123,24 @@ def _plot(res: dict) -> bytes:
         ax.set_xticklabels(labels, fontsize=6)
         ax.set_ylim(0, 100)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="lower left", handlelength=3.5)
+        ax.legend(fontsize=6, loc="lower left", handlelength=3.5)
+    for ax, meth in zip(axes[1], methods, strict=False):
+        for pol, name in _PLANNER.items():
+            rs = [r for r in curves.get((meth, pol), []) if "gain_pct" in r]
+            if not rs:
+                continue
+            x = [r["level"] for r in rs]
+            ax.plot(x, [r["gain_pct"][1] for r in rs], _STYLE[pol], color=_COLOUR[meth], marker="o", ms=3, label=name)
+            ax.fill_between(
+                x, [r["gain_pct"][0] for r in rs], [r["gain_pct"][2] for r in rs], color=_COLOUR[meth], alpha=0.15
+            )
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_xticks(ticks)
+        ax.set_xticklabels([f"{t:g}" for t in ticks], fontsize=6)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, loc="upper left", handlelength=3.5)
     axes[0][0].set_ylabel("top-1 (%), band: 95 % bootstrap CI")
+    axes[1][0].set_ylabel("VP gain over random step (points), paired CI")
     pairs = ", ".join(p[0] + "→" + p[1][:-1] for p in res["experiment"]["pairs"])
     fig.suptitle(f"Stress: {res['suite']} level (measured below each tick); pairs {pairs}", fontsize=9)
     buf = io.BytesIO()
@@ -134,9 +156,17 @@ def _section(res: dict) -> str:
         f"Pairs (map → stressed query): {', '.join(m + ' → ' + t for m, t in st['pairs'])}; "
         f"curves for {st['feature'].upper()} features, merge={st['merge']}; "
         f"world `{res['experiment']['world_preset']}`, {res['experiment']['episodes_per_pair']} episodes "
-        f"per pair. VPR = passive random step, VPR+VP = NNQL viewpoint planner; both fuse views with the "
+        f"per pair. VPR = passive random step, VPR fixed-10 = fixed 10 m step, VPR+VP = the paper's NNQL "
+        "planner (nnql-paper), VPR+VP belief = fitted Q on belief features (fq-belief); all fuse views with the "
         "particle filter. Plot: `stress_" + res["suite"] + ".png`, data: `stress_" + res["suite"] + ".csv`."
     )
+    if res["suite"] == "landmarks":
+        lines.append(
+            "\nEvery session (training, map, query) is rendered in the sparser world of each level; level 0 "
+            "is the clean sessions themselves, as segnoise's level 0 (occlusion's and drift's level 0 "
+            "re-render the query: occlusion without its own parked cars and pedestrians, drift on the "
+            "map session's path)."
+        )
     lines += [
         "",
         "| level | measured | " + " | ".join(f"{_METHOD[m]} {p}" for m, p in sorted(curves)) + " |",
@@ -154,6 +184,21 @@ def _section(res: dict) -> str:
             for k in sorted(curves)
         ]
         lines.append(f"| {label} | {_measured(res, any_r)} | " + " | ".join(vals) + " |")
+    gains = sorted(k for k in curves if k[1] in _PLANNER and all("gain_pct" in r for r in curves[k]))
+    if gains:
+        lines += [
+            "",
+            "VP gain: top-1 points over the random step on the same episodes, with the 95 % paired bootstrap CI:",
+            "",
+            "| level | measured | " + " | ".join(f"{_METHOD[m]} {_PLANNER[p]}" for m, p in gains) + " |",
+            "|---|---|" + "---|" * len(gains),
+        ]
+        for i, r0 in enumerate(curves[gains[0]]):
+            vals = []
+            for k in gains:
+                lo, mid, hi = curves[k][i]["gain_pct"]
+                vals.append(f"{mid:+.1f} [{lo:+.1f}, {hi:+.1f}]")
+            lines.append(f"| {r0['label']} | {_measured(res, r0)} | " + " | ".join(vals) + " |")
     lines += ["", "Breaking level (top-1 below half of its value at the first level, interpolated):", ""]
     for (meth, pol), rs in sorted(curves.items()):
         lv = breaking_level([r["level"] for r in rs], [r["top1_pct"] for r in rs])
@@ -186,7 +231,7 @@ def write_outputs(res: dict, out: str | Path) -> None:
         "level 0 is clean. Numbers are top-1 % (mean over pairs of episode scores) with 95 % bootstrap CIs.",
         "",
     ]
-    for name in ("occlusion", "drift", "segnoise"):
+    for name in SUITES:
         p = out / f"stress_{name}.json"
         if p.is_file():
             parts.append(_section(json.loads(p.read_text())))

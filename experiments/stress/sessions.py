@@ -12,6 +12,8 @@ root next to the clean sessions:
   camera path shifted by a constant lateral offset (left positive), heading, height
   and pitch change. The drift actually rendered, query pose minus map pose per
   frame, is logged to ``stress/drift_<session>.csv``.
+- **world**: the base session unchanged, in another world file (the landmarks suite's
+  sparser world of the same seed); nothing is logged.
 
 Seeds are keyed by factor (``"stress", "occluders", base session``), so the
 occluders never depend on the level, the drift or the other sessions.
@@ -82,6 +84,7 @@ class Variant:
         drift: set for a drift variant.
         map_session: the session whose camera path a drift variant follows.
         clean_labels: for occlusion variants, the folder of the occluder-free level's labels.
+        world: for world variants, the world file to render from, relative to the dataset root.
     """
 
     name: str
@@ -90,10 +93,14 @@ class Variant:
     drift: DriftSpec | None = None
     map_session: str | None = None
     clean_labels: str | None = None
+    world: str | None = None
 
     def key(self) -> str:
         """Canonical JSON of the variant (its render cache key, with camera and step)."""
-        return json.dumps(asdict(self), sort_keys=True)
+        d = asdict(self)
+        if d["world"] is None:  # the keys of variants from before world variants existed
+            del d["world"]
+        return json.dumps(d, sort_keys=True)
 
 
 def drifted_poses(map_poses: list[CameraPose], drift: DriftSpec) -> list[CameraPose]:
@@ -187,6 +194,13 @@ def render_variant(
             progress=progress,
         )
         return {"frames": len(poses), "occlusion_mean": float(np.mean(ratio)) if len(ratio) else 0.0}
+    if v.world is not None:
+        world = load_world(Path(root) / v.world)
+        w2 = worlds.with_session(world, world.session(v.base).replace(name=v.name))
+        fr = session_frames(w2, v.name, step, camera)
+        poses, ut = list(fr.poses[:n_cap]), fr.utimes[:n_cap]
+        render_session(root, v.name, worlds.build_scene(w2, v.name), poses, ut, camera, progress=progress)
+        return {"frames": len(poses)}
     if v.drift is None or v.map_session is None:
         raise ValueError(f"stress variant {v.name}: needs occluders, or a drift and a map session")
     d = v.drift

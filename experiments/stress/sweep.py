@@ -1,10 +1,11 @@
-"""Stress sweeps: occlusion, viewpoint drift and segmentation noise, each a knob with a measured level.
+"""Stress sweeps: occlusion, drift, segmentation noise and landmark sparsity, each a knob with a measured level.
 
 One sweep takes a suite and levels in [0, 1] (0 = clean, 1 = the suite's heaviest
 setting) and, for every level, builds the query sessions of every (map, test)
 pair, evaluates them with the cross-season runner
 (:class:`experiments.run.experiment.Experiment`) and keeps top-1 of GCN, kNN and NBNN,
-with (NNQL planner) and without (passive random step) viewpoint planning.
+with (NNQL planner, and fitted Q on belief features) and without (passive random and
+fixed 10 m steps) viewpoint planning (:mod:`experiments.stress.planners`).
 
 - ``occlusion``: ``level * occ_density`` occluders per 100 m, their clearance to
   the camera's drift band shrinking from ``occ_gap_far`` to ``occ_gap_near`` metres.
@@ -16,6 +17,9 @@ with (NNQL planner) and without (passive random step) viewpoint planning.
   cached ground-truth labels (nothing is re-rendered); with a user segmenter
   (:mod:`experiments.stress.segmenter`) one more row runs it on the queries' rendered RGB.
   Measured: the fraction of query pixels whose label differs from the ground truth.
+- ``landmarks``: every session re-rendered in a world whose route has ``level`` of its length
+  in landmark-sparse gaps (:mod:`worlds.landmarks`); level 0 is the clean sessions.
+  Measured: the fraction of the route with no building within the clearance.
 
 Everything is cached in one stage cache, laid out as ``s3g demo``'s: the clean
 sessions are the demo's render stage (rendered once for all suites and levels; with
@@ -42,11 +46,14 @@ from experiments.run.pipeline import Pipeline
 from experiments.run.protocol import pair_name, summarize_cell
 from experiments.run.source import DataSource
 from experiments.stress.levels import StressConfig, StressError
+from experiments.stress.planners import EXTRA_POLICIES, extra_stats, vp_gains
 
-__all__ = ["StressExperiment", "run_stress", "POLICIES"]
+__all__ = ["StressExperiment", "run_stress", "POLICIES", "RUNNER_POLICIES"]
 
 #: (policy in the runner, label): without and with viewpoint planning.
-POLICIES = (("random", "VPR"), ("nnql", "VPR+VP"))
+RUNNER_POLICIES = (("random", "VPR"), ("nnql", "VPR+VP"))
+#: Every policy of a stress curve: the runner's, then fixed 10 m and fitted Q on belief features.
+POLICIES = RUNNER_POLICIES + EXTRA_POLICIES
 
 
 def _experiment_config(base: ExperimentConfig, cfg: StressConfig) -> ExperimentConfig:
@@ -81,16 +88,25 @@ class StressExperiment(Experiment):
         return list(dict.fromkeys(req))
 
     def _cells(self) -> list[tuple[str, str, bool, bool, tuple[str, ...]]]:
-        return [(meth, self.feature, self.merge, meth == "gcn", tuple(p for p, _ in POLICIES)) for meth in METHODS]
+        pols = tuple(p for p, _ in RUNNER_POLICIES)
+        return [(meth, self.feature, self.merge, meth == "gcn", pols) for meth in METHODS]
 
 
 def _cells(exp: Experiment, ecfg: ExperimentConfig, cfg: StressConfig) -> list[dict]:
     out = []
     for meth in METHODS:
+        extra = extra_stats(exp, ecfg, cfg, meth)
+        by_label = {}
         for pol, label in POLICIES:
-            per_pair = {
-                pair_name(p): exp.episode_stats(meth, cfg.feature, cfg.merge, meth == "gcn", p, pol) for p in ecfg.pairs
-            }
+            per_pair = (
+                extra[pol]
+                if pol in extra
+                else {
+                    pair_name(p): exp.episode_stats(meth, cfg.feature, cfg.merge, meth == "gcn", p, pol)
+                    for p in ecfg.pairs
+                }
+            )
+            by_label[label] = per_pair
             rng = np.random.default_rng(derive_seed(ecfg.seed, "stress-bootstrap", meth, pol, bits=32))
             cell = summarize_cell(per_pair, rng=rng, cfg=ecfg)
             out.append(
@@ -103,6 +119,11 @@ def _cells(exp: Experiment, ecfg: ExperimentConfig, cfg: StressConfig) -> list[d
                     "per_pair_pct": cell["per_pair_pct"],
                 }
             )
+        rng = np.random.default_rng(derive_seed(ecfg.seed, "stress-gain", meth, bits=32))
+        gains = vp_gains(by_label, rng=rng, n_boot=ecfg.bootstrap)
+        for row in out[-len(POLICIES) :]:
+            if row["policy"] in gains:  # VP gain over the random step, paired, [lo, mean, hi] points
+                row["gain_pct"] = gains[row["policy"]]
     return out
 
 
@@ -159,6 +180,7 @@ def run_stress(
         if progress:
             print(f"stress {cfg.suite}: level {label}", file=sys.stderr, flush=True)
         sessions = {r: r for r in ecfg.sessions if not r.endswith("q")}
+        sessions.update({r: f for r, f in data.replaced.get(lv, {}).items() if r in sessions})
         sessions.update({f"{t}q": q[t][0] for _, t in cfg.pairs})
         src = DataSource("synthetic", data.root, None, sessions, {"suite": cfg.suite, "level": label})
         t0 = time.perf_counter()
