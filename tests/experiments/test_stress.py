@@ -211,7 +211,7 @@ def test_segnoise_sweep_with_user_segmenter(tmp_path, small_config, cache):
     rows = _rows(out / "stress_segnoise.csv")
     assert {r["label"] for r in rows} == {"1", "segmenter"}
     assert {(r["method"], r["policy"]) for r in rows} == {
-        (m, p) for m in ("gcn", "knn", "nbnn") for p in ("VPR", "VPR+VP")
+        (m, p) for m in ("gcn", "knn", "nbnn") for p in ("VPR", "VPR+VP", "VPR fixed-10", "VPR+VP belief")
     }
     err = {r["label"]: float(r["pixel_error"]) for r in rows}
     assert 0.0 < err["1"] < 1.0 and 0.0 < err["segmenter"] < 1.0
@@ -370,7 +370,7 @@ def test_sweep_is_byte_identical_under_any_scheduler(
     got = _sweep(suite, tmp_path / "out", tmp_path / "cache", small_config, "--scheduler", scheduler)
     assert "render_chunk" in ran and task in ran, ran  # the clean sessions and the stressed queries ran there
     rows = json.loads(got[f"stress_{suite}.json"])["rows"]
-    assert {r["level"] for r in rows} == {0.0, 1.0} and len(rows) == 12
+    assert {r["level"] for r in rows} == {0.0, 1.0} and len(rows) == 2 * 3 * 4  # levels x methods x policies
     assert got == default_sweep(suite)  # byte-identical to the default run, from a fresh cache
     name = "AU_drift100" if suite == "drift" else "AU_sn100"
     data = tmp_path / "cache"
