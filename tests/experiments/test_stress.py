@@ -292,7 +292,7 @@ def test_cli_bad_input_in_a_real_process(tmp_path):
         text=True,
     )
     assert r.returncode == 2 and r.stderr.strip().splitlines() == [
-        "s3g stress: error: unknown suite 'rain' (expected one of occlusion, drift, segnoise)"
+        "s3g stress: error: unknown suite 'rain' (expected one of occlusion, drift, segnoise, landmarks)"
     ]
     assert not (tmp_path / "o").exists()
 
