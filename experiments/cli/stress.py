@@ -20,7 +20,8 @@ a fixed 10 m step, the paper's NNQL planner (VPR+VP) and fitted Q on belief feat
   your segmenter run on the rendered RGB and its per-season agreement.
 - landmarks: every session re-rendered in a world where a share `level` of the route
   lies in gaps of --gap-length m with no building within --clearance m (open fields,
-  tree-lined roads); level 0 is the clean sessions.
+  tree-lined roads); level 0 is the clean sessions (--lead-vehicle: every query
+  also follows a car 4 m ahead, and its occlusion ratio is logged).
 
 Writes OUT/stress_<suite>.csv, OUT/stress_<suite>.png, OUT/stress_<suite>.json and
 OUT/stress.md (one section per suite run into OUT). Everything is cached under
@@ -76,7 +77,8 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--lead-vehicle",
         action="store_true",
-        help="occlusion: also a car driving ahead, 20 m (level 0+) to 4 m (level 1) from the camera",
+        help="occlusion: also a car driving ahead, 20 m (level 0+) to 4 m (level 1) from the camera; "
+        "landmarks: a car 4 m ahead of every query, level 0 included",
     )
     p.add_argument("--gap-length", type=float, default=60.0, help="landmarks: gap length, metres (default 60)")
     p.add_argument(

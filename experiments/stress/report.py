@@ -44,7 +44,7 @@ MEASURES = {
         ("pitch_deg", "{:+.1f}°"),
     ),
     "segnoise": (("pixel_error", "{:.1%} px wrong"),),
-    "landmarks": (("landmark_free", "{:.0%} free"), ("buildings", "{:.0f} bldg")),
+    "landmarks": (("landmark_free", "{:.0%} free"), ("buildings", "{:.0f} bldg"), ("occlusion_ratio", "{:.0%} hidden")),
 }
 
 

@@ -13,7 +13,8 @@ root next to the clean sessions:
   and pitch change. The drift actually rendered, query pose minus map pose per
   frame, is logged to ``stress/drift_<session>.csv``.
 - **world**: the base session unchanged, in another world file (the landmarks suite's
-  sparser world of the same seed); nothing is logged.
+  sparser world of the same seed); nothing is logged. With occluders too, the occlusion
+  variant is rendered in that world.
 
 Seeds are keyed by factor (``"stress", "occluders", base session``), so the
 occluders never depend on the level, the drift or the other sessions.
@@ -170,7 +171,7 @@ def render_variant(
     """Render variant ``v`` into ``root`` and log its per-frame measure; returns a summary dict."""
     from render.chunks import load_world
 
-    world = load_world(Path(world_path))
+    world = load_world(Path(root) / v.world if v.world is not None else Path(world_path))
     base = world.session(v.base)
     n_cap = max_frames if max_frames > 0 else None
     if v.occluders is not None:
@@ -194,8 +195,7 @@ def render_variant(
             progress=progress,
         )
         return {"frames": len(poses), "occlusion_mean": float(np.mean(ratio)) if len(ratio) else 0.0}
-    if v.world is not None:
-        world = load_world(Path(root) / v.world)
+    if v.world is not None and v.occluders is None:
         w2 = worlds.with_session(world, world.session(v.base).replace(name=v.name))
         fr = session_frames(w2, v.name, step, camera)
         poses, ut = list(fr.poses[:n_cap]), fr.utimes[:n_cap]

@@ -6,6 +6,7 @@ import csv
 import json
 from pathlib import Path
 
+import cv2
 import pytest
 
 from experiments.cli import main
@@ -76,3 +77,22 @@ def test_landmarks_sweep_on_the_quick_preset(tmp_path):
     stamp = done.stat().st_mtime_ns
     assert main(args) == 0  # cached: nothing re-rendered, identical results
     assert done.stat().st_mtime_ns == stamp and (out / "stress_landmarks.json").read_bytes() == first
+
+
+def test_landmarks_with_a_car_ahead_measures_its_occlusion(tmp_path):
+    cfg_path = tmp_path / "small.json"
+    cfg_path.write_text(json.dumps(SMALL))
+    out = tmp_path / "out"
+    args = ["stress", "landmarks", "--config", str(cfg_path), "--levels", "0,1", "--pairs", "SU:AU", "--lead-vehicle"]
+    args += ["--fq-episodes", "10", "--max-frames", "6", "--out", str(out), "--workers", "1", "--quiet"]
+    assert main(args) == 0
+    res = json.loads((out / "stress_landmarks.json").read_text())
+    assert all(0.0 <= r["occlusion_ratio"] <= 1.0 for r in res["rows"])  # measured (32x40: the car hides road)
+    data = Path(json.loads((out / "stress_landmarks_run.json").read_text())["data_root"])
+    for name in ("AU_lmlead000", "AU_lmlead100"):  # a car (trainId 13) in every query frame, level 0 included
+        assert (data / "stress" / f"occlusion_{name}.csv").is_file()
+        for png in (data / "labels" / name).rglob("*.png"):
+            assert (cv2.imread(str(png), cv2.IMREAD_UNCHANGED) == 13).any(), png
+    assert len(list((data / "labels" / "AU_lmlead100").rglob("*.png"))) == 6  # capped query
+    assert len(list((data / "labels" / "EX_lm100").rglob("*.png"))) > 6  # training session: whole route
+    assert not (data / "labels" / "AU_lm100").exists()  # the lead-vehicle query replaces the plain one
