@@ -1,9 +1,11 @@
-"""Stress suites: occlusion, viewpoint drift and segmentation noise, each swept over levels.
+"""Stress suites: occlusion, viewpoint drift, segmentation noise and landmark sparsity, each swept over levels.
 
 Modules: ``levels`` (suites, :class:`StressConfig`, named levels, the stressors of a
 level), ``sweep`` (:func:`run_stress`), ``data`` (the stressed query sessions and their
 cache), ``sessions`` (occluders and drifted renders), ``segnoise`` (label-noise model),
-``segmenter`` (a user's segmenter), ``report`` (CSV, PNG and ``stress.md``).
+``segmenter`` (a user's segmenter), ``landmarks`` (the landmarks suite's sparser-world
+sessions), ``planners`` (the fixed 10 m and fitted-Q belief policies, VP gain), ``report``
+(CSV, PNG and ``stress.md``).
 
 Names are loaded on first use (PEP 562): the submodules pull in torch, matplotlib or
 pybullet, and importing one light submodule must not import them all.

@@ -18,7 +18,6 @@ camera, step, code inputs in the key) gives a new key and a rebuild.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import os
 import shutil
@@ -35,7 +34,8 @@ from experiments.executors import InlineExecutor, LocalProcessExecutor
 from experiments.run.config import ExperimentConfig
 from experiments.run.pipeline import Pipeline
 from experiments.run.source import render_world
-from experiments.stress.levels import drift_at, landmarks_at, occluders_at
+from experiments.stress.landmarks import landmark_queries
+from experiments.stress.levels import drift_at, level_tag, occluders_at
 from experiments.stress.segmenter import label_agreement, load_segmenter
 from experiments.stress.segnoise import SegNoise, apply_segnoise, load_confusion
 from experiments.stress.sessions import Variant, read_drift_csv, render_variant
@@ -46,11 +46,6 @@ from s3g.datasets import CAMERA_SUBDIR, load_session
 from s3g.label_io import read_label_png
 
 __all__ = ["StressData", "level_tag"]
-
-
-def level_tag(level: float) -> str:
-    """``"050"`` for 0.5: the level in hundredths, three digits."""
-    return f"{int(round(level * 100)):03d}"
 
 
 def _render_job(args: tuple) -> tuple[str, dict]:
@@ -160,7 +155,7 @@ class StressData:
     def _mark(self, name: str, key: str) -> None:
         atomic_write_text(self.root / "stress" / f"{name}.done", key)
 
-    def _render(self, variants: list[Variant], capped: set[str] | None = None) -> None:
+    def render(self, variants: list[Variant], capped: set[str] | None = None) -> None:
         """Render the variants not yet done; ``max_frames`` caps those in ``capped`` (None: all)."""
         todo = [v for v in variants if not self._done(v.name, self._key({"variant": v.key()}))]
         if not todo:
@@ -199,7 +194,7 @@ class StressData:
         out: dict[float, dict[str, tuple[str, dict]]] = {lv: {} for lv in levels}
         if cfg.suite == "occlusion":
             zero = {t: Variant(f"{t}_occ000", t, occluders=occluders_at(cfg, 0.0)) for t in tests}
-            self._render(list(zero.values()))  # the occluder-free frames every other level reuses
+            self.render(list(zero.values()))  # the occluder-free frames every other level reuses
             clean = {t: str(self.root / "labels" / zero[t].name / CAMERA_SUBDIR) for t in tests}
             tag = "lead" if cfg.lead_vehicle else ""
             vs = [
@@ -209,7 +204,7 @@ class StressData:
                 for lv in levels
                 for t in tests
             ]
-            self._render(vs)
+            self.render(vs)
             for v, (lv, t) in zip(vs, [(lv, t) for lv in levels for t in tests], strict=True):
                 log = read_occlusion_csv(occlusion_csv_path(self.root, v.name))
                 out[lv][t] = (v.name, {"occlusion_ratio": float(log["ratio"].mean())})
@@ -221,7 +216,7 @@ class StressData:
                 for lv in levels
                 for t in tests
             ]
-            self._render(vs)
+            self.render(vs)
             for v, (lv, t) in zip(vs, [(lv, t) for lv in levels for t in tests], strict=True):
                 log = read_drift_csv(self.root / "stress" / f"drift_{v.name}.csv")
                 out[lv][t] = (
@@ -229,7 +224,7 @@ class StressData:
                     {k: float(np.mean(log[k])) for k in ("lateral_m", "heading_deg", "height_m", "pitch_deg")},
                 )
         elif cfg.suite == "landmarks":
-            self._landmarks(cfg, levels, out)
+            landmark_queries(self, cfg, levels, out)
         else:
             model = SegNoise(severity=0.0, **({"confusion": load_confusion(cfg.confusion)} if cfg.confusion else {}))
             todo = []
@@ -243,51 +238,6 @@ class StressData:
             for lv, t, name, _ in todo:
                 out[lv][t] = (name, {"pixel_error": errs[name]})
         return out
-
-    def _landmarks(self, cfg, levels: list[float], out: dict) -> None:
-        """Every session of ``base`` re-rendered in each level's sparser world (level 0: the clean ones).
-
-        With ``cfg.lead_vehicle`` every query, level 0 included, also has a car driving ahead
-        (``lead_gap_near`` m ahead: the occlusion suite's level-1 gap) and its occlusion ratio is measured.
-        """
-        from worlds import generate_world
-        from worlds.landmarks import landmark_free_fraction
-
-        world = self.world()
-        tests = [t for _, t in cfg.pairs]
-        sessions = sorted({self.base.train_session, *[s for p in cfg.pairs for s in p]})
-        # --lead-vehicle: a car ahead of every query ``lead_gap_near`` m ahead, no other occluder.
-        lead = dataclasses.replace(occluders_at(cfg, 1.0), density=0.0) if cfg.lead_vehicle else None
-        variants, names = [], {}
-        for lv in levels:
-            w = world
-            if lv > 0:
-                w = generate_world(
-                    dataclasses.replace(world.config, **landmarks_at(cfg, lv)), world.seed, world.sessions
-                )
-                text = w.to_json()
-                rel = f"stress/world_lm{level_tag(lv)}_{hashlib.sha256(text.encode()).hexdigest()[:12]}.json"
-                if not (self.root / rel).is_file():
-                    atomic_write_text(self.root / rel, text)
-                names[lv] = {s: f"{s}_lm{level_tag(lv)}" for s in sessions}
-                variants += [Variant(names[lv][s], s, world=rel) for s in sessions if s not in tests or not lead]
-                self.replaced[lv] = dict(names[lv])
-            if lead:  # the queries, with a car ahead (and without their own parked cars and pedestrians)
-                names.setdefault(lv, {}).update({t: f"{t}_lmlead{level_tag(lv)}" for t in tests})
-                variants += [Variant(names[lv][t], t, occluders=lead, world=rel if lv > 0 else None) for t in tests]
-            pts = np.asarray(w.route.points)
-            measured = {
-                "landmark_free": landmark_free_fraction(w.layout.buildings, pts, cfg.landmark_clearance),
-                "buildings": float(len(w.layout.buildings)),
-            }
-            for t in tests:
-                out[lv][t] = (names[lv][t] if lv in names else t, measured)
-        self._render(variants, capped={n for lv in names for t, n in names[lv].items() if t in tests})
-        for lv in levels:
-            for t in tests:
-                name, measured = out[lv][t]
-                ratio = read_occlusion_csv(occlusion_csv_path(self.root, name))["ratio"].mean() if lead else 0.0
-                out[lv][t] = (name, {**measured, "occlusion_ratio": float(ratio)})
 
     # --------------------------------------------------------------- labels
     def _label_variant(self, src: str, name: str, key: str, make) -> float:

@@ -45,6 +45,7 @@ __all__ = [
     "occluders_at",
     "drift_at",
     "landmarks_at",
+    "level_tag",
 ]
 
 SUITES = ("occlusion", "drift", "segnoise", "landmarks")
@@ -198,3 +199,8 @@ def landmarks_at(cfg: StressConfig, level: float) -> dict[str, float]:
         "landmark_gap_length": cfg.landmark_gap_length,
         "landmark_clearance": cfg.landmark_clearance,
     }
+
+
+def level_tag(level: float) -> str:
+    """``"050"`` for 0.5: the level in hundredths, three digits."""
+    return f"{int(round(level * 100)):03d}"
