@@ -20,7 +20,7 @@ simulator side. :func:`make_env`:
   cache folder, so that the workers of a ``gymnasium.vector.AsyncVectorEnv`` build
   the data once: the first builds, the others wait and then read its tables.
 
-``s3g.BELIEF_ENV_ID`` (``obs="belief"``) has the same entry point and the same three
+``s3g.env.BELIEF_ENV_ID`` (``obs="belief"``) has the same entry point and the same three
 argument sets.
 
 Example:
@@ -166,6 +166,29 @@ def _build_model(spec: DefaultSpec, data: Path, graphs: Path, out: Path, progres
     save_model(out, res.classifier, grid, {"merge": True, "seed": spec.seed, "default_env": asdict(spec)})
 
 
+_TABLE_KEYS = frozenset({"s", "place", "scores", "route_s", "route_place", "num_classes"})
+
+
+def _read_tables(path: Path) -> tuple[ViewTable, RouteMap] | None:
+    """The cached tables at ``path``, or None (deleting the file) when missing or damaged.
+
+    Damaged: unreadable, an unknown or missing array, or a NaN or infinite along-track distance or score.
+    """
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            if set(z.files) != _TABLE_KEYS or not all(np.isfinite(z[k]).all() for k in ("s", "scores", "route_s")):
+                raise ValueError("unknown fields or non-finite values")
+            return (
+                ViewTable(z["s"], z["place"], z["scores"]),
+                RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])),
+            )
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
+        path.unlink(missing_ok=True)  # a damaged cache entry is rebuilt, not fatal
+        return None
+
+
 @contextlib.contextmanager
 def _build_lock(cache: Path) -> Iterator[None]:
     """Hold an exclusive lock on ``<cache>.lock`` (beside ``cache``) while building it.
@@ -181,21 +204,6 @@ def _build_lock(cache: Path) -> Iterator[None]:
             yield
         finally:
             fcntl.flock(fh.fileno(), fcntl.LOCK_UN)
-
-
-def _read_tables(path: Path) -> tuple[ViewTable, RouteMap] | None:
-    """The cached tables, or None when absent; a damaged entry is removed (and rebuilt), not fatal."""
-    if not path.is_file():
-        return None
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            return (
-                ViewTable(z["s"], z["place"], z["scores"]),
-                RouteMap(z["route_s"], z["route_place"], int(z["num_classes"])),
-            )
-    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
-        path.unlink(missing_ok=True)
-        return None
 
 
 def _build_tables(spec: DefaultSpec, cache: Path, map_session: str, test_session: str, progress: bool) -> Path:
