@@ -9,6 +9,7 @@ Layout (NCLT, as :mod:`render.dataset` writes it, plus the stress logs)::
     ROOT/stress/occlusion_<session>.csv              # per-frame occlusion ratio
     ROOT/stress/drift_<session>.csv                  # per-frame drift of the query vs its map
     ROOT/stress/<session>.done                       # the variant's key, written last
+    ROOT/stress/world_lm<level>_<hash>.json          # a landmarks level's sparser world
 
 A variant whose ``.done`` holds its key is never rebuilt; a changed setting (level,
 camera, step, code inputs in the key) gives a new key and a rebuild.
@@ -33,7 +34,8 @@ from experiments.executors import InlineExecutor, LocalProcessExecutor
 from experiments.run.config import ExperimentConfig
 from experiments.run.pipeline import Pipeline
 from experiments.run.source import render_world
-from experiments.stress.levels import drift_at, occluders_at
+from experiments.stress.landmarks import landmark_queries
+from experiments.stress.levels import drift_at, level_tag, occluders_at
 from experiments.stress.segmenter import label_agreement, load_segmenter
 from experiments.stress.segnoise import SegNoise, apply_segnoise, load_confusion
 from experiments.stress.sessions import Variant, read_drift_csv, render_variant
@@ -44,11 +46,6 @@ from s3g.datasets import CAMERA_SUBDIR, load_session
 from s3g.label_io import read_label_png
 
 __all__ = ["StressData", "level_tag"]
-
-
-def level_tag(level: float) -> str:
-    """``"050"`` for 0.5: the level in hundredths, three digits."""
-    return f"{int(round(level * 100)):03d}"
 
 
 def _render_job(args: tuple) -> tuple[str, dict]:
@@ -111,6 +108,8 @@ class StressData:
         self.step = float(base.render_step_m)
         self._world = None
         self.root = Path()
+        #: level -> {session: folder} of the sessions a level replaces besides the queries (landmarks).
+        self.replaced: dict[float, dict[str, str]] = {}
 
     def prepare_clean(self) -> None:
         """Render (or find) the clean sessions of ``base.sessions``, shared by every suite and level."""
@@ -156,11 +155,22 @@ class StressData:
     def _mark(self, name: str, key: str) -> None:
         atomic_write_text(self.root / "stress" / f"{name}.done", key)
 
-    def _render(self, variants: list[Variant]) -> None:
+    def render(self, variants: list[Variant], capped: set[str] | None = None) -> None:
+        """Render the variants not yet done; ``max_frames`` caps those in ``capped`` (None: all)."""
         todo = [v for v in variants if not self._done(v.name, self._key({"variant": v.key()}))]
         if not todo:
             return
-        jobs = [(str(self.root), str(self.world_path), v, self.camera, self.step, self.max_frames) for v in todo]
+        jobs = [
+            (
+                str(self.root),
+                str(self.world_path),
+                v,
+                self.camera,
+                self.step,
+                self.max_frames if capped is None or v.name in capped else 0,
+            )
+            for v in todo
+        ]
         bar = tqdm(
             total=len(jobs),
             desc="stress sessions",
@@ -184,7 +194,7 @@ class StressData:
         out: dict[float, dict[str, tuple[str, dict]]] = {lv: {} for lv in levels}
         if cfg.suite == "occlusion":
             zero = {t: Variant(f"{t}_occ000", t, occluders=occluders_at(cfg, 0.0)) for t in tests}
-            self._render(list(zero.values()))  # the occluder-free frames every other level reuses
+            self.render(list(zero.values()))  # the occluder-free frames every other level reuses
             clean = {t: str(self.root / "labels" / zero[t].name / CAMERA_SUBDIR) for t in tests}
             tag = "lead" if cfg.lead_vehicle else ""
             vs = [
@@ -194,7 +204,7 @@ class StressData:
                 for lv in levels
                 for t in tests
             ]
-            self._render(vs)
+            self.render(vs)
             for v, (lv, t) in zip(vs, [(lv, t) for lv in levels for t in tests], strict=True):
                 log = read_occlusion_csv(occlusion_csv_path(self.root, v.name))
                 out[lv][t] = (v.name, {"occlusion_ratio": float(log["ratio"].mean())})
@@ -206,13 +216,15 @@ class StressData:
                 for lv in levels
                 for t in tests
             ]
-            self._render(vs)
+            self.render(vs)
             for v, (lv, t) in zip(vs, [(lv, t) for lv in levels for t in tests], strict=True):
                 log = read_drift_csv(self.root / "stress" / f"drift_{v.name}.csv")
                 out[lv][t] = (
                     v.name,
                     {k: float(np.mean(log[k])) for k in ("lateral_m", "heading_deg", "height_m", "pitch_deg")},
                 )
+        elif cfg.suite == "landmarks":
+            landmark_queries(self, cfg, levels, out)
         else:
             model = SegNoise(severity=0.0, **({"confusion": load_confusion(cfg.confusion)} if cfg.confusion else {}))
             todo = []
