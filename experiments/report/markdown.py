@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from experiments.report.planning import planning_table
 from experiments.report.tables import PAPER
 
 __all__ = ["report_markdown", "planning_lines"]
@@ -173,4 +174,5 @@ def planning_lines(res: dict) -> list[str]:
             else "."
         )
     )
+    out += ["", *planning_table(pl)]  # the same rows as planning.md
     return out

@@ -19,7 +19,7 @@ from common.seeds import derive_seed
 from experiments.run.planning import LEARNED, PLANNING_CELL, planning_policies
 from experiments.run.stats import paired_bootstrap_ci
 
-__all__ = ["planning_results", "gap_closed", "learned_cell", "planning_markdown"]
+__all__ = ["planning_results", "gap_closed", "learned_cell", "planning_markdown", "planning_table"]
 
 _METRICS = {"all": lambda c: c.mean(axis=1), "final": lambda c: c[:, -1]}
 
@@ -168,6 +168,19 @@ def planning_markdown(pl: dict[str, Any]) -> str:
         "episodes, nnql-paper "
         f"{pl['training']['nnql_paper_episodes']}.",
         "",
+    ]
+    lines += planning_table(pl)
+    lc = pl["learning_curves"]
+    lines += ["", f"Learning curves ({lc['pair']}, first seed; plots/planning_curves.png), final viewpoint %:", ""]
+    for k, pts in lc["planners"].items():
+        lines.append(f"- {k}: " + ", ".join(f"{p['episodes']} ep {p['final_top1_pct']:.1f}" for p in pts))
+    lines.append("")
+    return "\n".join(lines)
+
+
+def planning_table(pl: dict[str, Any]) -> list[str]:
+    """The Markdown table of ``planning.md``: one row per policy (also embedded in ``report.md``)."""
+    lines = [
         "| Policy | Kind | All viewpoints % | Final viewpoint % | Δ all | Δ final | Gap closed (final) "
         "| Seed spread (final) |",
         "|---|---|---|---|---|---|---|---|",
@@ -190,9 +203,4 @@ def planning_markdown(pl: dict[str, Any]) -> str:
             spread,
         ]
         lines.append("| " + " | ".join(row) + " |")
-    lc = pl["learning_curves"]
-    lines += ["", f"Learning curves ({lc['pair']}, first seed; plots/planning_curves.png), final viewpoint %:", ""]
-    for k, pts in lc["planners"].items():
-        lines.append(f"- {k}: " + ", ".join(f"{p['episodes']} ep {p['final_top1_pct']:.1f}" for p in pts))
-    lines.append("")
-    return "\n".join(lines)
+    return lines

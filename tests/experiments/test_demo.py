@@ -51,6 +51,7 @@ def test_quick_demo_writes_every_output(quick_run):
     for name, row in pl["policies"].items():
         assert row["kind"] == ("oracle" if name.startswith("oracle") else "learned" if name in LEARNED else "passive")
         assert row["episodes"] == 4 * 20 and 0 <= row["final_top1_pct"] <= 100
+    assert all(f"| {name}" in report for name in pl["policies"])  # planning.md's table, side by side in report.md
     assert pl["policies"][pl["best_passive"]]["kind"] == "passive"
     assert pl["policies"][pl["best_learned"]]["kind"] == "learned"
     lo, mu, hi = pl["delta_final_pct"]
