@@ -89,3 +89,40 @@ def test_classifiers_and_filter_on_imported_map(tmp_path) -> None:
     steps = np.hypot(*np.diff(np.array([it.pose[:2] for it in items]), axis=0).T)
     assert route.length == pytest.approx(steps.sum())
     np.testing.assert_array_equal(route.place_at(route.along_m), labels)
+
+
+def _bench_map():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_map.py"
+    spec = importlib.util.spec_from_file_location("bench_map", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_bench_map_curve_spacing_and_full_map_knn() -> None:
+    bench = _bench_map()
+    items, queries = _items(40, seed=1), _items(15, seed=2)
+    grid = PlaceGrid(0.0, 60.0, -6.0, 6.0, 4, 1)
+    rows = bench.curve(items, queries, grid, every=(1, 2))
+    assert [(r["every"], r["edges"], r["frames"]) for r in rows] == [
+        (1, True, 40),
+        (1, False, 40),
+        (2, True, 20),
+        (2, False, 20),
+    ]
+    full, half = rows[0], rows[2]
+    assert 0.4 < half["bytes"] / full["bytes"] < 0.6  # half the frames, about half the bytes
+    assert rows[1]["bytes"] < full["bytes"] and rows[3]["bytes"] < half["bytes"]  # dropping edges saves bytes
+    km = bench.route_km(np.array([it.pose for it in items]))
+    assert full["bytes_per_km"] == pytest.approx(full["bytes"] / km)
+    # A map with every frame scores exactly as kNN / NBNN fitted on the dataset's own graphs.
+    labels = grid.classify(np.array([it.pose[:2] for it in items]))
+    truth = grid.classify(np.array([it.pose[:2] for it in queries]))
+    knn = KNNClassifier.fit(items, labels, 4, k=5).predict_scores(queries).argmax(axis=1)
+    nbnn = NBNNClassifier.fit(items, labels, 4).predict_scores(queries).argmax(axis=1)
+    assert full["knn_top1"] == pytest.approx(np.mean(knn == truth))
+    assert full["nbnn_top1"] == pytest.approx(np.mean(nbnn == truth))
+    assert "| 2 | dropped | 20 |" in bench.format_table(rows)
