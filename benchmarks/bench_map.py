@@ -11,7 +11,7 @@ bytes by the map session's route length (the same route at every spacing).
 
 Data: ``--data D --map WI --query SP`` (any rendered dataset), else a campus-small
 world of seed 0 rendered at 80x104 with a frame every 2 m into ``--work``
-(about ten minutes on one core; reused when present).
+(reused when present).
 
 Usage: ``.venv/bin/python benchmarks/bench_map.py [--data D --map WI --query SP] [--every 1 2 4 8]``
 """
