@@ -50,12 +50,14 @@ from s3g.codec_models import MAX_NODES, Models, edge_bit_context, implied_edge_b
 from s3g.errors import CodecError
 from s3g.graph import SceneGraph
 
-__all__ = ["GraphDescriptor", "BitCosts", "encode", "decode", "bit_costs", "MAX_NODES"]
+__all__ = ["GraphDescriptor", "BitCosts", "encode", "decode", "bit_costs", "MAX_NODES", "NODES_ONLY"]
 
 MAGIC = 0xB3
 #: Container version written by :func:`encode`; 1 (the hand-set coder) stays decodable.
 VERSION = 2
 VERSIONS = (1, 2)
+#: Container version of a nodes-only descriptor (version 2's node models, no topology or edges coded).
+NODES_ONLY = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -276,21 +278,23 @@ def _read_varint(data: bytes, pos: int) -> tuple[int, int]:
 
 
 def _check_version(version: int) -> int:
-    if version not in VERSIONS:
-        raise CodecError(f"codec_version must be one of {VERSIONS}, got {version!r}")
+    if version not in (*VERSIONS, NODES_ONLY):
+        raise CodecError(f"codec_version must be one of {VERSIONS} or NODES_ONLY ({NODES_ONLY}), got {version!r}")
     return int(version)
 
 
 def _run_walk(version: int, coder, strict: bool, d: GraphDescriptor | None, tally: dict | None) -> tuple:
     if version == 1:
         return _walk(coder, strict, d, tally)
-    return codec_context.walk(coder, codec_context.ContextModels(), strict, d, tally)
+    return codec_context.walk(coder, codec_context.ContextModels(), strict, d, tally, topology=version != NODES_ONLY)
 
 
 def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None, version: int = VERSION) -> bytes:
     version = _check_version(version)
     d = GraphDescriptor.from_graph(graph)
     _validate(d)
+    if version == NODES_ONLY and d.num_edges:
+        raise CodecError(f"codec_version NODES_ONLY stores no edges; the graph has {d.num_edges}")
     strict = _is_strict(d)
     enc = arith.Encoder()
     _run_walk(version, enc, strict, d, tally)
@@ -308,7 +312,9 @@ def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None, version: in
 def encode(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION) -> bytes:
     """Encode the descriptor of ``graph`` to bytes; :func:`decode` inverts it exactly.
 
-    ``codec_version`` 2 (default) is the context-model coder, 1 the hand-set one.
+    ``codec_version`` 2 (default) is the context-model coder, 1 the hand-set one;
+    :data:`NODES_ONLY` codes node count and codes only, for a graph without edges
+    (0 bits of topology).
 
     Raises:
         CodecError: an invalid descriptor (codes out of range, unsorted edges,
@@ -329,7 +335,7 @@ def decode(data: bytes) -> GraphDescriptor:
         raise CodecError(f"truncated descriptor: {len(data)} bytes")
     if data[0] != MAGIC:
         raise CodecError(f"not a scene-graph descriptor (first byte 0x{data[0]:02x})")
-    if data[1] >> 1 not in VERSIONS or data[1] > 2 * max(VERSIONS) + 1:
+    if data[1] >> 1 not in (*VERSIONS, NODES_ONLY) or data[1] > 2 * NODES_ONLY + 1:
         raise CodecError(f"unsupported descriptor version byte 0x{data[1]:02x}")
     strict = bool(data[1] & 1)
     width, pos = _read_varint(data, 2)

@@ -144,11 +144,12 @@ def edge_context(k: int, ci: int, cj: int) -> tuple[int, int, int, int]:
     return k, ci // 27, cj // 27, shared
 
 
-def walk(coder, models, strict: bool, d, tally: dict | None) -> tuple[list, list, list]:
+def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = True) -> tuple[list, list, list]:
     """Code a descriptor ``d`` through ``coder`` (or decode when ``d`` is None).
 
     ``models`` is a :class:`ContextModels` (or a :class:`Recorder`, also passed as
     ``coder``); ``tally`` collects ideal bits by part. Returns (codes, edges, attrs).
+    ``topology=False`` codes node count and codes only (no adjacency, no edges).
     """
 
     def c(name: str, ctx: tuple[int, ...], sym: int | None, part: str) -> int:
@@ -177,7 +178,7 @@ def walk(coder, models, strict: bool, d, tally: dict | None) -> tuple[list, list
     have = set() if d is None else set(map(tuple, d.edge_index.T.tolist()))
     edges = []
     nbrs: list[set[int]] = [set() for _ in range(k)]
-    for j in range(1, k):
+    for j in range(1 if topology else k, k):
         for i in range(j):
             if strict and codes[i] // 27 == codes[j] // 27:
                 continue

@@ -6,7 +6,8 @@ Container (little-endian; varints as in :mod:`s3g.codec`)::
             | M x (int64 utime, x, y, yaw) | CRC-32 of everything before it
 
 ``flags`` bit 0: poses stored as float32 (else float64); bit 1: edges dropped
-(descriptors hold node codes only). With float64 the stored x, y, yaw are the
+(descriptors hold node codes only, coded as :data:`s3g.codec.NODES_ONLY`: no
+topology bits; older maps with version-2 descriptors still decode). With float64 the stored x, y, yaw are the
 session's values exactly; with float32 they are those values rounded to float32
 and round-trip exactly as such. Each descriptor keeps its own CRC too, so a
 corrupt file raises :class:`~s3g.errors.CodecError` naming the file and frame.
@@ -37,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from common.files import atomic_open
-from s3g.codec import GraphDescriptor, _read_varint, _varint, decode, encode
+from s3g.codec import NODES_ONLY, GraphDescriptor, _read_varint, _varint, decode, encode
 from s3g.errors import CodecError
 
 __all__ = ["MAP_MAGIC", "MapItem", "MapData", "encode_map", "decode_map", "save_map", "load_map", "route_map"]
@@ -108,7 +109,7 @@ def encode_map(
     flags = (_F32 if pose_precision == "float32" else 0) | (0 if edges else _NO_EDGES)
     out = bytearray(MAP_MAGIC + bytes([MAP_VERSION, flags]) + _varint(len(graphs)))
     for g in graphs:
-        blob = encode(g if edges else _drop_edges(g))
+        blob = encode(g) if edges else encode(_drop_edges(g), NODES_ONLY)
         out += _varint(len(blob)) + blob
     fdt = "<f4" if flags & _F32 else "<f8"
     rec = np.zeros(len(graphs), dtype=[("utime", "<i8"), ("x", fdt), ("y", fdt), ("yaw", fdt)])

@@ -126,3 +126,31 @@ def test_bench_map_curve_spacing_and_full_map_knn() -> None:
     assert full["knn_top1"] == pytest.approx(np.mean(knn == truth))
     assert full["nbnn_top1"] == pytest.approx(np.mean(nbnn == truth))
     assert "| 2 | dropped | 20 |" in bench.format_table(rows)
+
+
+def test_no_edges_codes_no_topology_and_old_maps_decode() -> None:
+    from s3g.codec import NODES_ONLY, decode, encode
+    from s3g.maps import _drop_edges
+
+    items = _items()
+    poses = np.array([it.pose for it in items])
+    graphs, utimes = [it.graph for it in items], [it.utime for it in items]
+    bare = [_drop_edges(g) for g in graphs]
+    for d in bare:  # lossless round trip; never larger than the version-2 coding of "no edge" pairs
+        blob = encode(d, NODES_ONLY)
+        assert decode(blob) == d and blob[1] >> 1 == NODES_ONLY and len(blob) <= len(encode(d))
+    with pytest.raises(CodecError, match="no edges"):
+        encode(max(graphs, key=lambda g: g.num_edges), NODES_ONLY)
+    # An older no-edges map (version-2 descriptors) still decodes to the same frames.
+    new = encode_map(graphs, utimes, poses, edges=False)
+    body = bytearray(MAP_MAGIC + bytes([1, 2]) + bytes([len(items)]))
+    for d in bare:
+        blob = encode(d)
+        body += bytes([len(blob)]) + blob
+    body += new[len(new) - 4 - 32 * len(items) : -4]
+    import struct
+    import zlib
+
+    old = decode_map(bytes(body) + struct.pack("<I", zlib.crc32(body)))
+    assert [g == d for g, d in zip(old.graphs, decode_map(new).graphs, strict=True)] == [True] * len(items)
+    assert len(new) < len(bytes(body))
