@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import struct
+import zlib
+
 import numpy as np
 import pytest
 
@@ -148,8 +151,6 @@ def test_no_edges_codes_no_topology_and_old_maps_decode() -> None:
         blob = encode(d)
         body += bytes([len(blob)]) + blob
     body += new[len(new) - 4 - 32 * len(items) : -4]
-    import struct
-    import zlib
 
     old = decode_map(bytes(body) + struct.pack("<I", zlib.crc32(body)))
     assert [g == d for g, d in zip(old.graphs, decode_map(new).graphs, strict=True)] == [True] * len(items)
