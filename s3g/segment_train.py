@@ -14,7 +14,11 @@ the seed inside a forked RNG state, so the caller's RNG is untouched; batches ar
 shuffled by the same numpy Generator. On CPU with deterministic algorithms the same
 seed and thread count give identical weights.
 
-Loss: cross-entropy over the 19 trainIds, void (255) ignored. Adam, cosine learning-rate
+Loss: cross-entropy over the 19 trainIds, void (255) ignored, optionally class-weighted
+(``class_weights``, see :func:`class_weights`: ``"inverse-sqrt-freq"`` gives class
+``c`` of pixel share ``f_c`` among the training frames' non-void pixels the weight
+``f_c ** -0.5 / sum_k sqrt(f_k)``, clipped to ``weight_clip``, so the pixel-weighted
+mean weight is 1 before clipping; absent classes weigh 1). Adam, cosine learning-rate
 decay; the weights of the last epoch are kept (the record holds every epoch's loss and
 held-out mIoU).
 """
@@ -38,7 +42,17 @@ from s3g.labels import VOID
 from s3g.segment_eval import confusion, iou_scores, read_rgb
 from s3g.segmenter import SegmenterConfig, SegNet, predict_train_ids
 
-__all__ = ["SegTrainConfig", "load_training_frames", "augment", "split_frames", "train_segnet"]
+CLASS_WEIGHTS = ("none", "inverse-sqrt-freq")
+
+__all__ = [
+    "CLASS_WEIGHTS",
+    "SegTrainConfig",
+    "class_weights",
+    "load_training_frames",
+    "augment",
+    "split_frames",
+    "train_segnet",
+]
 
 
 @dataclass(frozen=True)
@@ -53,6 +67,8 @@ class SegTrainConfig:
     val_gap: int = 2
     crop_min: float = 0.6
     jitter: float = 0.3
+    class_weights: str = "none"
+    weight_clip: float = 10.0
 
     def __post_init__(self) -> None:
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
@@ -61,6 +77,38 @@ class SegTrainConfig:
             raise ValueError(f"SegTrainConfig: need lr > 0, weight_decay >= 0, 0 <= val_fraction < 1; got {self}")
         if not (0 < self.crop_min <= 1 and 0 <= self.jitter < 1):
             raise ValueError(f"SegTrainConfig: need 0 < crop_min <= 1, 0 <= jitter < 1; got {self}")
+        if self.class_weights not in CLASS_WEIGHTS or not self.weight_clip >= 1:
+            raise ValueError(
+                f"SegTrainConfig: class_weights must be one of {CLASS_WEIGHTS} and weight_clip >= 1; got {self}"
+            )
+
+
+def class_weights(labels: np.ndarray, mode: str = "inverse-sqrt-freq", clip: float = 10.0) -> np.ndarray | None:
+    """Per-trainId loss weights ``(19,)`` float32 from the labels' pixel frequencies; ``None`` for ``"none"``.
+
+    ``"inverse-sqrt-freq"``: with ``f_c`` the share of class ``c`` among non-void pixels,
+    ``w_c = f_c ** -0.5 / sum_k sqrt(f_k)`` (so ``sum_c f_c w_c = 1``), then clipped to
+    ``[0, clip]``; classes with no pixels get 1.
+
+    Example:
+        >>> [round(float(v), 4) for v in class_weights(np.array([0] * 9 + [1] + [255] * 5, dtype=np.uint8))[:3]]
+        [0.8333, 2.5, 1.0]
+
+    Raises:
+        ValueError: an unknown mode, or labels with no non-void pixel.
+    """
+    if mode not in CLASS_WEIGHTS:
+        raise ValueError(f"class_weights: mode must be one of {CLASS_WEIGHTS}, got {mode!r}")
+    if mode == "none":
+        return None
+    counts = np.bincount(np.asarray(labels, dtype=np.uint8).ravel(), minlength=256)[:19].astype(np.float64)
+    if counts.sum() == 0:
+        raise ValueError("class_weights: labels have no non-void pixel")
+    f = counts / counts.sum()
+    w = np.ones(19)
+    seen = f > 0
+    w[seen] = f[seen] ** -0.5 / np.sqrt(f[seen]).sum()
+    return np.clip(w, 0.0, clip).astype(np.float32)
 
 
 def load_training_frames(
@@ -120,7 +168,7 @@ def split_frames(n: int, fraction: float, gap: int) -> tuple[np.ndarray, np.ndar
 
     Example:
         >>> [a.tolist() for a in split_frames(10, 0.2, 1)]
-        [[0, 1, 2, 6, 7, 8, 9], [4, 5]]
+        [[0, 1, 2, 7, 8, 9], [4, 5]]
     """
     m = int(round(fraction * n))
     if m < 1 or n - m - 2 * gap < 1:
@@ -182,6 +230,8 @@ def train_segnet(
     with torch.random.fork_rng():
         torch.manual_seed(int(seed))
         model = SegNet(model_config)
+    cw = class_weights(labels[tr], tc.class_weights, tc.weight_clip)
+    weight = None if cw is None else torch.from_numpy(cw)
     opt = torch.optim.Adam(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
     steps = tc.epochs * -(-tr.size // tc.batch_size)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=tc.lr, total_steps=steps, pct_start=0.15)
@@ -198,7 +248,7 @@ def train_segnet(
                 y = torch.from_numpy(np.stack([p[1] for p in pairs]).astype(np.int64))
                 if bool((y == VOID).all()):
                     continue
-                loss = F.cross_entropy(model(x), y, ignore_index=VOID)
+                loss = F.cross_entropy(model(x), y, weight=weight, ignore_index=VOID)
                 opt.zero_grad()
                 loss.backward()
                 opt.step()

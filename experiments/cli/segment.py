@@ -24,7 +24,7 @@ import torch
 from common.files import atomic_write_json, atomic_write_text
 from experiments.cli.render import parse_size
 from s3g.segment_eval import apply_session, evaluate_session, iou_scores
-from s3g.segment_train import SegTrainConfig, load_training_frames, split_frames, train_segnet
+from s3g.segment_train import CLASS_WEIGHTS, SegTrainConfig, load_training_frames, split_frames, train_segnet
 from s3g.segmenter import SegmenterConfig, load_segnet, save_segnet
 
 __all__ = ["add_parser", "run_train", "run_apply", "run_eval"]
@@ -48,6 +48,7 @@ def add_parser(subparsers) -> None:
     t.add_argument("--seed", type=int, default=0, help="seed of weights, shuffling and augmentation")
     t.add_argument("--batch", type=int, default=_TC.batch_size, help="frames per batch")
     t.add_argument("--lr", type=float, default=_TC.lr, help="peak Adam learning rate (one-cycle schedule)")
+    t.add_argument("--class-weights", choices=CLASS_WEIGHTS, default=_TC.class_weights, help="per-class loss weights")
     t.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
     t.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
@@ -96,7 +97,7 @@ def run_train(args: argparse.Namespace) -> int:
     _threads(args.threads)
     torch.manual_seed(args.seed)  # the one global seed; training also forks its own
     mc = SegmenterConfig(width=args.size[0], height=args.size[1])
-    tc = SegTrainConfig(epochs=args.epochs, batch_size=args.batch, lr=args.lr)
+    tc = SegTrainConfig(epochs=args.epochs, batch_size=args.batch, lr=args.lr, class_weights=args.class_weights)
     images, labels = load_training_frames(
         args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress
     )

@@ -13,7 +13,7 @@ import torch
 from common.trainids import CITYSCAPES_PALETTE
 from s3g.errors import ModelError
 from s3g.segment_eval import category_confusion, confusion, iou_scores
-from s3g.segment_train import SegTrainConfig, augment, split_frames, train_segnet
+from s3g.segment_train import SegTrainConfig, augment, class_weights, split_frames, train_segnet
 from s3g.segmenter import SegmenterConfig, SegNet, load_segnet, predict_train_ids, save_segnet
 
 torch.set_num_threads(1)
@@ -92,10 +92,10 @@ def test_overfits_a_tiny_set():
     assert set(np.unique(predict_train_ids(model, images[0]))) <= set(CLASSES)
 
 
-def _trained(seed: int, tmp_path, name: str):
+def _trained(seed: int, tmp_path, name: str, weights: str = "none"):
     images, labels = _synthetic(4, 24, 16)
     cfg = SegmenterConfig(width=16, height=24)
-    tc = SegTrainConfig(epochs=2, batch_size=2, val_fraction=0.0)
+    tc = SegTrainConfig(epochs=2, batch_size=2, val_fraction=0.0, class_weights=weights)
     model, history = train_segnet(images, labels, cfg, tc, seed=seed, progress=False)
     return save_segnet(tmp_path / name, model, {"seed": seed, "history": history})
 
@@ -104,6 +104,37 @@ def test_same_seed_same_weight_bytes(tmp_path):
     before = torch.random.get_rng_state()
     a, b, c = _trained(1, tmp_path, "a"), _trained(1, tmp_path, "b"), _trained(2, tmp_path, "c")
     assert torch.equal(before, torch.random.get_rng_state())  # the caller's RNG is untouched
+    assert (a / "model.pt").read_bytes() == (b / "model.pt").read_bytes()
+    assert (a / "model.pt").read_bytes() != (c / "model.pt").read_bytes()
+
+
+def test_class_weights_inverse_sqrt_freq_hand_computed():
+    # shares 0.9 / 0.1: sqrt sum = 0.94868 + 0.31623 = 1.26491 -> w = 1/(0.94868*1.26491), 1/(0.31623*1.26491)
+    lab = np.array([[2] * 9 + [13], [255] * 10], dtype=np.uint8)
+    w = class_weights(lab)
+    assert w.shape == (19,) and w.dtype == np.float32
+    np.testing.assert_allclose(w[[2, 13]], [5 / 6, 2.5], rtol=1e-6)
+    assert float(0.9 * w[2] + 0.1 * w[13]) == pytest.approx(1.0)  # pixel-weighted mean 1
+    assert np.all(np.delete(w, [2, 13]) == 1.0)  # absent classes are neutral
+    more_void = np.concatenate([lab, np.full((5, 10), 255, np.uint8)])
+    np.testing.assert_array_equal(class_weights(more_void), w)  # void pixels do not count
+    # shares 0.99 / 0.01: sqrt sum 0.99499 + 0.1; raw rare weight 9.13 stays under 10, clip 5 caps it
+    rare, z = np.array([0] * 99 + [5], dtype=np.uint8), 0.99**0.5 + 0.1
+    np.testing.assert_allclose(class_weights(rare)[[0, 5]], [1 / (0.99**0.5 * z), 1 / (0.1 * z)], rtol=1e-5)
+    np.testing.assert_allclose(class_weights(rare, clip=5.0)[[0, 5]], [1 / (0.99**0.5 * z), 5.0], rtol=1e-5)
+    assert class_weights(lab, "none") is None
+    with pytest.raises(ValueError, match="no non-void"):
+        class_weights(np.full((3, 3), 255, np.uint8))
+    with pytest.raises(ValueError, match="mode"):
+        class_weights(lab, "inverse-freq")
+    with pytest.raises(ValueError, match="class_weights"):
+        SegTrainConfig(class_weights="focal")
+
+
+def test_weighted_loss_is_deterministic_and_changes_training(tmp_path):
+    a = _trained(1, tmp_path, "a", "inverse-sqrt-freq")
+    b = _trained(1, tmp_path, "b", "inverse-sqrt-freq")
+    c = _trained(1, tmp_path, "c")
     assert (a / "model.pt").read_bytes() == (b / "model.pt").read_bytes()
     assert (a / "model.pt").read_bytes() != (c / "model.pt").read_bytes()
 
