@@ -14,7 +14,7 @@ the seed inside a forked RNG state, so the caller's RNG is untouched; batches ar
 shuffled by the same numpy Generator. On CPU with deterministic algorithms the same
 seed and thread count give identical weights.
 
-Loss: cross-entropy over the 19 trainIds, void (255) ignored, optionally class-weighted
+Loss: cross-entropy over the 19 trainIds, void (255) ignored, class-weighted by default
 (``class_weights``, see :func:`class_weights`: ``"inverse-sqrt-freq"`` gives class
 ``c`` of pixel share ``f_c`` among the training frames' non-void pixels the weight
 ``f_c ** -0.5 / sum_k sqrt(f_k)``, clipped to ``weight_clip``, so the pixel-weighted
@@ -67,7 +67,7 @@ class SegTrainConfig:
     val_gap: int = 2
     crop_min: float = 0.6
     jitter: float = 0.3
-    class_weights: str = "none"
+    class_weights: str = "inverse-sqrt-freq"
     weight_clip: float = 10.0
 
     def __post_init__(self) -> None:
