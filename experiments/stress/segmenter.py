@@ -34,6 +34,7 @@ import numpy as np
 
 from s3g.errors import S3GError
 from s3g.labels import VOID
+from s3g.segment_eval import confusion
 
 __all__ = ["Segmenter", "SegmenterError", "load_segmenter", "label_agreement"]
 
@@ -150,7 +151,4 @@ def label_agreement(pred: np.ndarray, truth: np.ndarray, num_classes: int = 19) 
 
     Pixel accuracy is ``trace / sum``; per-class IoU is ``diag / (row + col - diag)``.
     """
-    p, t = np.asarray(pred).ravel(), np.asarray(truth).ravel()
-    keep = (p < num_classes) & (t < num_classes)
-    idx = t[keep].astype(np.int64) * num_classes + p[keep]
-    return np.bincount(idx, minlength=num_classes * num_classes).reshape(num_classes, num_classes)
+    return confusion(pred, truth, num_classes)
