@@ -13,6 +13,7 @@ import cv2
 import numpy as np
 import pytest
 import torch
+from stress_small import SMALL
 
 import worlds
 from experiments.cli import main
@@ -34,22 +35,6 @@ from experiments.stress.sessions import (
 from render.camera import CameraSpec
 from render.chunks import session_frames
 from s3g.datasets import read_groundtruth
-
-SMALL = {
-    "preset": "quick",
-    "render_size": [32, 40],
-    "render_step_m": 4.0,
-    "train": {"epochs": 2},
-    "gcn": {"hidden_channels": 16},
-    "episodes_per_pair": 6,
-    "env": {"horizon": 3},
-    "nnql_episodes": 4,
-    "bootstrap": 50,
-    "filter": {"num_particles": 100},
-    "speed_frames": 5,
-    "sessions": ["EX", "SU", "AU"],
-    "pairs": [["SU", "AU"]],
-}
 
 
 # ----------------------------------------------------------------------------- levels

@@ -8,26 +8,11 @@ from pathlib import Path
 
 import cv2
 import pytest
+from stress_small import SMALL
 
 from experiments.cli import main
 from experiments.stress.levels import StressConfig, StressError, landmarks_at, parse_levels
 from experiments.stress.sweep import POLICIES
-
-SMALL = {
-    "preset": "quick",
-    "render_size": [32, 40],
-    "render_step_m": 4.0,
-    "train": {"epochs": 2},
-    "gcn": {"hidden_channels": 16},
-    "episodes_per_pair": 6,
-    "env": {"horizon": 3},
-    "nnql_episodes": 4,
-    "bootstrap": 50,
-    "filter": {"num_particles": 100},
-    "speed_frames": 5,
-    "sessions": ["EX", "SU", "AU"],
-    "pairs": [["SU", "AU"]],
-}
 
 
 def test_landmark_levels_and_config():
