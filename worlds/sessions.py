@@ -61,6 +61,10 @@ class SessionSpec:
         pedestrian_density: pedestrians per 100 m of sidewalk.
         bicycle_density: parked bicycles per 100 m of street.
         hour: local solar time of the visit, hours (sun position).
+        appearance_seed: seed of the appearance-only draws (textures, lighting, exposure,
+            white balance, snow patches); never changes a label.
+        appearance_shift: in [0, 1], how far this visit's appearance is pushed from its
+            season's nominal look (0 = nominal); RGB only, the labels stay byte-identical.
     """
 
     name: str
@@ -83,6 +87,8 @@ class SessionSpec:
     pedestrian_density: float = 2.0
     bicycle_density: float = 1.5
     hour: float = 11.0
+    appearance_seed: int = 0
+    appearance_shift: float = 0.0
 
     _nonneg: ClassVar = frozenset(
         {
@@ -102,6 +108,8 @@ class SessionSpec:
             "pedestrian_density",
             "bicycle_density",
             "hour",
+            "appearance_seed",
+            "appearance_shift",
         }
     )
     _choices: ClassVar = {"season": set(SEASONS)}
@@ -120,7 +128,7 @@ class SessionSpec:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
                 raise WorldError(f"{f}: {name}: must be a finite number >= 0, got {v!r}")
-        for name in ("foliage", "snow"):
+        for name in ("foliage", "snow", "appearance_shift"):
             if getattr(self, name) > 1:
                 raise WorldError(f"{f}: {name}: must be in [0, 1], got {getattr(self, name)!r}")
         if not math.isfinite(self.camera_pitch):
@@ -150,6 +158,7 @@ def make_session(seed: int, name: str, season: str, date: str, foliage: float | 
         season_seed=derive_seed(seed, "season", season),
         objects_seed=derive_seed(seed, "session", name, "objects"),
         drift_seed=derive_seed(seed, "session", name, "drift"),
+        appearance_seed=derive_seed(seed, "session", name, "appearance"),
         **factors,
     )
 

@@ -12,10 +12,10 @@ from worlds import WorldConfig, WorldError, generate_world, load_world, save_wor
 from worlds.landmarks import building_distances, clear_stretches, gap_stretches, landmark_free_fraction
 from worlds.layout import Building
 
-#: SHA-256 of the seed-0 world JSON on main before the knob existed (commit ecc3a1f).
+#: SHA-256 of the seed-0 world JSON with no landmark knobs set (re-pinned when sessions gained appearance factors).
 MAIN_SHA = {
-    "tiny": "6b8c0f9e6d729dcec8a6595d396a4ddbf3bcb08ba03d1d995238ff1374aa1934",
-    "campus-small": "93e647609244e5a3d9d49b603c04e79b4d3a3e86ee045466f21254bde035931c",
+    "tiny": "79bc6ef954a2c3a105e81c8a1771b0a5f33a78b725b6513a685d8b9fae6fa6a8",
+    "campus-small": "79766dc021f50a62f4db6c6d2fdd4f2d7c901dea2b20dd594f38323af639d03a",
 }
 
 
