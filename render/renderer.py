@@ -38,7 +38,8 @@ from worlds.scene import Scene
 __all__ = ["RenderedFrame", "SceneRenderer", "RenderError", "SKY_TRAIN_ID", "egl_available"]
 
 SKY_TRAIN_ID = 10
-# Lighting: specular off so that the ground's closed-form shading matches TinyRenderer's.
+# Lighting: the scene's ambient/diffuse (these are the defaults of worlds.scene.Lighting);
+# specular off so that the ground's closed-form shading matches TinyRenderer's.
 AMBIENT, DIFFUSE, SPECULAR = 0.6, 0.4, 0.0
 
 
@@ -131,7 +132,14 @@ class SceneRenderer:
             self.close()
             raise
         self._proj = self.camera.projection_matrix(tiny_renderer=not egl)
-        self._ground = GroundCaster(self.camera, scene.ground, scene.light_dir, AMBIENT, DIFFUSE)
+        lit = scene.lighting
+        self._ambient, self._diffuse = float(lit.ambient), float(lit.diffuse)
+        self._ground = GroundCaster(self.camera, scene.ground, scene.light_dir, self._ambient, self._diffuse)
+        # The tone curve (exposure, white balance) as one LUT over packed RGBA; the trainId channel maps to itself.
+        self._tone = None
+        if not lit.identity_tone:
+            ident = np.arange(256, dtype=np.uint8)[:, None]
+            self._tone = np.ascontiguousarray(np.hstack([lit.tone_lut(), ident])[None])
         self._sky = np.asarray(scene.sky_rgb, dtype=np.uint8)
         self._light = [float(v) for v in np.asarray(scene.light_dir, dtype=np.float64)]
 
@@ -224,8 +232,8 @@ class SceneRenderer:
             lightDirection=self._light,
             lightColor=[1, 1, 1],
             shadow=int(self.shadows),
-            lightAmbientCoeff=AMBIENT,
-            lightDiffuseCoeff=DIFFUSE,
+            lightAmbientCoeff=self._ambient,
+            lightDiffuseCoeff=self._diffuse,
             lightSpecularCoeff=SPECULAR,
             renderer=pb.ER_BULLET_HARDWARE_OPENGL if self.egl else pb.ER_TINY_RENDERER,
             flags=flags,
@@ -266,6 +274,8 @@ class SceneRenderer:
                 np.copyto(depth[r0:], band.depth.astype(np.float32)[:, None], where=mask)
         else:
             depth = np.zeros((0, 0), np.float32)
+        if self._tone is not None:
+            cv2.LUT(packed, self._tone, dst=packed)
         return RenderedFrame(packed, depth)
 
     # -- lifetime ------------------------------------------------------------------

@@ -13,7 +13,7 @@ from worlds.codec import load_world, save_world
 from worlds.config import WorldConfig, load_config
 from worlds.errors import WorldError
 from worlds.gltf import export_glb
-from worlds.scene import GroundMap, MeshPart, Scene, Track
+from worlds.scene import GroundMap, Lighting, MeshPart, Scene, Track
 from worlds.scene_build import build_scene
 from worlds.sessions import SessionSpec, default_sessions, make_session
 from worlds.track import nominal_poses, session_track
@@ -21,6 +21,7 @@ from worlds.world import GENERATOR_VERSION, World, generate_world, with_session
 
 __all__ = [
     "GroundMap",
+    "Lighting",
     "MeshPart",
     "Scene",
     "Track",

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
 from common.seeds import factor_rng
-from worlds.appearance import GROUND_MATERIALS, ground_palette
+from worlds.appearance import GROUND_MATERIALS, ground_palette, session_look, sky_rgb
 from worlds.classes import ROAD, SIDEWALK, TERRAIN
 from worlds.fields import Raster, band_field, rect_mask_indices
 from worlds.scene import GroundMap
@@ -103,17 +104,87 @@ def _ellipse(raster: Raster, p):
     return rs, cs, (u / p.radius_a) ** 2 + (v / max(p.radius_b, 1e-6)) ** 2 <= 1.0
 
 
-def ground_map(world, spec) -> GroundMap:
-    """The session's :class:`GroundMap`: labels from the layout, colours from the season.
+def _smooth(rng: np.random.Generator, shape: tuple[int, int], cell: float) -> np.ndarray:
+    """(H, W) float32 smooth noise, about unit std, correlated over ``cell`` raster cells."""
+    cell = max(float(cell), 1.0)
+    gh, gw = int(np.ceil(shape[0] / cell)) + 2, int(np.ceil(shape[1] / cell)) + 2
+    grid = rng.standard_normal((gh, gw)).astype(np.float32)
+    big = cv2.resize(grid, (int(round(gw * cell)), int(round(gh * cell))), interpolation=cv2.INTER_LINEAR)
+    big = big[: shape[0], : shape[1]]
+    return big / max(float(big[::4, ::4].std()), 1e-6)
 
-    A little per-cell colour noise (seeded by the season) keeps the RGB from being flat.
+
+def _cover(noise: np.ndarray, frac: float, softness: float = 3.0) -> np.ndarray:
+    """(H, W) float32 in [0, 1]: soft-edged patches over about ``frac`` of the cells where ``noise`` is highest."""
+    if frac <= 0:
+        return np.zeros(noise.shape, np.float32)
+    thr = float(np.quantile(noise[::5, ::5], 1.0 - min(frac, 1.0)))
+    return np.clip((noise - thr) * softness + 0.5, 0.0, 1.0)
+
+
+#: Fraction of each ground material snow covers at full snow (ploughed roads stay mostly clear).
+_SNOW_COVER = {"asphalt": 0.25, "marking": 0.25, "concrete": 0.65, "gravel": 0.85}
+_LEAVES = np.array([[170, 100, 40], [190, 140, 50], [140, 60, 30], [120, 85, 45]], dtype=np.float32)
+_LITTER = {"grass": 0.35, "concrete": 0.1, "asphalt": 0.01, "dirt": 0.3, "gravel": 0.2}
+
+
+def _detail(rgb: np.ndarray, mat: np.ndarray, spec, sky) -> np.ndarray:
+    """Per-cell detail (float32 RGB, in place): wear and cracks, grass variation, snow, leaves, wet asphalt."""
+    look = session_look(spec)
+    rng = factor_rng(spec.appearance_seed, "ground")
+    shape = mat.shape
+    idx = {m: mat == GROUND_MATERIALS.index(m) for m in GROUND_MATERIALS}
+    coarse, mid, fine = _smooth(rng, shape, 14.0), _smooth(rng, shape, 4.0), _smooth(rng, shape, 1.5)
+    road = idx["asphalt"] | idx["marking"]
+    # Asphalt: wear blotches, lighter worn tracks and dark crack lines (zero crossings of a noise field).
+    tone = 1 + 0.07 * coarse + 0.05 * mid
+    crack = (np.abs(_smooth(rng, shape, 10.0)) < 0.05) & (coarse > 0.3)
+    tone = np.where(road & crack, 0.75, tone)
+    # Grass: darker clumps, lighter dry patches; dirt and gravel: grit.
+    soft = idx["grass"] | idx["flowerbed"]
+    tone = np.where(soft, 1 + 0.12 * mid + 0.08 * fine, tone)
+    tone = np.where(idx["dirt"] | idx["gravel"], 1 + 0.06 * mid + 0.1 * fine, tone)
+    tone = np.where(idx["concrete"], 1 + 0.05 * coarse + 0.04 * fine, tone)
+    rgb *= tone[..., None]
+    dry = _cover(coarse, 0.2) * soft
+    rgb += dry[..., None] * (np.array([150, 140, 80], np.float32) - rgb) * 0.5
+    if spec.snow > 0:
+        full = ground_palette(spec.replace(snow=1.0)).astype(np.float32)[mat]
+        snow_noise = 0.7 * coarse + 0.5 * mid + 0.3 * fine
+        cover = np.zeros(shape, np.float32)
+        for m in GROUND_MATERIALS:
+            frac = spec.snow * _SNOW_COVER.get(m, 1.0 - look.snow_patchiness)
+            cover = np.where(idx[m], _cover(snow_noise, frac), cover)
+        # Bare patches of winter lawn are dormant, not green.
+        rgb = np.where((soft & (spec.season == "winter"))[..., None], 0.5 * rgb + 0.5 * np.float32([120, 112, 80]), rgb)
+        rgb += cover[..., None] * (full * (1 + 0.03 * fine[..., None]) - rgb)
+    if spec.season == "autumn":
+        density = _cover(coarse, 0.6, softness=0.6)
+        u = rng.random(shape, dtype=np.float32)
+        litter = np.zeros(shape, bool)
+        for m, p in _LITTER.items():
+            litter |= idx[m] & (u < p * density)
+        rgb[litter] = _LEAVES[rng.integers(0, len(_LEAVES), size=int(litter.sum()))]
+    if look.wet > 0:
+        wet = look.wet * np.where(road, 1.0, np.where(idx["concrete"], 0.5, 0.0)).astype(np.float32)
+        rgb *= (1 - 0.35 * wet)[..., None]
+        puddle = _cover(mid + 0.5 * coarse, 0.08) * road * look.wet
+        rgb += puddle[..., None] * (0.55 * np.asarray(sky, np.float32) - rgb) * 0.6
+    return rgb
+
+
+def ground_map(world, spec) -> GroundMap:
+    """The session's :class:`GroundMap`: labels from the layout, colours from the session's look.
+
+    Per-cell detail (asphalt wear and cracks, grass variation, patchy snow, autumn leaf
+    litter, wet asphalt and puddles) is drawn from the session's ``appearance_seed``;
+    the trainIds are the layout's, whatever the appearance.
     """
     tid, mat = ground_layers(world)
     pal = ground_palette(spec)
-    rgb = pal[mat].astype(np.int16)
-    rng = factor_rng(spec.season_seed, "ground")
-    noise = rng.integers(-6, 7, size=tid.shape, dtype=np.int16)
-    rgb = np.clip(rgb + noise[..., None], 0, 255).astype(np.uint8)
+    rgb = _detail(pal[mat].astype(np.float32), mat, spec, sky_rgb(spec))
+    noise = factor_rng(spec.appearance_seed, "ground_grain").integers(-6, 7, size=tid.shape, dtype=np.int16)
+    rgb = np.clip(np.round(rgb) + noise[..., None], 0, 255).astype(np.uint8)
     raster = ground_raster(world)
     return GroundMap(
         np.array([raster.x0, raster.y0]),

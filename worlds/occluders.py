@@ -25,12 +25,14 @@ Example:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from common.seeds import factor_rng
+from worlds.appearance import session_lighting
 from worlds.dynamic import bicycle_pieces, car_pieces, person_pieces
 from worlds.objects import Piece
 from worlds.scene import GroundMap, Scene
@@ -124,7 +126,7 @@ def occluded_scene(world, session_name: str, occ: OccluderSpec, key: str) -> Sce
     """
     scene = build_scene(world, session_name)
     extra = occluder_parts(world, world.session(session_name), occ, key)
-    return Scene(scene.parts + extra, scene.ground, scene.sky_rgb, scene.light_dir)
+    return dataclasses.replace(scene, parts=scene.parts + extra)
 
 
 def lead_vehicle_scene(spec, gap: float, light_dir: np.ndarray, tile: float = 50.0) -> Scene:
@@ -141,4 +143,4 @@ def lead_vehicle_scene(spec, gap: float, light_dir: np.ndarray, tile: float = 50
     """
     parts = mesh_parts(car_pieces(gap + 2.15, 0.0, 0.0, 1), float(tile), spec, prefix="lead/")
     ground = GroundMap(np.zeros(2), 1.0, np.zeros((1, 1), np.uint8), np.zeros((1, 1, 3), np.uint8))
-    return Scene(tuple(parts), ground, np.zeros(3, np.uint8), np.asarray(light_dir, np.float64))
+    return Scene(tuple(parts), ground, np.zeros(3, np.uint8), np.asarray(light_dir, np.float64), session_lighting(spec))

@@ -12,11 +12,14 @@ Headings are radians, counter-clockwise from +x about +z.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["MeshPart", "GroundMap", "Scene", "Track"]
+from worlds.errors import WorldError
+
+__all__ = ["MeshPart", "GroundMap", "Lighting", "Scene", "Track"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,6 +68,63 @@ class GroundMap:
     outside_rgb: np.ndarray = field(default_factory=lambda: np.array([90, 120, 60], dtype=np.uint8))
 
 
+@dataclass(frozen=True)
+class Lighting:
+    """How a session is lit and exposed (RGB only: no label depends on it).
+
+    ``ambient`` and ``diffuse`` are TinyRenderer's Lambert coefficients (a pixel is
+    ``albedo * (ambient + diffuse * max(0, n . l))``); the ray-cast ground uses the same
+    formula. ``exposure``, ``white_balance`` and ``gamma`` are a per-frame tone curve applied
+    to the finished RGB, ``out = 255 * min(1, exposure * wb_c * in / 255) ** gamma`` per
+    channel (:meth:`tone_lut`).
+
+    Attributes:
+        ambient: in [0, 1].
+        diffuse: sun intensity in [0, 1] (low when overcast).
+        exposure: > 0, overall gain.
+        white_balance: (3,) per-channel gains, each > 0.
+        gamma: > 0 (1 = linear; above 1 darkens mid-tones, below 1 lifts them).
+
+    Raises:
+        WorldError: a value out of range, naming the field.
+    """
+
+    ambient: float = 0.6
+    diffuse: float = 0.4
+    exposure: float = 1.0
+    white_balance: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    gamma: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("ambient", "diffuse", "exposure", "gamma"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise WorldError(f"lighting.{name}: must be a finite number, got {v!r}")
+        for name in ("ambient", "diffuse"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise WorldError(f"lighting.{name}: must be in [0, 1], got {getattr(self, name)!r}")
+        for name in ("exposure", "gamma"):
+            if getattr(self, name) <= 0:
+                raise WorldError(f"lighting.{name}: must be > 0, got {getattr(self, name)!r}")
+        wb = self.white_balance
+        ok = isinstance(wb, tuple) and len(wb) == 3
+        if not ok or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in wb):
+            raise WorldError(f"lighting.white_balance: expected a tuple of 3 numbers, got {wb!r}")
+        if not all(math.isfinite(v) and v > 0 for v in wb):
+            raise WorldError(f"lighting.white_balance: every gain must be finite and > 0, got {wb!r}")
+
+    @property
+    def identity_tone(self) -> bool:
+        """Whether the tone curve leaves every value as it is."""
+        return self.exposure == 1 and self.gamma == 1 and all(v == 1 for v in self.white_balance)
+
+    def tone_lut(self) -> np.ndarray:
+        """(256, 3) uint8: the tone curve per channel (R, G, B), indexed by the input value."""
+        v = np.arange(256, dtype=np.float64)[:, None] / 255.0
+        g = self.exposure * np.asarray(self.white_balance, dtype=np.float64)[None, :]
+        return np.round(255.0 * np.minimum(1.0, v * g) ** self.gamma).astype(np.uint8)
+
+
 @dataclass(frozen=True, eq=False)
 class Scene:
     """Everything visible in one session of a world.
@@ -74,12 +134,14 @@ class Scene:
         ground: the flat ground raster.
         sky_rgb: (3,) uint8 background colour.
         light_dir: (3,) float64 unit vector pointing towards the light.
+        lighting: ambient and sun intensity, exposure and white balance (default: flat, neutral).
     """
 
     parts: tuple[MeshPart, ...]
     ground: GroundMap
     sky_rgb: np.ndarray
     light_dir: np.ndarray
+    lighting: Lighting = field(default_factory=Lighting)
 
 
 @dataclass(frozen=True, eq=False)

@@ -16,7 +16,7 @@ import hashlib
 
 import numpy as np
 
-from worlds.appearance import light_dir, material_rgba, sky_rgb
+from worlds.appearance import light_dir, material_look, session_lighting, sky_rgb
 from worlds.classes import CLASS_NAMES
 from worlds.ground import ground_map
 from worlds.objects import (
@@ -98,7 +98,7 @@ def _static_groups(world) -> _Merged:
 
 def _parts(merged: _Merged, spec) -> list[MeshPart]:
     # Arrays are shared between sessions' parts; MeshPart is frozen and nothing writes to them.
-    return [MeshPart(name, key[0], v, f, material_rgba(key[1], spec)) for key, (name, v, f) in merged.items()]
+    return [MeshPart(name, key[0], v, f, *material_look(key[1], spec)) for key, (name, v, f) in merged.items()]
 
 
 def mesh_parts(pieces: list[Piece], tile: float, spec, prefix: str = "") -> list[MeshPart]:
@@ -125,4 +125,4 @@ def build_scene(world, session_name: str) -> Scene:
     pieces = tree_season_pieces(world, spec) + seasonal_pieces(world, spec) + dynamic_pieces(world, spec)
     parts = _parts(_static_groups(world), spec) + mesh_parts(pieces, world.config.mesh_tile, spec)
     parts.sort(key=lambda p: p.name)
-    return Scene(tuple(parts), ground_map(world, spec), sky_rgb(spec), light_dir(spec))
+    return Scene(tuple(parts), ground_map(world, spec), sky_rgb(spec), light_dir(spec), session_lighting(spec))
