@@ -72,10 +72,18 @@ class GroundCaster:
         light_dir: (3,) unit vector towards the light (for shading).
         ambient: TinyRenderer ambient coefficient.
         diffuse: TinyRenderer diffuse coefficient.
+        tone: optional (256, 3) uint8 per-channel tone curve applied after shading
+            (:meth:`worlds.scene.Lighting.tone_lut`), or None.
     """
 
     def __init__(
-        self, camera: CameraSpec, ground: GroundMap, light_dir: np.ndarray, ambient: float, diffuse: float
+        self,
+        camera: CameraSpec,
+        ground: GroundMap,
+        light_dir: np.ndarray,
+        ambient: float,
+        diffuse: float,
+        tone: np.ndarray | None = None,
     ) -> None:
         self.camera = camera
         a, self._b = camera.ray_slopes()
@@ -87,8 +95,14 @@ class GroundCaster:
         if max(tid.shape) >= 32767:
             raise ValueError(f"ground map: raster {tid.shape} too large (cv2.remap limit 32767 cells)")
         lz = float(np.asarray(light_dir, dtype=np.float64)[2] / np.linalg.norm(light_dir))
-        self._raster = np.ascontiguousarray(np.dstack([shade(rgb, lz, ambient, diffuse), tid]))
+        shaded = shade(rgb, lz, ambient, diffuse)
         out_rgb = shade(np.asarray(ground.outside_rgb, dtype=np.uint8), lz, ambient, diffuse)
+        if tone is not None:
+            tone = np.asarray(tone, dtype=np.uint8)
+            if tone.shape != (256, 3):
+                raise ValueError(f"ground caster: tone curve of shape {tone.shape}, expected (256, 3)")
+            shaded, out_rgb = tone[shaded, np.arange(3)], tone[out_rgb, np.arange(3)]
+        self._raster = np.ascontiguousarray(np.dstack([shaded, tid]))
         self._border = tuple(int(v) for v in out_rgb) + (int(ground.outside_train_id),)
         self._x0, self._y0 = (float(v) for v in np.asarray(ground.origin, dtype=np.float64))
         self._res = float(ground.resolution)

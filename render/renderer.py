@@ -134,13 +134,24 @@ class SceneRenderer:
         self._proj = self.camera.projection_matrix(tiny_renderer=not egl)
         lit = scene.lighting
         self._ambient, self._diffuse = float(lit.ambient), float(lit.diffuse)
-        self._ground = GroundCaster(self.camera, scene.ground, scene.light_dir, self._ambient, self._diffuse)
-        # The tone curve (exposure, white balance) as one LUT over packed RGBA; the trainId channel maps to itself.
-        self._tone = None
-        if not lit.identity_tone:
-            ident = np.arange(256, dtype=np.uint8)[:, None]
-            self._tone = np.ascontiguousarray(np.hstack([lit.tone_lut(), ident])[None])
+        # The tone curve (exposure, white balance): one LUT over pybullet's RGBA (it replaces the copy
+        # that compositing needs anyway); the ground raster and the sky take it once, here.
+        tone = None if lit.identity_tone else lit.tone_lut()
+        self._tone = None if tone is None else np.ascontiguousarray(np.hstack([tone, tone[:, :1]])[None])
+        self._ground = GroundCaster(self.camera, scene.ground, scene.light_dir, self._ambient, self._diffuse, tone=tone)
         self._sky = np.asarray(scene.sky_rgb, dtype=np.uint8)
+        if tone is not None:
+            self._sky = tone[self._sky, np.arange(3)]
+        self._pano = None
+        if scene.sky_texture is not None:
+            pano = np.asarray(scene.sky_texture, dtype=np.uint8)
+            if pano.ndim != 3 or pano.shape[2] != 3 or min(pano.shape[:2]) < 1:
+                raise RenderError(f"scene.sky_texture: expected (Hs, Ws, 3) uint8, got {pano.shape}")
+            pano = tone[pano, np.arange(3)] if tone is not None else pano
+            tid = np.full(pano.shape[:2] + (1,), SKY_TRAIN_ID, np.uint8)
+            self._pano = np.ascontiguousarray(np.concatenate([pano, tid], axis=2)).view(np.uint32)[..., 0]
+            a, b = self.camera.ray_slopes()
+            self._sky_az, self._sky_el = np.arctan(a), np.arctan(b)
         self._light = [float(v) for v in np.asarray(scene.light_dir, dtype=np.float64)]
 
     # -- scene loading -------------------------------------------------------------
@@ -251,14 +262,23 @@ class SceneRenderer:
         self._apply_culling(pose)
         rgba, zbuf, seg = self.camera_image(pose)
         cam = self.camera
-        packed = np.array(rgba, dtype=np.uint8, copy=True, order="C")
+        packed = (
+            np.array(rgba, dtype=np.uint8, copy=True, order="C") if self._tone is None else cv2.LUT(rgba, self._tone)
+        )
         packed[..., 3] = self._lut[seg]
         bg = seg < 0
         # Pixels as one uint32 each, so compositing moves colour and class together.
         px = packed.view(np.uint32).reshape(cam.height, cam.width)
         band = self._ground.cast(pose)
         r0 = band.row0
-        sky = np.array([[*self._sky, SKY_TRAIN_ID]], np.uint8).view(np.uint32)[0, 0]
+        if self._pano is None:
+            sky = np.array([[*self._sky, SKY_TRAIN_ID]], np.uint8).view(np.uint32)[0, 0]
+        else:  # the panorama row of each image row's elevation, the column of each image column's azimuth
+            hs, ws = self._pano.shape
+            el = (pose.pitch - self._sky_el[:r0]) * (2 * hs / math.pi)
+            az = (pose.heading - self._sky_az) * (ws / (2 * math.pi))
+            rows = np.clip(el, 0, hs - 1).astype(np.intp)
+            sky = np.take(self._pano[rows], np.floor(az).astype(np.intp) % ws, axis=1)
         np.copyto(px[:r0], sky, where=bg[:r0])
         mask = None
         if r0 < cam.height:
@@ -274,8 +294,6 @@ class SceneRenderer:
                 np.copyto(depth[r0:], band.depth.astype(np.float32)[:, None], where=mask)
         else:
             depth = np.zeros((0, 0), np.float32)
-        if self._tone is not None:
-            cv2.LUT(packed, self._tone, dst=packed)
         return RenderedFrame(packed, depth)
 
     # -- lifetime ------------------------------------------------------------------

@@ -19,7 +19,7 @@ import numpy as np
 from common.seeds import derive_seed, factor_rng
 from worlds.scene import Lighting
 from worlds.sessions import SessionSpec
-from worlds.textures import material_texture, split_albedo
+from worlds.textures import material_texture, periodic_noise, split_albedo
 
 __all__ = [
     "Look",
@@ -29,6 +29,7 @@ __all__ = [
     "material_look",
     "ground_palette",
     "sky_rgb",
+    "sky_panorama",
     "light_dir",
     "GROUND_MATERIALS",
     "TEXTURED_MATERIALS",
@@ -274,7 +275,7 @@ def material_look(material: str, spec: SessionSpec) -> tuple[np.ndarray, np.ndar
         rgba, tex = np.append(np.round(rgb) / 255.0, 1.0).astype(np.float32), None
     else:
         seed = derive_seed(spec.appearance_seed, "texture", material)
-        rgba, tex = split_albedo(material_texture(kind, rgb, seed, _snow_on(material, spec)))
+        rgba, tex = split_albedo(material_texture(kind, rgb, seed, _snow_on(material, spec), sky_rgb(spec)))
         tex.setflags(write=False)
     rgba.setflags(write=False)
     return rgba, tex
@@ -295,6 +296,39 @@ def ground_palette(spec: SessionSpec) -> np.ndarray:
         w = spec.snow * (0.35 if m in ("asphalt", "marking") else 1.0)
         rows.append(_grade(_mix(base, _GROUND[m]["winter"], w), look, _gain(spec, "ground_" + m)))
     return np.clip(np.round(rows), 0, 255).astype(np.uint8)
+
+
+@lru_cache(maxsize=64)
+def sky_panorama(spec: SessionSpec, rows: int = 128, cols: int = 1024) -> np.ndarray:
+    """(rows, cols, 3) uint8 sky of session ``spec``, laid out as :attr:`worlds.scene.Scene.sky_texture`.
+
+    A haze gradient from the horizon up to :func:`sky_rgb`, and clouds: few and white in
+    clear weather, a grey deck when overcast; cloud noise lies on a plane, so it grows
+    finer towards the horizon. Read-only (cached).
+    """
+    look = session_look(spec)
+    rng = factor_rng(spec.appearance_seed, "sky")
+    el = (np.arange(rows) + 0.5) / rows * (np.pi / 2)
+    top = np.asarray(sky_rgb(spec), dtype=float)
+    haze = _mix(top, (228, 230, 234), 0.5)
+    grad = np.sqrt(el / (np.pi / 2))[:, None, None]
+    img = np.broadcast_to(haze + (top - haze) * grad, (rows, cols, 3)).copy()
+    # Cloud noise tiles a horizontal plane above the camera: look it up where each sky ray meets it.
+    plane = 256
+    noise = periodic_noise(rng, (plane, plane), (9.0, 9.0)) + 0.4 * periodic_noise(rng, (plane, plane), (2.0, 2.0))
+    dist = 30.0 / np.tan(np.maximum(el, 0.01))[:, None]
+    az = (np.arange(cols) + 0.5) / cols * (2 * np.pi)
+    n = noise[(dist * np.cos(az)).astype(int) % plane, (dist * np.sin(az)).astype(int) % plane]
+    cover = 0.15 + 0.8 * look.overcast
+    thr = np.quantile(n, 1.0 - cover)
+    fade = np.clip(el / np.radians(6.0), 0.0, 1.0)[:, None]  # far clouds melt into the haze
+    mask = (np.clip((n - thr) * 1.5, 0.0, 1.0) * fade)[..., None]
+    bright = _mix((245, 245, 247), (165, 168, 175), look.overcast)
+    cloud = bright * (0.85 + 0.15 * np.tanh(n - thr))[..., None]
+    img = img * (1 - mask) + cloud * mask
+    out = np.clip(np.round(img), 0, 255).astype(np.uint8)
+    out.setflags(write=False)
+    return out
 
 
 def sky_rgb(spec: SessionSpec) -> np.ndarray:

@@ -142,7 +142,7 @@ def _detail(rgb: np.ndarray, mat: np.ndarray, spec, sky) -> np.ndarray:
     tone = np.where(road & crack, 0.75, tone)
     # Grass: darker clumps, lighter dry patches; dirt and gravel: grit.
     soft = idx["grass"] | idx["flowerbed"]
-    tone = np.where(soft, 1 + 0.12 * mid + 0.08 * fine, tone)
+    tone = np.where(soft, 1 + 0.16 * mid + 0.1 * fine, tone)
     tone = np.where(idx["dirt"] | idx["gravel"], 1 + 0.06 * mid + 0.1 * fine, tone)
     tone = np.where(idx["concrete"], 1 + 0.05 * coarse + 0.04 * fine, tone)
     rgb *= tone[..., None]

@@ -135,6 +135,9 @@ class Scene:
         sky_rgb: (3,) uint8 background colour.
         light_dir: (3,) float64 unit vector pointing towards the light.
         lighting: ambient and sun intensity, exposure and white balance (default: flat, neutral).
+        sky_texture: optional (Hs, Ws, 3) uint8 sky panorama (gradient and clouds) drawn instead of
+            the flat ``sky_rgb``: row ``i`` at elevation ``(i + 0.5) / Hs * 90`` degrees, column ``j`` at
+            azimuth ``(j + 0.5) / Ws * 360`` degrees counter-clockwise from +x; or None.
     """
 
     parts: tuple[MeshPart, ...]
@@ -142,6 +145,7 @@ class Scene:
     sky_rgb: np.ndarray
     light_dir: np.ndarray
     lighting: Lighting = field(default_factory=Lighting)
+    sky_texture: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)

@@ -16,7 +16,7 @@ import hashlib
 
 import numpy as np
 
-from worlds.appearance import light_dir, material_look, session_lighting, sky_rgb
+from worlds.appearance import light_dir, material_look, session_lighting, sky_panorama, sky_rgb
 from worlds.classes import CLASS_NAMES
 from worlds.ground import ground_map
 from worlds.objects import (
@@ -125,4 +125,5 @@ def build_scene(world, session_name: str) -> Scene:
     pieces = tree_season_pieces(world, spec) + seasonal_pieces(world, spec) + dynamic_pieces(world, spec)
     parts = _parts(_static_groups(world), spec) + mesh_parts(pieces, world.config.mesh_tile, spec)
     parts.sort(key=lambda p: p.name)
-    return Scene(tuple(parts), ground_map(world, spec), sky_rgb(spec), light_dir(spec), session_lighting(spec))
+    look = (session_lighting(spec), sky_panorama(spec))
+    return Scene(tuple(parts), ground_map(world, spec), sky_rgb(spec), light_dir(spec), *look)

@@ -63,7 +63,7 @@ def _snow_cover(rng: np.random.Generator, snow: float, tilt: np.ndarray | None =
     return np.clip((n - thr) * 2.5 + 0.5, 0.0, 1.0)
 
 
-def _facade(rng: np.random.Generator, base: np.ndarray, kind: str) -> np.ndarray:
+def _facade(rng: np.random.Generator, base: np.ndarray, kind: str, reflect: np.ndarray) -> np.ndarray:
     p = TEXTURE_PX
     rows, cols = np.mgrid[0:p, 0:p]
     stain = periodic_noise(rng, (p, p), (10.0, 10.0))[..., None]
@@ -85,7 +85,9 @@ def _facade(rng: np.random.Generator, base: np.ndarray, kind: str) -> np.ndarray
     win = (rows >= r0) & (rows < r1) & (cols >= c0) & (cols < c1)
     frame = win & ~((rows >= r0 + 2) & (rows < r1 - 2) & (cols >= c0 + 2) & (cols < c1 - 2))
     sky = (1.0 - (rows - r0) / max(r1 - r0, 1))[..., None]
-    glass = _GLASS * (0.75 + 0.5 * sky) * float(rng.uniform(0.8, 1.2))
+    # Panes mirror the sky, more towards their top (the sky near the zenith is what they see).
+    mirror = float(rng.uniform(0.25, 0.6)) * (0.4 + 0.6 * sky)
+    glass = (_GLASS * (1 - mirror) + reflect * mirror) * float(rng.uniform(0.85, 1.15))
     glass = glass + 8 * periodic_noise(rng, (p, p), (4.0, 12.0))[..., None]
     if kind == "glass":
         img = base * (1 + 0.03 * stain)
@@ -97,10 +99,10 @@ def _facade(rng: np.random.Generator, base: np.ndarray, kind: str) -> np.ndarray
     return img
 
 
-def _texture(kind: str, base: np.ndarray, rng: np.random.Generator, snow: float) -> np.ndarray:
+def _texture(kind: str, base: np.ndarray, rng: np.random.Generator, snow: float, reflect: np.ndarray) -> np.ndarray:
     p = TEXTURE_PX
     if kind in ("brick", "panel", "glass", "plaster"):
-        return _facade(rng, base, kind)
+        return _facade(rng, base, kind, reflect)
     if kind == "bark":
         streak = periodic_noise(rng, (p, p), (16.0, 1.5))  # long along v (up the trunk)
         fine = periodic_noise(rng, (p, p), (1.0, 1.0))
@@ -136,15 +138,15 @@ def _texture(kind: str, base: np.ndarray, rng: np.random.Generator, snow: float)
 
 
 @lru_cache(maxsize=512)
-def _cached(kind: str, rgb: tuple[int, int, int], seed: int, snow_q: int) -> np.ndarray:
+def _cached(kind: str, rgb: tuple[int, int, int], seed: int, snow_q: int, reflect: tuple[int, int, int]) -> np.ndarray:
     rng = np.random.default_rng(np.random.SeedSequence([seed, len(kind), sum(map(ord, kind)), snow_q]))
-    img = _texture(kind, np.asarray(rgb, dtype=np.float64), rng, snow_q / 20.0)
+    img = _texture(kind, np.asarray(rgb, dtype=np.float64), rng, snow_q / 20.0, np.asarray(reflect, np.float64))
     out = np.clip(np.round(img), 0, 255).astype(np.uint8)
     out.setflags(write=False)
     return out
 
 
-def material_texture(kind: str, rgb, seed: int, snow: float = 0.0) -> np.ndarray:
+def material_texture(kind: str, rgb, seed: int, snow: float = 0.0, reflect=(150, 180, 215)) -> np.ndarray:
     """One tile of texture ``kind`` around base colour ``rgb``.
 
     Args:
@@ -152,6 +154,7 @@ def material_texture(kind: str, rgb, seed: int, snow: float = 0.0) -> np.ndarray
         rgb: (3,) base colour, 0..255.
         seed: non-negative integer; the pattern is a pure function of the arguments.
         snow: snow cover in [0, 1] (patchy; roofs, crowns and bark take it), quantised to 0.05.
+        reflect: (3,) colour that window panes mirror (the session's sky), 0..255.
 
     Returns:
         (TEXTURE_PX, TEXTURE_PX, 3) uint8, read-only (cached and shared).
@@ -161,8 +164,8 @@ def material_texture(kind: str, rgb, seed: int, snow: float = 0.0) -> np.ndarray
     """
     if kind not in TEXTURE_KINDS:
         raise ValueError(f"texture kind: unknown {kind!r} (expected one of {list(TEXTURE_KINDS)})")
-    c = tuple(int(v) for v in np.clip(np.round(np.asarray(rgb, dtype=np.float64)), 0, 255))
-    return _cached(kind, c, int(seed), int(round(float(np.clip(snow, 0.0, 1.0)) * 20)))
+    c, r = (tuple(int(v) for v in np.clip(np.round(np.asarray(x, dtype=np.float64)), 0, 255)) for x in (rgb, reflect))
+    return _cached(kind, c, int(seed), int(round(float(np.clip(snow, 0.0, 1.0)) * 20)), r)
 
 
 def split_albedo(tile: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
