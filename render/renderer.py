@@ -103,7 +103,12 @@ class SceneRenderer:
         cull: skip parts whose bounding sphere lies wholly outside the view frustum.
 
     Raises:
-        RenderError: ``egl`` asked for but the plugin is missing or fails to load.
+        RenderError: ``egl`` asked for but the plugin is missing or fails to load, or the
+            scene's ``sky_texture`` is not (Hs, Ws, 3).
+
+    The scene's :class:`~worlds.scene.Lighting` sets TinyRenderer's ambient and diffuse
+    coefficients (the ray-cast ground uses the same) and the tone curve applied to every
+    frame's RGB; its ``sky_texture`` panorama, when given, replaces the flat sky colour.
     """
 
     def __init__(
@@ -120,6 +125,9 @@ class SceneRenderer:
         self.egl = egl
         self.shadows = shadows
         self.cull = cull
+        pano = scene.sky_texture
+        if pano is not None and (np.ndim(pano) != 3 or np.shape(pano)[2] != 3 or min(np.shape(pano)[:2]) < 1):
+            raise RenderError(f"scene.sky_texture: expected (Hs, Ws, 3) uint8, got shape {np.shape(pano)}")
         self._tmp = tempfile.TemporaryDirectory(prefix="s3g-render-")
         self._cid = pb.connect(pb.DIRECT)
         try:
@@ -145,8 +153,6 @@ class SceneRenderer:
         self._pano = None
         if scene.sky_texture is not None:
             pano = np.asarray(scene.sky_texture, dtype=np.uint8)
-            if pano.ndim != 3 or pano.shape[2] != 3 or min(pano.shape[:2]) < 1:
-                raise RenderError(f"scene.sky_texture: expected (Hs, Ws, 3) uint8, got {pano.shape}")
             pano = tone[pano, np.arange(3)] if tone is not None else pano
             tid = np.full(pano.shape[:2] + (1,), SKY_TRAIN_ID, np.uint8)
             self._pano = np.ascontiguousarray(np.concatenate([pano, tid], axis=2)).view(np.uint32)[..., 0]
