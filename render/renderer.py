@@ -271,7 +271,7 @@ class SceneRenderer:
         packed = (
             np.array(rgba, dtype=np.uint8, copy=True, order="C") if self._tone is None else cv2.LUT(rgba, self._tone)
         )
-        packed[..., 3] = self._lut[seg]
+        packed[..., 3] = np.take(self._lut, seg, mode="wrap")  # seg -1 (background) -> the last entry
         bg = seg < 0
         # Pixels as one uint32 each, so compositing moves colour and class together.
         px = packed.view(np.uint32).reshape(cam.height, cam.width)
@@ -284,7 +284,7 @@ class SceneRenderer:
             el = (pose.pitch - self._sky_el[:r0]) * (2 * hs / math.pi)
             az = (pose.heading - self._sky_az) * (ws / (2 * math.pi))
             rows = np.clip(el, 0, hs - 1).astype(np.intp)
-            sky = np.take(self._pano[rows], np.floor(az).astype(np.intp) % ws, axis=1)
+            sky = np.take(np.take(self._pano, np.floor(az).astype(np.intp) % ws, axis=1), rows, axis=0)
         np.copyto(px[:r0], sky, where=bg[:r0])
         mask = None
         if r0 < cam.height:

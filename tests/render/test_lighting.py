@@ -20,7 +20,10 @@ SKY = np.array([120, 160, 220], np.uint8)
 
 @pytest.mark.parametrize(
     "lighting",
-    [Lighting(ambient=0.75, diffuse=0.2), Lighting(ambient=0.5, diffuse=0.5, exposure=1.3, white_balance=(1.1, 1, 0.9))],
+    [
+        Lighting(ambient=0.75, diffuse=0.2),
+        Lighting(ambient=0.5, diffuse=0.5, exposure=1.3, white_balance=(1.1, 1, 0.9)),
+    ],
 )
 def test_ground_cast_uses_the_scene_lighting_like_tinyrenderer(lighting):
     """The ray-cast ground and a rasterized road mesh agree under non-default lighting and tone."""
@@ -112,8 +115,10 @@ def test_appearance_factors_leave_rendered_labels_byte_identical(tiny_world):
         for fa, fb in zip(base, frames, strict=True):
             assert fa.train_id.tobytes() == fb.train_id.tobytes(), name
             assert np.array_equal(fa.depth, fb.depth), name
-        diff[name] = np.mean([np.abs(fa.rgb.astype(int) - fb.rgb.astype(int)).mean() for fa, fb in zip(base, frames)])
+        diff[name] = np.mean(
+            [np.abs(a.rgb.astype(int) - b.rgb.astype(int)).mean() for a, b in zip(base, frames, strict=True)]
+        )
     assert diff["shift"] > 20 and diff["seed"] > 3  # a strong shift; another session's look
     assert diff["tiny shift"] < 1.0  # shift -> 0 reaches the nominal look
     again = _frames(tiny_world, spec, poses)
-    assert all(a.packed.tobytes() == b.packed.tobytes() for a, b in zip(base, again))  # deterministic
+    assert all(a.packed.tobytes() == b.packed.tobytes() for a, b in zip(base, again, strict=True))  # deterministic
