@@ -144,7 +144,7 @@ class Look:
         hue: palette hue rotation, radians.
         saturation: palette saturation factor.
         wet: in [0, 1], wet (dark, glossy) asphalt.
-        snow_patchiness: in [0, 1], the fraction of snow-covered cells that stay bare (patches).
+        snow_patchiness: in [0, 1], the share of roofs and lawns that stays bare under full snow.
     """
 
     overcast: float
@@ -158,11 +158,8 @@ class Look:
     snow_patchiness: float
 
 
-def _lerp(a, b, w: float):
+def _mix(a, b, w: float):
     return (1 - w) * np.asarray(a, dtype=float) + w * np.asarray(b, dtype=float)
-
-
-_mix = _lerp
 
 
 @lru_cache(maxsize=64)
@@ -186,13 +183,13 @@ def session_look(spec: SessionSpec) -> Look:
         target_dusk = max(dusk, t.uniform(0.75, 1.0)) if mode == 0 else dusk
         target_hue = t.choice([-1.0, 1.0]) * t.uniform(0.2, 0.4)
         target_sat = t.uniform(0.55, 0.7) if t.random() < 0.5 else t.uniform(1.3, 1.5)
-        overcast = float(_lerp(overcast, target_overcast, s))
-        dusk = float(_lerp(dusk, target_dusk, s))
+        overcast = float(_mix(overcast, target_overcast, s))
+        dusk = float(_mix(dusk, target_dusk, s))
         log_exp += s * sign * t.uniform(0.4, 0.7) * np.log(2)
         log_wb = log_wb + s * warm * t.uniform(0.7, 1.0)
         gamma = float(np.exp(s * t.uniform(-0.2, 0.2)))
         hue, sat = s * target_hue, float(np.exp(s * np.log(target_sat)))
-        wet = float(_lerp(wet, 0.9 if wet < 0.25 else 0.0, s))
+        wet = float(_mix(wet, 0.9 if wet < 0.25 else 0.0, s))
     else:
         gamma, hue, sat = 1.0, 0.0, 1.0
     wb = np.exp(log_wb - log_wb.mean())
@@ -212,8 +209,8 @@ def session_look(spec: SessionSpec) -> Look:
 def session_lighting(spec: SessionSpec) -> Lighting:
     """The scene :class:`~worlds.scene.Lighting` of session ``spec`` (sun, cloud, dusk, exposure, white balance)."""
     k = session_look(spec)
-    ambient = float(_lerp(0.55, 0.82, k.overcast)) * (1 - 0.35 * k.dusk)
-    diffuse = float(_lerp(0.5, 0.1, k.overcast)) * (1 - 0.4 * k.dusk)
+    ambient = float(_mix(0.55, 0.82, k.overcast)) * (1 - 0.35 * k.dusk)
+    diffuse = float(_mix(0.5, 0.1, k.overcast)) * (1 - 0.4 * k.dusk)
     warm = np.array([1.0 + 0.2 * k.dusk, 1.0, 1.0 - 0.25 * k.dusk])
     wb = np.asarray(k.white_balance) * warm / warm.mean()
     return Lighting(

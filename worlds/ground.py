@@ -129,7 +129,7 @@ _LITTER = {"grass": 0.35, "concrete": 0.1, "asphalt": 0.01, "dirt": 0.3, "gravel
 
 
 def _detail(rgb: np.ndarray, mat: np.ndarray, spec, sky) -> np.ndarray:
-    """Per-cell detail (float32 RGB, in place): wear and cracks, grass variation, snow, leaves, wet asphalt."""
+    """(H, W, 3) float32: ``rgb`` with per-cell detail (wear, cracks, grass variation, snow, leaves, wet asphalt)."""
     look = session_look(spec)
     rng = factor_rng(spec.appearance_seed, "ground")
     shape = mat.shape
