@@ -12,6 +12,7 @@ MODULES = [
     "worlds.occluders",
     "worlds.seeding",
     "worlds.sessions",
+    "worlds.textures",
     "worlds.world",
 ]
 
