@@ -38,7 +38,7 @@ from worlds.streets import generate_streets
 __all__ = ["World", "generate_world", "generate_layout", "with_session", "SCHEMA_VERSION", "GENERATOR_VERSION"]
 
 #: Bumped whenever the same (config, seed) generates different worlds or scenes; include it in cache keys.
-GENERATOR_VERSION = 3
+GENERATOR_VERSION = 4
 
 
 def with_session(world: World, spec: SessionSpec) -> World:
