@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from experiments.report.planning import planning_table
-from experiments.report.tables import PAPER
+from experiments.report.tables import PAPER, labels_name
 
 __all__ = ["report_markdown", "planning_lines"]
 
@@ -38,7 +38,7 @@ def report_markdown(res: dict, timings: dict, plots: dict[str, str], table_a: st
         f"Data: **{d['source']}** ({sess}); "
         f"{d['num_classes']} place classes ({cfg['grid'][0]}x{cfg['grid'][1]} grid "
         f"over the {proto['train_session']} poses). "
-        f"Config preset `{cfg['name']}`, seed {cfg['seed']}.",
+        f"Config preset `{cfg['name']}`, seed {cfg['seed']}; labels `{labels_name(res)}`.",
         f"Protocol: GCN trained once on {proto['train_session']}; pairs (map -> test) "
         f"{', '.join(f'{m}->{t}' for m, t in proto['pairs'])}; {proto['episodes_per_pair']} episodes per pair, "
         f"{proto['viewpoints_per_episode']} viewpoints each, top-1 at every viewpoint. "

@@ -171,6 +171,7 @@ def build_results(exp: Experiment, *, graph_stats: dict, bit_stats: dict) -> dic
         "schema_version": SCHEMA_VERSION,
         "kind": "s3g-experiment",
         "config": cfg.to_dict(),
+        "labels": exp.labels_info,
         "seeds": _seeds(exp),
         "software": software_versions(),
         "data": _data(exp),

@@ -24,6 +24,7 @@ __all__ = [
     "table_a_markdown",
     "table_b_markdown",
     "paper_table_a",
+    "labels_name",
 ]
 
 NOT_RETRIEVED = "n/a (not retrieved)"
@@ -81,6 +82,11 @@ def format_cell(cell: dict[str, Any] | None) -> str:
     return f"{cell['top1_pct']:.1f} [{lo:.1f}, {hi:.1f}]"
 
 
+def labels_name(results: dict[str, Any]) -> str:
+    """The label source of a results dict (``gt`` for results from before label sources)."""
+    return results.get("labels", {}).get("labels", "gt")
+
+
 def _find(cells: list[dict[str, Any]], **match: Any) -> dict[str, Any] | None:
     for c in cells:
         if all(c.get(k) == v for k, v in match.items()):
@@ -105,7 +111,7 @@ def table_a_markdown(results: dict[str, Any]) -> str:
         "",
         f"Pairs (map -> test): {', '.join(f'{m}->{t}' for m, t in proto['pairs'])}. "
         f"{proto['episodes_per_pair']} episodes per pair, {proto['viewpoints_per_episode']} viewpoints each; "
-        f"top-1 at every viewpoint. Brackets: {proto['ci_method']}.",
+        f"top-1 at every viewpoint. Brackets: {proto['ci_method']}. Labels: `{labels_name(results)}`.",
         f"VPR = passive ({proto['passive_desc']}); VPR+VP = a viewpoint planner: nnql-paper is the paper's "
         "NNQL (RR state, final-viewpoint reward), the best learned planner is chosen in planning.md. "
         "All fuse the views with the same particle filter.",
@@ -158,7 +164,8 @@ def table_b_markdown(results: dict[str, Any]) -> str:
         "# Table B: node-feature ablation per season pair, top-1 accuracy (%)",
         "",
         f"{METHOD_NAMES[tb['method']]}, {MODE_NAMES[tb['mode']]}, "
-        f"{'with' if tb['merge'] else 'without'} region merging; brackets: 95 % bootstrap CI over episodes.",
+        f"{'with' if tb['merge'] else 'without'} region merging; brackets: 95 % bootstrap CI over episodes; "
+        f"labels: `{labels_name(results)}`.",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),

@@ -43,6 +43,7 @@ from s3g.gcn import GCNConfig
 from s3g.particle_filter import FilterConfig
 from s3g.places import MAX_GRID_CELLS
 from s3g.planner import NNQLConfig
+from s3g.segment_train import SegTrainConfig
 from s3g.training import TrainConfig
 
 __all__ = ["ExperimentConfig", "ConfigError", "PRESETS", "SECTIONS", "load_config", "resolve_config", "MAX_COUNT"]
@@ -58,6 +59,7 @@ SECTIONS: dict[str, type] = {
     "nnql": NNQLConfig,
     "filter": FilterConfig,
     "env": EnvConfig,
+    "segment": SegTrainConfig,
 }
 #: Section fields the runner sets per model; a config cannot set them and ``to_dict`` leaves them out.
 PER_MODEL: dict[str, tuple[str, ...]] = {"gcn": ("features", "edges", "num_classes")}
@@ -100,6 +102,9 @@ class ExperimentConfig:
         bootstrap: bootstrap resamples for the confidence intervals.
         ci_level: confidence level of the intervals.
         speed_frames: frames timed for the ms-per-S2G figures.
+        labels: label source of every session: ``gt``, ``learned``, ``segnoise:<severity>`` or
+            ``user:<TorchScript file or module:function>`` (:mod:`experiments.run.labels`).
+        segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`).
     """
 
     name: str = "campus-small"
@@ -129,6 +134,8 @@ class ExperimentConfig:
     bootstrap: int = 1000
     ci_level: float = 0.95
     speed_frames: int = 100
+    labels: str = "gt"
+    segment: SegTrainConfig = SegTrainConfig()
 
     def __post_init__(self) -> None:
         for sec, cls in SECTIONS.items():
@@ -305,6 +312,9 @@ def _validate(c: ExperimentConfig) -> None:
         raise bad("fixed_step_m", f"must be in 1..env.num_actions = {c.env.num_actions}")
     if not 0.0 < c.ci_level < 1.0:
         raise bad("ci_level", "must be in (0, 1)")
+    from experiments.run.labels import parse_labels
+
+    parse_labels(c.labels)  # one line naming the field and the value
     if c.nnql.step_state == "index" and c.nnql.horizon != c.env.horizon:
         raise bad("nnql.horizon", f"must equal env.horizon = {c.env.horizon} with nnql.step_state = 'index'")
 
@@ -328,6 +338,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "planning_curve": (20, 40),
         "bootstrap": 200,
         "speed_frames": 20,
+        "segment": {"epochs": 8},
     },
     "campus-small": {},
     "campus": {

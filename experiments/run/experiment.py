@@ -43,6 +43,7 @@ from experiments.run.jobs import (
     parallel_map,
     score_key,
 )
+from experiments.run.labels import prepare_labels
 from experiments.run.pipeline import Pipeline
 from experiments.run.planning import PlanningRun, run_planning
 from experiments.run.protocol import (
@@ -102,10 +103,13 @@ class Experiment:
         self.episodes: dict[str, EpisodeStats] = {}
         self.baselines_fitted: dict[str, object] = {}
         self.planning: PlanningRun | None = None
+        #: The label source actually read (:func:`experiments.run.labels.prepare_labels`'s record).
+        self.labels_info: dict = {"labels": cfg.labels}
 
     # ------------------------------------------------------------------ graphs
     def build_graphs(self) -> None:
-        """Scene graphs of every session, with and without region merging (cached)."""
+        """Scene graphs of every session, with and without region merging (cached), from ``cfg.labels``'s labels."""
+        self.src, self.labels_info = prepare_labels(self.cfg, self.pipe, self.src)
         self.pipe.header("graphs", f"{len(self.seasons)} sessions x merge/no-merge")
         cache = self.pipe.cache_root / "graphs"
         if self.pipe.fresh and cache.exists():

@@ -1,0 +1,276 @@
+"""Label sources: where the protocol's trainId labels come from (``ExperimentConfig.labels``).
+
+- ``"gt"``: the dataset's own labels (the renderer's ground truth, or ``DataSource.labels_root``).
+- ``"learned"``: the small learned segmenter (:mod:`s3g.segmenter`) trained once on the
+  training session's RGB and ground-truth labels (a cached ``segmenter`` stage keyed by
+  those frames, the training and model settings, the seed and the code), then applied to
+  every session's RGB, as ``s3g segment apply`` does.
+- ``"segnoise:<severity>"``: the segmentation-error model of :mod:`experiments.stress.segnoise`
+  on the ground-truth labels (a number in [0, 1] or a preset name: ``mild``, ``severe``...),
+  one generator per frame keyed by session and time, as the segnoise stress suite draws them.
+- ``"user:<spec>"``: a user's segmenter (:mod:`experiments.stress.segmenter`: a TorchScript
+  file or ``module:function``) on every session's RGB.
+
+Every source but ``gt`` writes a label folder that mirrors ``images/``
+(``CACHE/labels/<key>/<session>/lb3/Cam5/<utime>.png``, 8-bit trainIds at the ground-truth
+label resolution), which :func:`prepare_labels` hands on as the data source's
+``labels_root``. A session folder is written once: ``CACHE/labels/<key>/.done/<session>``
+holds a digest of its input files, and a changed input rewrites it.
+
+Example:
+    >>> parse_labels("segnoise:mild")
+    LabelSource(kind='segnoise', severity=0.25, spec=None)
+    >>> parse_labels("gt").name, parse_labels("user:pkg.mod:seg").spec
+    ('gt', 'pkg.mod:seg')
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import re
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import cv2
+import numpy as np
+
+from experiments.run.config_types import ConfigError
+
+if TYPE_CHECKING:
+    from experiments.run.config import ExperimentConfig
+    from experiments.run.pipeline import Pipeline
+    from experiments.run.source import DataSource
+
+__all__ = ["LABEL_KINDS", "LabelSource", "parse_labels", "segmenter_configs", "train_segmenter", "prepare_labels"]
+
+LABEL_KINDS = ("gt", "learned", "segnoise", "user")
+#: Season of each default session code (a stress query's code adds a trailing ``q``).
+_CODE_SEASON = {"EX": "spring", "WI": "winter", "SP": "spring", "SU": "summer", "AU": "autumn"}
+_MODULE_FN = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
+
+
+@dataclass(frozen=True)
+class LabelSource:
+    """One parsed ``labels`` value.
+
+    Attributes:
+        kind: ``gt``, ``learned``, ``segnoise`` or ``user``.
+        severity: the segnoise severity in [0, 1] (``segnoise`` only).
+        spec: the user segmenter, a file or ``module:function`` (``user`` only).
+    """
+
+    kind: str
+    severity: float | None = None
+    spec: str | None = None
+
+    @property
+    def name(self) -> str:
+        """The canonical ``labels`` text (``"segnoise:0.25"`` for ``"segnoise:mild"``)."""
+        if self.kind == "segnoise":
+            return f"segnoise:{self.severity:g}"
+        return f"user:{self.spec}" if self.kind == "user" else self.kind
+
+
+def parse_labels(text: str) -> LabelSource:
+    """Parse ``gt``, ``learned``, ``segnoise:<severity>`` or ``user:<file or module:function>``.
+
+    Raises:
+        ConfigError: anything else, naming the field and the value.
+    """
+    from experiments.stress.segnoise import PRESETS
+
+    def bad(why: str) -> ConfigError:
+        return ConfigError(f"labels = {text!r}: {why}")
+
+    if not isinstance(text, str):
+        raise bad("expected a string")
+    kind, sep, arg = text.partition(":")
+    if kind in ("gt", "learned"):
+        if sep:
+            raise bad(f"{kind!r} takes no argument")
+        return LabelSource(kind)
+    if kind == "segnoise":
+        if arg in PRESETS:
+            return LabelSource(kind, severity=PRESETS[arg])
+        try:
+            sev = float(arg)
+        except ValueError:
+            raise bad(f"expected segnoise:<severity>, a number in [0, 1] or one of {list(PRESETS)}") from None
+        if not 0.0 <= sev <= 1.0:
+            raise bad("the segnoise severity must be in [0, 1]")
+        return LabelSource(kind, severity=sev)
+    if kind == "user":
+        if not arg.strip():
+            raise bad("expected user:<TorchScript file> or user:<module:function>")
+        return LabelSource(kind, spec=arg)
+    raise bad("unknown label source; expected one of gt, learned, segnoise:<severity>, user:<segmenter>")
+
+
+def segmenter_configs(cfg: ExperimentConfig):
+    """``(SegmenterConfig, SegTrainConfig)`` of the learned source: input at half the render size."""
+    from s3g.segmenter import SegmenterConfig
+
+    w, h = cfg.render_size
+    return SegmenterConfig(width=max(16, w // 2), height=max(16, h // 2)), cfg.segment
+
+
+def _files_digest(*folders: Path) -> str:
+    """Names, sizes and modification times of every file in ``folders`` (a re-render changes it)."""
+    h = hashlib.sha256()
+    for folder in folders:
+        h.update(str(folder).encode())
+        if folder.is_dir():
+            for p in sorted(folder.iterdir()):
+                st = p.stat()
+                h.update(f"{p.name}|{st.st_size}|{st.st_mtime_ns}|".encode())
+    return h.hexdigest()[:16]
+
+
+def _folders(src: DataSource, folder: str) -> tuple[Path, Path]:
+    from s3g.datasets import CAMERA_SUBDIR
+
+    gt = Path(src.labels_root) if src.labels_root is not None else src.root / "labels"
+    return src.root / "images" / folder / CAMERA_SUBDIR, gt / folder / CAMERA_SUBDIR
+
+
+def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> Path:
+    """The learned segmenter of ``cfg`` trained on the training session (a cached ``segmenter`` stage).
+
+    Returns:
+        the model folder (``model.pt`` + ``config.json``, as ``s3g segment train`` writes).
+    """
+    import s3g.segment_train
+    import s3g.segmenter
+    from common.source_hash import source_digest
+
+    mc, tc = segmenter_configs(cfg)
+    folder = src.sessions[cfg.train_session]
+    key_text = json.dumps(
+        {
+            "model": mc.to_dict(),
+            "train": dataclasses.asdict(tc),
+            "seed": cfg.seed,
+            "session": folder,
+            "files": _files_digest(*_folders(src, folder)),
+            "code": source_digest(s3g.segmenter, s3g.segment_train),
+        },
+        sort_keys=True,
+    )
+    key = hashlib.sha256(key_text.encode()).hexdigest()[:16]
+    pipe.header("train segmenter", f"on {cfg.train_session} at {mc.width}x{mc.height}, {tc.epochs} epochs")
+
+    def build(out: Path) -> None:
+        import torch
+
+        from common.seeds import derive_seed
+        from s3g.segment_train import load_training_frames, train_segnet
+        from s3g.segmenter import save_segnet
+
+        seed = derive_seed(cfg.seed, "segmenter", bits=32)
+        images, labels = load_training_frames(src.root, folder, mc, labels_root=src.labels_root, progress=pipe.progress)
+        threads = torch.get_num_threads()
+        torch.set_num_threads(cfg.workers or os.cpu_count() or 1)  # the demo runs torch on 1 thread elsewhere
+        try:
+            model, history = train_segnet(images, labels, mc, tc, seed=seed, progress=pipe.progress)
+        finally:
+            torch.set_num_threads(threads)
+        train = {"session": folder, "frames": len(images)}
+        save_segnet(
+            out, model, {"seed": seed, "train": train, "hyperparameters": dataclasses.asdict(tc), "history": history}
+        )
+
+    return pipe.stage("segmenter", key, build, meta={"session": folder, "size": [mc.width, mc.height]})
+
+
+def _season(code: str) -> str:
+    return _CODE_SEASON.get(code[:2], "summer")
+
+
+def _write_folder(out_root: Path, folder: str, frames, make, hw: tuple[int, int]) -> None:
+    """``out_root/<folder>/lb3/Cam5/<utime>.png`` from ``make(frame, hw)`` for every frame, replacing the folder.
+
+    ``hw`` is the ground-truth label resolution (H, W); an output of another size is resized to it (nearest).
+    """
+    from common.files import atomic_write_bytes
+    from render.png import encode_png
+    from s3g.datasets import CAMERA_SUBDIR
+
+    dst = out_root / folder / CAMERA_SUBDIR
+    shutil.rmtree(dst, ignore_errors=True)
+    dst.mkdir(parents=True)
+    for f in frames:
+        ids = np.ascontiguousarray(make(f, hw), dtype=np.uint8)
+        if ids.shape != hw:
+            ids = cv2.resize(ids, (hw[1], hw[0]), interpolation=cv2.INTER_NEAREST)
+        atomic_write_bytes(dst / f"{f.utime}.png", encode_png(ids), fsync=False)
+
+
+def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tuple[DataSource, dict]:
+    """The data source whose ``labels_root`` is ``cfg.labels``'s label folder, and a JSON-ready record.
+
+    For ``gt`` the source is returned unchanged. Otherwise every session of ``src.sessions``
+    is labelled once into ``CACHE/labels/<key>/`` (see the module docstring).
+
+    Returns:
+        ``(source, record)``: record holds ``labels`` (the canonical name) and, for
+        ``learned``, ``segmenter`` (the model's cache key).
+    """
+    from common.files import atomic_write_text
+    from s3g.datasets import load_session
+    from s3g.label_io import read_label_png
+    from s3g.segment_eval import read_rgb
+
+    ls = parse_labels(cfg.labels)
+    record: dict = {"labels": ls.name}
+    if ls.kind == "gt":
+        return src, record
+    if ls.kind == "learned":
+        from s3g.segmenter import load_segnet, predict_train_ids
+
+        model_dir = train_segmenter(cfg, pipe, src)
+        model, _ = load_segnet(model_dir)
+        record["segmenter"] = model_dir.name
+        tag = f"learned|{model_dir.name}"
+
+        def make_for(code):
+            return lambda f, hw: predict_train_ids(model, read_rgb(f.image_path), hw)
+    elif ls.kind == "segnoise":
+        from common.seeds import derive_seed
+        from experiments.stress.segnoise import SegNoise, apply_segnoise
+
+        noise = SegNoise(severity=float(ls.severity))
+        tag = f"segnoise|{noise!r}|{cfg.seed}"
+
+        def make_for(code):
+            def make(f, hw):  # keyed as the segnoise suite keys its draws: session folder and time
+                rng = np.random.default_rng(derive_seed(cfg.seed, "segnoise", src.sessions[code], f.utime, bits=32))
+                return apply_segnoise(read_label_png(f.label_path), noise, _season(code), rng)
+
+            return make
+    else:
+        from experiments.stress.segmenter import load_segmenter
+
+        seg = load_segmenter(ls.spec)
+        stamp = os.stat(ls.spec).st_mtime_ns if Path(ls.spec).is_file() else 0
+        tag = f"user|{ls.spec}|{stamp}"
+
+        def make_for(code):
+            return lambda f, hw: seg(read_rgb(f.image_path), where=str(f.image_path))
+
+    root = pipe.entry("labels", hashlib.sha256(f"{tag}|{src.root.resolve()}".encode()).hexdigest()[:16])
+    pipe.header("labels", f"{ls.name}: {len(src.sessions)} sessions")
+    for code, folder in pipe.bar(sorted(src.sessions.items()), f"labels {ls.name}", unit="session"):
+        done = root / ".done" / folder
+        want = f"{tag}|{_files_digest(*_folders(src, folder))}"
+        if not pipe.fresh and done.is_file() and done.read_text() == want:
+            continue
+        data = load_session(src.root, folder, labels_root=src.labels_root, require_images=ls.kind != "segnoise")
+        hw = read_label_png(data.frames[0].label_path).shape if data.frames else (0, 0)
+        _write_folder(root, folder, data.frames, make_for(code), hw)
+        atomic_write_text(done, want)
+    return dataclasses.replace(src, labels_root=root), record
