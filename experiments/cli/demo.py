@@ -46,6 +46,12 @@ def add_parser(sub) -> None:
     p.add_argument("--cache", type=Path, default=None, help="stage cache (default: OUT/cache)")
     p.add_argument("--fresh", action="store_true", help="ignore cached stages")
     p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.add_argument(
+        "--compare-labels",
+        default="learned",
+        help="label sources whose Table A goes beside the main run's (label_sources.md); 'none' for none "
+        "(default: %(default)s)",
+    )
     p.set_defaults(func=run)
 
 
@@ -66,7 +72,11 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.out
     if out.exists() and not out.is_dir():
         raise OSError(f"--out {out}: exists and is not a folder")
-    pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=9)
+    others = [s for s in args.compare_labels.split(",") if s and s != "none" and s != cfg.labels]
+    for name in others:
+        cfg.replace(labels=name)  # a bad source fails here, before any stage runs
+    total = 9 + 7 * len(others)  # a compared source: labels, segmenter, graphs, GCN, scores, NNQL, episodes
+    pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=total)
     world, root, wkey = render_world(cfg, pipe)
     src = DataSource(
         "synthetic",
@@ -84,7 +94,13 @@ def run(args: argparse.Namespace) -> int:
     (out / "plots").mkdir(parents=True, exist_ok=True)
     tracks = {name: session_track(world, name, step=cfg.render_step_m) for name in cfg.sessions}
     map_png = plot_world_map(world, out / "plots" / "map.png", tracks)
-    write_outputs(exp, out, pipe, extra_plots={"Map with each session's route": map_png})
+    res = write_outputs(exp, out, pipe, extra_plots={"Map with each session's route": map_png})
+    if others:
+        from experiments.report.label_sources import main_source, write_label_sources
+        from experiments.run.label_sources import run_label_source
+
+        sources = {cfg.labels: main_source(res), **{n: run_label_source(cfg, pipe, src, n) for n in others}}
+        write_label_sources(res, sources, out, pipe)
     if not args.quiet:
         print(f"s3g demo: wrote {out / 'report.md'} ({pipe.elapsed():.0f} s)")
     return 0

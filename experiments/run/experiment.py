@@ -89,6 +89,8 @@ class Experiment:
         pipe: stage runner (cache and progress).
     """
 
+    gcn_specs = GCN_SPECS  #: the GCNs trained (a subclass may train fewer)
+
     def __init__(self, source: DataSource, cfg: ExperimentConfig, pipe: Pipeline) -> None:
         self.src, self.cfg, self.pipe = source, cfg, pipe
         self.seasons = list(cfg.sessions)
@@ -143,12 +145,12 @@ class Experiment:
         """The GCNs of :data:`GCN_SPECS`, trained once on the training session (cached)."""
         cfg = self.cfg
         ex = cfg.train_session
-        self.pipe.header("train GCN", f"{len(GCN_SPECS)} models on {ex}")
+        self.pipe.header("train GCN", f"{len(self.gcn_specs)} models on {ex}")
         labels = self.tables[ex].place
         c = self.grid.num_classes
         tc = cfg.train
         specs = []
-        for feature, merge, edges in GCN_SPECS:
+        for feature, merge, edges in self.gcn_specs:
             mc = replace(cfg.gcn, features=feature, edges=edges, num_classes=c)
             seed = derive_seed(cfg.seed, "gcn", feature, int(merge), int(edges), bits=32)
             desc = json.dumps(
@@ -190,7 +192,7 @@ class Experiment:
     def _score_requests(self) -> list[tuple[str, str, bool, bool, str, str]]:
         cfg, ex = self.cfg, self.cfg.train_session
         req = []
-        for feature, merge, edges in GCN_SPECS:
+        for feature, merge, edges in self.gcn_specs:
             for q in self.seasons:
                 req.append(("gcn", feature, merge, edges, "-", q))
         maps = sorted({m for m, _ in cfg.pairs})
@@ -203,12 +205,7 @@ class Experiment:
             for db in self.seasons:  # season confusion, BRS with merging
                 for q in self.seasons:
                     req.append((method, "brs", True, False, db, q))
-        seen, out = set(), []
-        for r in req:
-            if r not in seen:
-                seen.add(r)
-                out.append(r)
-        return out
+        return list(dict.fromkeys(req))
 
     def compute_scores(self) -> None:
         """Every score table the protocol needs, as one cached stage."""
