@@ -1,9 +1,11 @@
-"""``s3g stress occlusion|drift|segnoise|landmarks``: sweep one cause of failure and plot top-1 against its level.
+"""``s3g stress occlusion|drift|segnoise|landmarks|appearance``: sweep one cause of failure, plot top-1 against it.
 
 Levels are numbers in [0, 1] (0 = clean, 1 = the heaviest setting) or names:
 occlusion none, light, moderate, heavy, extreme; drift none, small, medium, large,
 extreme; segnoise none, mild, moderate, strong, severe; landmarks none, few, half,
-most, strong.
+most, strong; appearance none, slight, moderate, large, strong. Level 0 of every
+suite is one and the same clean run (the clean test sessions on their own route);
+occlusion and drift add their own origin as an extra row, and stress.md says how it differs.
 
 Every level evaluates four policies on the same episodes: the random step (VPR),
 a fixed 10 m step, the paper's NNQL planner (VPR+VP) and fitted Q on belief features
@@ -22,6 +24,10 @@ a fixed 10 m step, the paper's NNQL planner (VPR+VP) and fitted Q on belief feat
   lies in gaps of --gap-length m with no building within --clearance m (open fields,
   tree-lined roads); level 0 is the clean sessions (--lead-vehicle: every query
   also follows a car 4 m ahead, and its occlusion ratio is logged).
+- appearance: the query re-rendered with its appearance shifted by `level` (geometry,
+  route and ground-truth labels fixed); every session labelled by the learned segmenter
+  trained on the clean training session (the config's `labels` when it is `user:...`);
+  plots the segmenter's mIoU beside top-1.
 
 Writes OUT/stress_<suite>.csv, OUT/stress_<suite>.png, OUT/stress_<suite>.json and
 OUT/stress.md (one section per suite run into OUT). Everything is cached under
@@ -50,11 +56,11 @@ def add_parser(sub) -> None:
     """Register ``s3g stress``."""
     p = sub.add_parser(
         "stress",
-        help="stress sweeps: occlusion, viewpoint drift, segmentation noise, landmark sparsity",
+        help="stress sweeps: occlusion, viewpoint drift, segmentation noise, landmark sparsity, appearance",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("suite", metavar="SUITE", help="occlusion, drift, segnoise or landmarks")
+    p.add_argument("suite", metavar="SUITE", help="occlusion, drift, segnoise, landmarks or appearance")
     p.add_argument("--preset", default="campus-small", help="experiment preset: quick, campus-small, campus")
     p.add_argument("--config", type=Path, default=None, help="TOML/JSON experiment config over the preset")
     p.add_argument("--levels", default="0,0.25,0.5,0.75,1", help="comma-separated levels (default: %(default)s)")
@@ -135,6 +141,12 @@ def run(args: argparse.Namespace) -> int:
     base = resolve_config(args.preset, args.config, episodes_per_pair=args.episodes, seed=args.seed)
     if args.segmenter is not None and args.suite != "segnoise":
         raise StressError(f"--segmenter: only the segnoise suite runs a segmenter, not {args.suite}")
+    if args.suite == "segnoise" and base.labels != "gt":
+        raise StressError(
+            f"labels = {base.labels!r}: the segnoise suite adds its noise to the ground truth (labels gt)"
+        )
+    if args.suite == "appearance" and base.labels.startswith("segnoise"):
+        raise StressError(f"labels = {base.labels!r}: the appearance suite needs a segmenter (learned or user:...)")
     if args.confusion is not None and not args.confusion.is_file():
         raise StressError(f"--confusion {args.confusion}: file not found")
     cfg = StressConfig(

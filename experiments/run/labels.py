@@ -26,11 +26,11 @@ Example:
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
 import os
-import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,12 +46,23 @@ if TYPE_CHECKING:
     from experiments.run.pipeline import Pipeline
     from experiments.run.source import DataSource
 
-__all__ = ["LABEL_KINDS", "LabelSource", "parse_labels", "segmenter_configs", "train_segmenter", "prepare_labels"]
+__all__ = [
+    "LABEL_KINDS",
+    "SEGMENTER_THREADS",
+    "LabelSource",
+    "torch_threads",
+    "parse_labels",
+    "segmenter_configs",
+    "train_segmenter",
+    "prepare_labels",
+]
 
 LABEL_KINDS = ("gt", "learned", "segnoise", "user")
 #: Season of each default session code (a stress query's code adds a trailing ``q``).
 _CODE_SEASON = {"EX": "spring", "WI": "winter", "SP": "spring", "SU": "summer", "AU": "autumn"}
-_MODULE_FN = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
+#: torch CPU threads of the learned segmenter's training and inference: fixed, so that its weights and
+#: labels are the same bytes on any machine (float sums split over threads differ in the last bits).
+SEGMENTER_THREADS = 2
 
 
 @dataclass(frozen=True)
@@ -119,6 +130,19 @@ def segmenter_configs(cfg: ExperimentConfig):
     return SegmenterConfig(width=max(16, w // 2), height=max(16, h // 2)), cfg.segment
 
 
+@contextlib.contextmanager
+def torch_threads(n: int):
+    """Run torch on ``n`` CPU threads inside the block, then restore the caller's count."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(n)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
 def _files_digest(*folders: Path) -> str:
     """Names, sizes and modification times of every file in ``folders`` (a re-render changes it)."""
     h = hashlib.sha256()
@@ -158,6 +182,7 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
             "session": folder,
             "files": _files_digest(*_folders(src, folder)),
             "code": source_digest(s3g.segmenter, s3g.segment_train),
+            "threads": SEGMENTER_THREADS,
         },
         sort_keys=True,
     )
@@ -165,21 +190,15 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
     pipe.header("train segmenter", f"on {cfg.train_session} at {mc.width}x{mc.height}, {tc.epochs} epochs")
 
     def build(out: Path) -> None:
-        import torch
-
         from common.seeds import derive_seed
         from s3g.segment_train import load_training_frames, train_segnet
         from s3g.segmenter import save_segnet
 
         seed = derive_seed(cfg.seed, "segmenter", bits=32)
         images, labels = load_training_frames(src.root, folder, mc, labels_root=src.labels_root, progress=pipe.progress)
-        threads = torch.get_num_threads()
-        torch.set_num_threads(cfg.workers or os.cpu_count() or 1)  # the demo runs torch on 1 thread elsewhere
-        try:
+        with torch_threads(SEGMENTER_THREADS):
             model, history = train_segnet(images, labels, mc, tc, seed=seed, progress=pipe.progress)
-        finally:
-            torch.set_num_threads(threads)
-        train = {"session": folder, "frames": len(images)}
+        train = {"session": folder, "frames": len(images), "threads": SEGMENTER_THREADS}
         save_segnet(
             out, model, {"seed": seed, "train": train, "hyperparameters": dataclasses.asdict(tc), "history": history}
         )
@@ -271,6 +290,7 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
             continue
         data = load_session(src.root, folder, labels_root=src.labels_root, require_images=ls.kind != "segnoise")
         hw = read_label_png(data.frames[0].label_path).shape if data.frames else (0, 0)
-        _write_folder(root, folder, data.frames, make_for(code), hw)
+        with torch_threads(SEGMENTER_THREADS) if ls.kind == "learned" else contextlib.nullcontext():
+            _write_folder(root, folder, data.frames, make_for(code), hw)
         atomic_write_text(done, want)
     return dataclasses.replace(src, labels_root=root), record

@@ -45,7 +45,10 @@ from render.png import encode_png
 from s3g.datasets import CAMERA_SUBDIR, load_session
 from s3g.label_io import read_label_png
 
-__all__ = ["StressData", "level_tag"]
+__all__ = ["StressData", "level_tag", "ORIGINS"]
+
+#: Suites whose level-0 query is a re-render, not the clean session: the label of that run's extra row.
+ORIGINS = {"occlusion": "occluders 0, own objects removed", "drift": "drift 0, on the map's path"}
 
 
 def _render_job(args: tuple) -> tuple[str, dict]:
@@ -110,6 +113,9 @@ class StressData:
         self.root = Path()
         #: level -> {session: folder} of the sessions a level replaces besides the queries (landmarks).
         self.replaced: dict[float, dict[str, str]] = {}
+        #: label -> {test session: (folder, measured)}: a suite's own level-0 queries, when they are not
+        #: the clean sessions that every suite's level 0 shares (:data:`ORIGINS`); filled by :meth:`queries`.
+        self.origins: dict[str, dict[str, tuple[str, dict]]] = {}
 
     def prepare_clean(self) -> None:
         """Render (or find) the clean sessions of ``base.sessions``, shared by every suite and level."""
@@ -225,6 +231,12 @@ class StressData:
                 )
         elif cfg.suite == "landmarks":
             landmark_queries(self, cfg, levels, out)
+        elif cfg.suite == "appearance":  # the query's route, objects and labels; only its look shifts
+            self.render(
+                [Variant(f"{t}_app{level_tag(lv)}", t, appearance_shift=lv) for lv in levels if lv for t in tests]
+            )
+            for lv in levels:
+                out[lv].update({t: (f"{t}_app{level_tag(lv)}" if lv else t, {"appearance_shift": lv}) for t in tests})
         else:
             model = SegNoise(severity=0.0, **({"confusion": load_confusion(cfg.confusion)} if cfg.confusion else {}))
             todo = []
@@ -237,6 +249,9 @@ class StressData:
             errs = self._segnoise(todo)
             for lv, t, name, _ in todo:
                 out[lv][t] = (name, {"pixel_error": errs[name]})
+        if cfg.suite in ORIGINS and 0.0 in out:  # level 0 is the common clean run; the suite's own origin aside
+            self.origins = {ORIGINS[cfg.suite]: out[0.0]}
+            out[0.0] = {t: (t, dict.fromkeys(m, 0.0)) for t, (_, m) in out[0.0].items()}
         return out
 
     # --------------------------------------------------------------- labels

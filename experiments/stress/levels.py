@@ -19,6 +19,14 @@ A suite is a knob with a measured level in [0, 1] (0 = clean, 1 = the suite's he
   gaps of ``landmark_gap_length`` m with no building within ``landmark_clearance`` m.
   Level 0 is the clean sessions themselves (as segnoise's). Measured: the fraction of
   route points with no building within the clearance, and the building count.
+- ``appearance``: the query re-rendered with ``SessionSpec.appearance_shift = level``: geometry,
+  route and ground-truth labels fixed, only the RGB changes; every session is labelled by the
+  learned segmenter trained on the clean training session (:mod:`experiments.run.labels`).
+  Measured: the shift and the segmenter's mIoU on the queries.
+
+Level 0 of every suite is one run: the clean test sessions on their own route (the suites that
+stress a re-rendered query add their own origin as a labelled extra row; see
+:mod:`experiments.stress.sweep`).
 """
 
 from __future__ import annotations
@@ -49,13 +57,14 @@ __all__ = [
     "level_tag",
 ]
 
-SUITES = ("occlusion", "drift", "segnoise", "landmarks")
+SUITES = ("occlusion", "drift", "segnoise", "landmarks", "appearance")
 #: Named levels per suite.
 LEVEL_NAMES: dict[str, dict[str, float]] = {
     "occlusion": {"none": 0.0, "light": 0.25, "moderate": 0.5, "heavy": 0.75, "extreme": 1.0},
     "drift": {"none": 0.0, "small": 0.25, "medium": 0.5, "large": 0.75, "extreme": 1.0},
     "segnoise": dict(SEGNOISE_PRESETS),
     "landmarks": {"none": 0.0, "few": 0.25, "half": 0.5, "most": 0.75, "strong": 1.0},
+    "appearance": {"none": 0.0, "slight": 0.25, "moderate": 0.5, "large": 0.75, "strong": 1.0},
 }
 DRIFT_FACTORS = ("all", "lateral", "heading", "height", "pitch")
 
@@ -69,7 +78,7 @@ class StressConfig:
     """One stress sweep.
 
     Attributes:
-        suite: ``occlusion``, ``drift``, ``segnoise`` or ``landmarks``.
+        suite: ``occlusion``, ``drift``, ``segnoise``, ``landmarks`` or ``appearance``.
         levels: sorted levels in [0, 1].
         pairs: (map season, test season) pairs; the test sessions are stressed.
         feature, merge: the graph features and region merging of the curves (Table A's column).

@@ -45,6 +45,11 @@ MEASURES = {
     ),
     "segnoise": (("pixel_error", "{:.1%} px wrong"),),
     "landmarks": (("landmark_free", "{:.0%} free"), ("buildings", "{:.0f} bldg"), ("occlusion_ratio", "{:.0%} hidden")),
+    "appearance": (
+        ("appearance_shift", "shift {:.2f}"),
+        ("seg_miou", "mIoU {:.2f}"),
+        ("seg_category_miou", "cat. {:.2f}"),
+    ),
 }
 
 
@@ -118,6 +123,9 @@ def _plot(res: dict) -> bytes:
                 alpha=0.25 if pol == "VPR+VP" else 0.12,
                 linewidth=0,
             )
+        if res["suite"] == "appearance":  # the segmenter's mIoU on the queries, on the same 0-100 axis
+            x = [r["level"] for r in first]
+            ax.plot(x, [100 * r["seg_miou"] for r in first], "k:", marker="s", ms=3, label="segmenter mIoU (%)")
         ax.set_title(_METHOD[meth], fontsize=9)
         ax.set_xticks(ticks)
         ax.set_xticklabels(labels, fontsize=6)
@@ -161,12 +169,16 @@ def _section(res: dict) -> str:
         "particle filter. Plot: `stress_" + res["suite"] + ".png`, data: `stress_" + res["suite"] + ".csv`."
     )
     if res["suite"] == "landmarks":
+        lines.append("\nEvery session (training, map, query) is rendered in the sparser world of each level.")
+    if res["suite"] == "appearance":
         lines.append(
-            "\nEvery session (training, map, query) is rendered in the sparser world of each level; level 0 "
-            "is the clean sessions themselves, as segnoise's level 0 (occlusion's and drift's level 0 "
-            "re-render the query: occlusion without its own parked cars and pedestrians, drift on the "
-            "map session's path)."
+            "\nGeometry, route and ground-truth labels are fixed; only the query's look shifts. Every session is "
+            "labelled by the learned segmenter trained on the clean training session; mIoU: its labels against "
+            "the ground truth on the queries (19 trainIds; cat. = 7 categories)."
         )
+    lines.append(
+        f"\nLabels: `{res.get('labels', 'gt')}`. Common level 0: {res.get('common_level0', 'level 0 is clean.')}"
+    )
     lines += [
         "",
         "| level | measured | " + " | ".join(f"{_METHOD[m]} {p}" for m, p in sorted(curves)) + " |",
@@ -228,7 +240,8 @@ def write_outputs(res: dict, out: str | Path) -> None:
         "# Stress sweeps",
         "",
         "Each suite turns one cause of failure into a measured knob and sweeps it; "
-        "level 0 is clean. Numbers are top-1 % (mean over pairs of episode scores) with 95 % bootstrap CIs.",
+        "level 0 is one clean run that every suite shares (each section says how its own origin differs). "
+        "Numbers are top-1 % (mean over pairs of episode scores) with 95 % bootstrap CIs.",
         "",
     ]
     for name in SUITES:

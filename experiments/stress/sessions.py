@@ -15,6 +15,8 @@ root next to the clean sessions:
 - **world**: the base session unchanged, in another world file (the landmarks suite's
   sparser world of the same seed); nothing is logged. With occluders too, the occlusion
   variant is rendered in that world.
+- **appearance**: the base session with ``appearance_shift`` set (the appearance suite): the
+  same route, objects and labels, another look; nothing is logged.
 
 Seeds are keyed by factor (``"stress", "occluders", base session``), so the
 occluders never depend on the level, the drift or the other sessions.
@@ -86,6 +88,7 @@ class Variant:
         map_session: the session whose camera path a drift variant follows.
         clean_labels: for occlusion variants, the folder of the occluder-free level's labels.
         world: for world variants, the world file to render from, relative to the dataset root.
+        appearance_shift: for appearance variants, the session's ``appearance_shift`` in [0, 1].
     """
 
     name: str
@@ -95,12 +98,14 @@ class Variant:
     map_session: str | None = None
     clean_labels: str | None = None
     world: str | None = None
+    appearance_shift: float | None = None
 
     def key(self) -> str:
         """Canonical JSON of the variant (its render cache key, with camera and step)."""
         d = asdict(self)
-        if d["world"] is None:  # the keys of variants from before world variants existed
-            del d["world"]
+        for name in ("world", "appearance_shift"):  # the keys of variants from before these existed
+            if d[name] is None:
+                del d[name]
         return json.dumps(d, sort_keys=True)
 
 
@@ -195,8 +200,9 @@ def render_variant(
             progress=progress,
         )
         return {"frames": len(poses), "occlusion_mean": float(np.mean(ratio)) if len(ratio) else 0.0}
-    if v.world is not None and v.occluders is None:
-        w2 = worlds.with_session(world, world.session(v.base).replace(name=v.name))
+    if (v.world is not None or v.appearance_shift is not None) and v.occluders is None and v.drift is None:
+        look = {} if v.appearance_shift is None else {"appearance_shift": float(v.appearance_shift)}
+        w2 = worlds.with_session(world, world.session(v.base).replace(name=v.name, **look))
         fr = session_frames(w2, v.name, step, camera)
         poses, ut = list(fr.poses[:n_cap]), fr.utimes[:n_cap]
         render_session(root, v.name, worlds.build_scene(w2, v.name), poses, ut, camera, progress=progress)

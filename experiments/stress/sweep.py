@@ -60,7 +60,10 @@ def _experiment_config(base: ExperimentConfig, cfg: StressConfig) -> ExperimentC
     maps = sorted({m for m, _ in cfg.pairs})
     sessions = (base.train_session, *[m for m in maps if m != base.train_session], *[f"{t}q" for _, t in cfg.pairs])
     pairs = tuple((m, f"{t}q") for m, t in cfg.pairs)
-    return base.replace(sessions=tuple(dict.fromkeys(sessions)), pairs=pairs)
+    labels = base.labels
+    if cfg.suite == "appearance" and not labels.startswith(("learned", "user:")):
+        labels = "learned"  # ground-truth labels do not see the look: a segmenter reads the RGB
+    return base.replace(sessions=tuple(dict.fromkeys(sessions)), pairs=pairs, labels=labels)
 
 
 class StressExperiment(Experiment):
@@ -127,6 +130,44 @@ def _cells(exp: Experiment, ecfg: ExperimentConfig, cfg: StressConfig) -> list[d
     return out
 
 
+def segmenter_measures(gt: DataSource, exp: Experiment, codes: list[str]) -> dict[str, float]:
+    """The mean over ``codes`` of the labels' mIoU (19 trainIds, 7 categories) against the ground truth."""
+    from experiments.run.label_sources import label_scores
+
+    if exp.labels_info["labels"] == "gt":
+        return {"seg_miou": 1.0, "seg_category_miou": 1.0}
+    sc = label_scores(gt, exp.src, codes)
+    return {k: float(np.mean([s[k.replace("seg_", "")] or 0.0 for s in sc.values()])) for k in _SEG_KEYS}
+
+
+_SEG_KEYS = ("seg_miou", "seg_category_miou")
+
+
+def common_level0_note(cfg: StressConfig, ecfg: ExperimentConfig, base: ExperimentConfig) -> str:
+    """How this suite's level 0 relates to the clean run that every suite's level 0 shares."""
+    parts = ["level 0 is the common clean run: the clean test sessions on their own route"]
+    if cfg.suite == "occlusion":
+        parts.append(
+            "the row 'occluders 0, own objects removed' is this suite's own origin (its levels > 0 remove "
+            "the query's own parked cars and pedestrians before adding occluders)"
+        )
+    if cfg.suite == "drift":
+        parts.append(
+            "the row 'drift 0, on the map's path' is this suite's own origin (its levels > 0 drive the "
+            "map session's path, shifted): the step from level 0 to it is the change of route alone"
+        )
+    if ecfg.labels != base.labels:
+        parts.append(
+            f"this suite reads labels `{ecfg.labels}`; the row '0, labels {base.labels}' is the common "
+            "level 0 under the other suites' labels"
+        )
+    if cfg.suite == "landmarks" and cfg.lead_vehicle:
+        parts.append("with --lead-vehicle its level-0 queries also follow a car, unlike the common run")
+    if cfg.max_frames and cfg.suite not in ("segnoise",):
+        parts.append(f"its re-rendered queries stop after {cfg.max_frames} frames; level 0 has the whole route")
+    return "; ".join(parts) + "."
+
+
 def run_stress(
     cfg: StressConfig,
     base: ExperimentConfig,
@@ -175,8 +216,12 @@ def run_stress(
     extra = data.segmenter_queries(cfg) if cfg.suite == "segnoise" and cfg.segmenter else None
     timings["queries_s"] = time.perf_counter() - t0
     timings["eval_s"] = []
-    runs = [(lv, f"{lv:g}", queries[lv]) for lv in levels] + ([("segmenter", "segmenter", extra)] if extra else [])
-    for lv, label, q in runs:
+    runs = [(lv, f"{lv:g}", queries[lv], ecfg) for lv in levels]
+    runs += [(None, label, q, ecfg) for label, q in data.origins.items()]
+    if ecfg.labels != base.labels and 0.0 in queries:  # the common level 0, under the base labels
+        runs.append((None, f"0, labels {base.labels}", queries[0.0], ecfg.replace(labels=base.labels)))
+    runs += [(None, "segmenter", extra, ecfg)] if extra else []
+    for lv, label, q, rcfg in runs:
         if progress:
             print(f"stress {cfg.suite}: level {label}", file=sys.stderr, flush=True)
         sessions = {r: r for r in ecfg.sessions if not r.endswith("q")}
@@ -184,17 +229,19 @@ def run_stress(
         sessions.update({f"{t}q": q[t][0] for _, t in cfg.pairs})
         src = DataSource("synthetic", data.root, None, sessions, {"suite": cfg.suite, "level": label})
         t0 = time.perf_counter()
-        exp = StressExperiment(src, ecfg, pipe, cfg.feature, cfg.merge).run()
+        exp = StressExperiment(src, rcfg, pipe, cfg.feature, cfg.merge).run()
         timings["eval_s"].append(time.perf_counter() - t0)
         measured = {k: float(np.mean([q[t][1][k] for _, t in cfg.pairs])) for k in q[cfg.pairs[0][1]][1]}
-        for c in _cells(exp, ecfg, cfg):
-            rows.append(
-                {"suite": cfg.suite, "level": lv if isinstance(lv, float) else None, "label": label, **measured, **c}
-            )
+        if cfg.suite == "appearance":
+            measured.update(segmenter_measures(src, exp, [f"{t}q" for _, t in cfg.pairs]))
+        for c in _cells(exp, rcfg, cfg):
+            rows.append({"suite": cfg.suite, "level": lv, "label": label, **measured, **c})
     results = {
         "suite": cfg.suite,
         "stress": cfg.to_dict(),
         "experiment": ecfg.to_dict(),
+        "labels": ecfg.labels,
+        "common_level0": common_level0_note(cfg, ecfg, base),
         "rows": rows,
         "agreement": data.agreement(cfg) if extra else None,
     }

@@ -96,6 +96,7 @@ def test_changed_nnql_k_retrains_planners_but_reuses_gcns(quick_run, tmp_path):
     assert (
         main(
             ["demo", "--quick", "--config", str(cfg), "--cache", str(quick_run / "cache"), "--out", str(out), "--quiet"]
+            + ["--compare-labels", "none"]
         )
         == 0
     )
@@ -104,6 +105,41 @@ def test_changed_nnql_k_retrains_planners_but_reuses_gcns(quick_run, tmp_path):
     assert hits.count("models") == 7 and "scores" in hits  # the GCN stage key ignores nnql
     assert "planners" not in hits and "episodes" not in hits  # a stale planner is never reused
     assert "planning" not in hits  # nnql-paper is retrained there too
+
+
+def test_demo_reports_table_a_under_ground_truth_and_learned_labels(quick_run):
+    from experiments.run.config import ExperimentConfig
+    from experiments.run.label_sources import run_label_source
+    from experiments.run.pipeline import Pipeline
+    from experiments.run.source import DataSource, render_world
+
+    res = json.loads((quick_run / "results.json").read_text())
+    assert res["labels"] == {"labels": "gt"} and res["config"]["labels"] == "gt"
+    src = res["label_sources"]
+    assert list(src) == ["gt", "learned"]
+    main_cells = [c for c in res["table_a"]["cells"] if not c.get("learned")]
+    assert src["gt"]["table_a"] == main_cells and len(main_cells) == 24
+    learned = src["learned"]
+    assert learned["labels"]["labels"] == "learned" and len(learned["labels"]["segmenter"]) == 16
+    key = lambda c: (c["method"], c["mode"], c["feature"], c["merge"])  # noqa: E731
+    assert sorted(map(key, learned["table_a"])) == sorted(map(key, main_cells))
+    assert learned["table_a"] != main_cells  # other labels, other graphs: other episodes
+    seg = learned["segmentation"]
+    assert set(seg) == {"EX", "WI", "SP", "SU", "AU"} and learned["segmentation_train_session"] == "EX"
+    for sc in seg.values():
+        assert 0.0 <= sc["miou"] <= 1.0 and 0.0 <= sc["category_miou"] <= 1.0 and sc["frames"] > 0
+    md = (quick_run / "label_sources.md").read_text()
+    assert "`gt`" in md and "`learned`" in md and "| GCN | VPR+VP |" in md
+    seg_md = (quick_run / "segmentation.md").read_text()
+    assert "WI (winter)" in seg_md and "mIoU (7 categories)" in seg_md
+    for name in ("table_a.md", "table_b.md", "report.md"):
+        assert "`gt`" in (quick_run / name).read_text(), name
+    # The Table A runner under ground truth reproduces the main run's cells exactly (an independent rerun).
+    cfg = ExperimentConfig.preset("quick")
+    pipe = Pipeline(quick_run / "cache", progress=False)
+    _, root, _ = render_world(cfg, pipe)
+    again = run_label_source(cfg, pipe, DataSource("synthetic", root, None, {s: s for s in cfg.sessions}), "gt")
+    assert again["table_a"] == main_cells and "segmentation" not in again
 
 
 def test_bad_config_is_one_line_error(tmp_path, capsys):

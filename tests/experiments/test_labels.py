@@ -1,0 +1,156 @@
+"""Label sources: ``ExperimentConfig.labels``, the learned segmenter stage and the label folders it writes."""
+
+from __future__ import annotations
+
+import json
+
+import cv2
+import numpy as np
+import pytest
+
+from common.seeds import derive_seed
+from experiments.run.config import ConfigError, ExperimentConfig, load_config
+from experiments.run.labels import LabelSource, parse_labels, prepare_labels
+from experiments.run.pipeline import Pipeline
+from experiments.run.source import DataSource, render_world
+from experiments.stress.segnoise import SegNoise, apply_segnoise
+from s3g.datasets import CAMERA_SUBDIR
+from s3g.label_io import read_label_png
+from tests.experiments.stress_small import SMALL
+
+
+def test_parse_labels_values():
+    assert parse_labels("gt") == LabelSource("gt")
+    assert parse_labels("learned") == LabelSource("learned")
+    assert parse_labels("segnoise:0.4") == LabelSource("segnoise", severity=0.4)
+    assert parse_labels("segnoise:severe").name == "segnoise:1"
+    assert parse_labels("user:my_pkg.seg:run") == LabelSource("user", spec="my_pkg.seg:run")
+    assert parse_labels("user:models/seg.pt").spec == "models/seg.pt"
+
+
+@pytest.mark.parametrize(
+    "value, msg",
+    [
+        ("truth", "unknown label source"),
+        ("segnoise:1.5", "must be in [0, 1]"),
+        ("segnoise:loud", "expected segnoise:<severity>"),
+        ("segnoise", "expected segnoise:<severity>"),
+        ("learned:x", "takes no argument"),
+        ("user:", "expected user:"),
+        (3, "expects str"),
+    ],
+)
+def test_bad_labels_name_the_field_and_value(value, msg):
+    with pytest.raises(ConfigError) as ei:
+        ExperimentConfig.from_dict({"labels": value}, source="cfg.json")
+    text = str(ei.value)
+    assert text.startswith("cfg.json: labels") and msg in text and "\n" not in text
+
+
+def test_labels_in_config_files_and_dict(tmp_path):
+    p = tmp_path / "c.toml"
+    p.write_text('preset = "quick"\nlabels = "segnoise:mild"\n[segment]\nepochs = 3\n')
+    cfg = load_config(p)
+    assert cfg.labels == "segnoise:mild" and cfg.segment.epochs == 3
+    d = cfg.to_dict()
+    assert d["labels"] == "segnoise:mild" and d["segment"]["epochs"] == 3
+    assert ExperimentConfig().labels == "gt"
+    # The label source is part of the config hash; a stage keyed on other fields ignores it.
+    assert cfg.stage_key() != cfg.replace(labels="gt").stage_key()
+    assert cfg.stage_key("render_size") == cfg.replace(labels="gt").stage_key("render_size")
+    with pytest.raises(ConfigError, match="segment.lr"):
+        cfg.replace(**{"segment.lr": -1.0})
+
+
+# --------------------------------------------------------------------------- label folders on a small render
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    """(config, cache folder, clean data source) of the shared small stress world."""
+    d = {k: v for k, v in SMALL.items() if k != "preset"}
+    cfg = ExperimentConfig.preset("quick").replace(**d, workers=1, **{"segment.epochs": 3})
+    cache = tmp_path_factory.mktemp("labels-cache")
+    _, root, _ = render_world(cfg, Pipeline(cache, progress=False))
+    return cfg, cache, DataSource("synthetic", root, None, {s: s for s in cfg.sessions})
+
+
+def _stems(folder):
+    return sorted(p.stem for p in folder.iterdir())
+
+
+def test_learned_labels_train_once_mirror_images_and_are_trainids(small):
+    cfg, cache, src = small
+    cfg = cfg.replace(labels="learned")
+    pipe = Pipeline(cache, progress=False)
+    out, rec = prepare_labels(cfg, pipe, src)
+    assert rec["labels"] == "learned" and out.root == src.root and out.labels_root != src.labels_root
+    assert pipe.cache_hits == [] and "segmenter" in pipe.timings  # trained here
+    for s in cfg.sessions:
+        images = src.root / "images" / s / CAMERA_SUBDIR
+        labels = out.labels_root / s / CAMERA_SUBDIR
+        assert _stems(labels) == _stems(images) and len(_stems(labels)) > 5
+        gt_shape = read_label_png(next((src.root / "labels" / s / CAMERA_SUBDIR).glob("*.png"))).shape
+        for png in sorted(labels.glob("*.png"))[:5]:
+            ids = cv2.imread(str(png), cv2.IMREAD_UNCHANGED)
+            assert ids.dtype == np.uint8 and ids.shape == gt_shape
+            assert set(np.unique(ids)) <= set(range(19)) | {255}
+    stamps = {p: p.stat().st_mtime_ns for p in out.labels_root.rglob("*.png")}
+    # A second run in a new process-like pipeline: the segmenter is a cache hit, no label is rewritten.
+    pipe2 = Pipeline(cache, progress=False)
+    out2, rec2 = prepare_labels(cfg, pipe2, src)
+    assert rec2 == rec and out2.labels_root == out.labels_root
+    assert pipe2.cache_hits == [f"segmenter/{rec['segmenter']}"]
+    assert {p: p.stat().st_mtime_ns for p in out.labels_root.rglob("*.png")} == stamps
+    # A changed training setting retrains (a new key) and relabels into another folder.
+    pipe3 = Pipeline(cache, progress=False)
+    out3, rec3 = prepare_labels(cfg.replace(**{"segment.epochs": 2}), pipe3, src)
+    assert rec3["segmenter"] != rec["segmenter"] and pipe3.cache_hits == []
+    assert out3.labels_root != out.labels_root
+
+
+def test_gt_source_is_the_dataset_itself(small):
+    cfg, cache, src = small
+    out, rec = prepare_labels(cfg, Pipeline(cache, progress=False), src)
+    assert out is src and rec == {"labels": "gt"}
+
+
+def test_segnoise_source_is_the_segnoise_model_per_frame(small):
+    cfg, cache, src = small
+    zero, _ = prepare_labels(cfg.replace(labels="segnoise:0"), Pipeline(cache, progress=False), src)
+    noisy, rec = prepare_labels(cfg.replace(labels="segnoise:0.5"), Pipeline(cache, progress=False), src)
+    assert rec == {"labels": "segnoise:0.5"}
+    gt_dir = src.root / "labels" / "AU" / CAMERA_SUBDIR
+    frames = sorted(gt_dir.glob("*.png"))
+    for png in frames:  # severity 0 is the identity
+        assert np.array_equal(read_label_png(zero.labels_root / "AU" / CAMERA_SUBDIR / png.name), read_label_png(png))
+    # An independent draw with the segnoise suite's key (seed, "segnoise", session, utime) gives the same labels.
+    png = frames[len(frames) // 2]
+    rng = np.random.default_rng(derive_seed(cfg.seed, "segnoise", "AU", int(png.stem), bits=32))
+    want = apply_segnoise(read_label_png(png), SegNoise(severity=0.5), "autumn", rng)
+    got = read_label_png(noisy.labels_root / "AU" / CAMERA_SUBDIR / png.name)
+    assert np.array_equal(got, want) and not np.array_equal(got, read_label_png(png))
+
+
+def test_user_source_runs_the_segmenter_on_rgb(small, tmp_path, monkeypatch):
+    cfg, cache, src = small
+    mod = tmp_path / "flat_seg.py"
+    mod.write_text("import numpy as np\n\ndef seg(rgb):\n    return np.full(rgb.shape[:2], 8, np.uint8)\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    out, rec = prepare_labels(cfg.replace(labels="user:flat_seg:seg"), Pipeline(cache, progress=False), src)
+    assert rec == {"labels": "user:flat_seg:seg"}
+    pngs = list((out.labels_root / "SU" / CAMERA_SUBDIR).glob("*.png"))
+    assert pngs and all((read_label_png(p) == 8).all() for p in pngs[:5])
+
+
+def test_results_json_records_the_source(tmp_path):
+    """``build_results`` puts the label record at the top level and in the config (cheap check on the dict)."""
+    from experiments.report.tables import labels_name, table_a_markdown
+
+    res = {"labels": {"labels": "learned", "segmenter": "abc"}, "config": {"labels": "learned"}}
+    assert labels_name(res) == "learned" and labels_name({}) == "gt"
+    res |= {
+        "table_a": {"cells": []},
+        "protocol": {"pairs": [["SU", "AU"]], "episodes_per_pair": 1, "viewpoints_per_episode": 2},
+    }
+    res["protocol"] |= {"ci_method": "bootstrap", "passive_desc": "random"}
+    assert "Labels: `learned`" in table_a_markdown(res)
+    json.dumps(res)
