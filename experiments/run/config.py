@@ -104,7 +104,8 @@ class ExperimentConfig:
         speed_frames: frames timed for the ms-per-S2G figures.
         labels: label source of every session: ``gt``, ``learned``, ``segnoise:<severity>`` or
             ``user:<TorchScript file or module:function>`` (:mod:`experiments.run.labels`).
-        segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`).
+        segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`);
+            15 epochs by default (``s3g segment train``: 30), so that ``make demo`` stays within its budget.
     """
 
     name: str = "campus-small"
@@ -135,7 +136,7 @@ class ExperimentConfig:
     ci_level: float = 0.95
     speed_frames: int = 100
     labels: str = "gt"
-    segment: SegTrainConfig = SegTrainConfig()
+    segment: SegTrainConfig = SegTrainConfig(epochs=15)
 
     def __post_init__(self) -> None:
         for sec, cls in SECTIONS.items():

@@ -77,8 +77,11 @@ def test_every_suite_shares_level_0(tmp_path, small_config, cache):
         assert "common clean run" in res["common_level0"]
     assert level0["occlusion"] == level0["drift"] == level0["segnoise"]
     origins = {s: {r["label"] for r in res["rows"] if r["level"] is None} for s, res in runs.items()}
-    assert origins == {"occlusion": {"occluders 0, own objects removed"}, "drift": {"drift 0, on the map's path"},
-                       "segnoise": set()}
+    assert origins == {
+        "occlusion": {"occluders 0, own objects removed"},
+        "drift": {"drift 0, on the map's path"},
+        "segnoise": set(),
+    }
     drift_origin = [r for r in runs["drift"]["rows"] if r["level"] is None]
     assert all(r["lateral_m"] == 0.0 for r in drift_origin)  # the map's own path, unshifted
     assert "drift 0, on the map's path" in (tmp_path / "drift" / "stress.md").read_text()
