@@ -38,6 +38,7 @@ from typing import Any
 
 from experiments.run.config_types import ConfigError
 from experiments.run.config_types import coerce_value as _coerce
+from experiments.run.label_spec import parse_labels
 from s3g.env import EnvConfig
 from s3g.gcn import GCNConfig
 from s3g.particle_filter import FilterConfig
@@ -313,8 +314,6 @@ def _validate(c: ExperimentConfig) -> None:
         raise bad("fixed_step_m", f"must be in 1..env.num_actions = {c.env.num_actions}")
     if not 0.0 < c.ci_level < 1.0:
         raise bad("ci_level", "must be in (0, 1)")
-    from experiments.run.labels import parse_labels
-
     parse_labels(c.labels)  # one line naming the field and the value
     if c.nnql.step_state == "index" and c.nnql.horizon != c.env.horizon:
         raise bad("nnql.horizon", f"must equal env.horizon = {c.env.horizon} with nnql.step_state = 'index'")

@@ -32,14 +32,13 @@ import hashlib
 import json
 import os
 import shutil
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
 
-from experiments.run.config_types import ConfigError
+from experiments.run.label_spec import LABEL_KINDS, LabelSource, parse_labels
 
 if TYPE_CHECKING:
     from experiments.run.config import ExperimentConfig
@@ -57,69 +56,11 @@ __all__ = [
     "prepare_labels",
 ]
 
-LABEL_KINDS = ("gt", "learned", "segnoise", "user")
 #: Season of each default session code (a stress query's code adds a trailing ``q``).
 _CODE_SEASON = {"EX": "spring", "WI": "winter", "SP": "spring", "SU": "summer", "AU": "autumn"}
 #: torch CPU threads of the learned segmenter's training and inference: fixed, so that its weights and
 #: labels are the same bytes on any machine (float sums split over threads differ in the last bits).
 SEGMENTER_THREADS = 2
-
-
-@dataclass(frozen=True)
-class LabelSource:
-    """One parsed ``labels`` value.
-
-    Attributes:
-        kind: ``gt``, ``learned``, ``segnoise`` or ``user``.
-        severity: the segnoise severity in [0, 1] (``segnoise`` only).
-        spec: the user segmenter, a file or ``module:function`` (``user`` only).
-    """
-
-    kind: str
-    severity: float | None = None
-    spec: str | None = None
-
-    @property
-    def name(self) -> str:
-        """The canonical ``labels`` text (``"segnoise:0.25"`` for ``"segnoise:mild"``)."""
-        if self.kind == "segnoise":
-            return f"segnoise:{self.severity:g}"
-        return f"user:{self.spec}" if self.kind == "user" else self.kind
-
-
-def parse_labels(text: str) -> LabelSource:
-    """Parse ``gt``, ``learned``, ``segnoise:<severity>`` or ``user:<file or module:function>``.
-
-    Raises:
-        ConfigError: anything else, naming the field and the value.
-    """
-    from experiments.stress.segnoise import PRESETS
-
-    def bad(why: str) -> ConfigError:
-        return ConfigError(f"labels = {text!r}: {why}")
-
-    if not isinstance(text, str):
-        raise bad("expected a string")
-    kind, sep, arg = text.partition(":")
-    if kind in ("gt", "learned"):
-        if sep:
-            raise bad(f"{kind!r} takes no argument")
-        return LabelSource(kind)
-    if kind == "segnoise":
-        if arg in PRESETS:
-            return LabelSource(kind, severity=PRESETS[arg])
-        try:
-            sev = float(arg)
-        except ValueError:
-            raise bad(f"expected segnoise:<severity>, a number in [0, 1] or one of {list(PRESETS)}") from None
-        if not 0.0 <= sev <= 1.0:
-            raise bad("the segnoise severity must be in [0, 1]")
-        return LabelSource(kind, severity=sev)
-    if kind == "user":
-        if not arg.strip():
-            raise bad("expected user:<TorchScript file> or user:<module:function>")
-        return LabelSource(kind, spec=arg)
-    raise bad("unknown label source; expected one of gt, learned, segnoise:<severity>, user:<segmenter>")
 
 
 def segmenter_configs(cfg: ExperimentConfig):
