@@ -106,7 +106,9 @@ class ExperimentConfig:
         labels: label source of every session: ``gt``, ``learned``, ``segnoise:<severity>`` or
             ``user:<TorchScript file or module:function>`` (:mod:`experiments.run.labels`).
         segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`);
-            15 epochs by default (``s3g segment train``: 30), so that ``make demo`` stays within its budget.
+            10 epochs by default (``s3g segment train``: 30), so that ``make demo`` stays within its budget.
+        segment_frames: training frames of that segmenter, evenly spaced in time over the training
+            session (0 = every frame).
     """
 
     name: str = "campus-small"
@@ -137,7 +139,8 @@ class ExperimentConfig:
     ci_level: float = 0.95
     speed_frames: int = 100
     labels: str = "gt"
-    segment: SegTrainConfig = SegTrainConfig(epochs=15)
+    segment: SegTrainConfig = SegTrainConfig(epochs=10)
+    segment_frames: int = 120
 
     def __post_init__(self) -> None:
         for sec, cls in SECTIONS.items():
@@ -291,6 +294,7 @@ def _validate(c: ExperimentConfig) -> None:
         ("bootstrap", 1),
         ("speed_frames", 1),
         ("nnql_episodes", 0),
+        ("segment_frames", 0),
         ("planning_episodes", 1),
         ("planning_train_episodes", 1),
     ):
@@ -339,6 +343,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "bootstrap": 200,
         "speed_frames": 20,
         "segment": {"epochs": 8},
+        "segment_frames": 0,
     },
     "campus-small": {},
     "campus": {

@@ -103,6 +103,18 @@ def _folders(src: DataSource, folder: str) -> tuple[Path, Path]:
     return src.root / "images" / folder / CAMERA_SUBDIR, gt / folder / CAMERA_SUBDIR
 
 
+def training_frames(n: int, k: int) -> np.ndarray:
+    """Indices of ``k`` of ``n`` time-ordered frames, evenly spaced (all of them for ``k`` 0 or >= ``n``).
+
+    Example:
+        >>> training_frames(10, 4).tolist(), training_frames(3, 0).tolist()
+        ([0, 3, 6, 9], [0, 1, 2])
+    """
+    if k <= 0 or k >= n:
+        return np.arange(n)
+    return np.unique(np.round(np.linspace(0, n - 1, k)).astype(np.int64))
+
+
 def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> Path:
     """The learned segmenter of ``cfg`` trained on the training session (a cached ``segmenter`` stage).
 
@@ -120,6 +132,7 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
             "model": mc.to_dict(),
             "train": dataclasses.asdict(tc),
             "seed": cfg.seed,
+            "frames": cfg.segment_frames,
             "session": folder,
             "files": _files_digest(*_folders(src, folder)),
             "code": source_digest(s3g.segmenter, s3g.segment_train),
@@ -128,7 +141,8 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
         sort_keys=True,
     )
     key = hashlib.sha256(key_text.encode()).hexdigest()[:16]
-    pipe.header("train segmenter", f"on {cfg.train_session} at {mc.width}x{mc.height}, {tc.epochs} epochs")
+    n = cfg.segment_frames or "all"
+    pipe.header("train segmenter", f"on {n} {cfg.train_session} frames at {mc.width}x{mc.height}, {tc.epochs} epochs")
 
     def build(out: Path) -> None:
         from common.seeds import derive_seed
@@ -137,6 +151,8 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
 
         seed = derive_seed(cfg.seed, "segmenter", bits=32)
         images, labels = load_training_frames(src.root, folder, mc, labels_root=src.labels_root, progress=pipe.progress)
+        keep = training_frames(len(images), cfg.segment_frames)
+        images, labels = images[keep], labels[keep]
         with torch_threads(SEGMENTER_THREADS):
             model, history = train_segnet(images, labels, mc, tc, seed=seed, progress=pipe.progress)
         train = {"session": folder, "frames": len(images), "threads": SEGMENTER_THREADS}
