@@ -48,7 +48,7 @@ from s3g.label_io import read_label_png
 __all__ = ["StressData", "level_tag", "ORIGINS"]
 
 #: Suites whose level-0 query is a re-render, not the clean session: the label of that run's extra row.
-ORIGINS = {"occlusion": "occluders 0, own objects removed", "drift": "drift 0, on the map's path"}
+ORIGINS = {"occlusion": "occluders 0 (own objects removed)", "drift": "drift 0 (on the map's path)"}
 
 
 def _render_job(args: tuple) -> tuple[str, dict]:

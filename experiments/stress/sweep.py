@@ -148,17 +148,17 @@ def common_level0_note(cfg: StressConfig, ecfg: ExperimentConfig, base: Experime
     parts = ["level 0 is the common clean run: the clean test sessions on their own route"]
     if cfg.suite == "occlusion":
         parts.append(
-            "the row 'occluders 0, own objects removed' is this suite's own origin (its levels > 0 remove "
+            "the row 'occluders 0 (own objects removed)' is this suite's own origin (its levels > 0 remove "
             "the query's own parked cars and pedestrians before adding occluders)"
         )
     if cfg.suite == "drift":
         parts.append(
-            "the row 'drift 0, on the map's path' is this suite's own origin (its levels > 0 drive the "
+            "the row 'drift 0 (on the map's path)' is this suite's own origin (its levels > 0 drive the "
             "map session's path, shifted): the step from level 0 to it is the change of route alone"
         )
     if ecfg.labels != base.labels:
         parts.append(
-            f"this suite reads labels `{ecfg.labels}`; the row '0, labels {base.labels}' is the common "
+            f"this suite reads labels `{ecfg.labels}`; the row '0 (labels {base.labels})' is the common "
             "level 0 under the other suites' labels"
         )
     if cfg.suite == "landmarks" and cfg.lead_vehicle:
@@ -219,7 +219,7 @@ def run_stress(
     runs = [(lv, f"{lv:g}", queries[lv], ecfg) for lv in levels]
     runs += [(None, label, q, ecfg) for label, q in data.origins.items()]
     if ecfg.labels != base.labels and 0.0 in queries:  # the common level 0, under the base labels
-        runs.append((None, f"0, labels {base.labels}", queries[0.0], ecfg.replace(labels=base.labels)))
+        runs.append((None, f"0 (labels {base.labels})", queries[0.0], ecfg.replace(labels=base.labels)))
     runs += [(None, "segmenter", extra, ecfg)] if extra else []
     for lv, label, q, rcfg in runs:
         if progress:

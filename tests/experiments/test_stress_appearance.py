@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
@@ -47,11 +48,11 @@ def test_appearance_sweep(tmp_path, small_config, cache):
     res = _sweep("appearance", "0,1", tmp_path / "out", cache, small_config)
     assert res["labels"] == "learned" and res["experiment"]["labels"] == "learned"
     labels = {r["label"] for r in res["rows"]}
-    assert labels == {"0", "1", "0, labels gt"}
+    assert labels == {"0", "1", "0 (labels gt)"}
     for r in res["rows"]:
         assert 0.0 <= r["seg_miou"] <= 1.0 and 0.0 <= r["seg_category_miou"] <= 1.0
         assert r["ci_lo_pct"] <= r["top1_pct"] <= r["ci_hi_pct"]
-    gt_rows = [r for r in res["rows"] if r["label"] == "0, labels gt"]
+    gt_rows = [r for r in res["rows"] if r["label"] == "0 (labels gt)"]
     assert all(r["seg_miou"] == 1.0 and r["level"] is None for r in gt_rows)
     learned0 = [r for r in res["rows"] if r["label"] == "0"]
     assert all(r["seg_miou"] < 1.0 for r in learned0)  # a learned segmenter is not the ground truth
@@ -61,6 +62,10 @@ def test_appearance_sweep(tmp_path, small_config, cache):
     assert len(shifted) == 6
     for png in shifted:
         assert png.read_bytes() == (data / "labels" / "AU" / CAMERA_SUBDIR / png.name).read_bytes()
+    with open(tmp_path / "out" / "stress_appearance.csv", newline="") as fh:  # one field per column
+        rows = list(csv.DictReader(fh))
+    assert {r["label"] for r in rows} == labels and all(None not in r for r in rows)
+    assert {float(r["seg_miou"]) for r in rows if r["label"] == "0 (labels gt)"} == {1.0}
     md = (tmp_path / "out" / "stress.md").read_text()
     assert "## appearance" in md and "Labels: `learned`" in md and "mIoU" in md
     assert (tmp_path / "out" / "stress_appearance.png").read_bytes()[:4] == b"\x89PNG"
@@ -78,10 +83,10 @@ def test_every_suite_shares_level_0(tmp_path, small_config, cache):
     assert level0["occlusion"] == level0["drift"] == level0["segnoise"]
     origins = {s: {r["label"] for r in res["rows"] if r["level"] is None} for s, res in runs.items()}
     assert origins == {
-        "occlusion": {"occluders 0, own objects removed"},
-        "drift": {"drift 0, on the map's path"},
+        "occlusion": {"occluders 0 (own objects removed)"},
+        "drift": {"drift 0 (on the map's path)"},
         "segnoise": set(),
     }
     drift_origin = [r for r in runs["drift"]["rows"] if r["level"] is None]
     assert all(r["lateral_m"] == 0.0 for r in drift_origin)  # the map's own path, unshifted
-    assert "drift 0, on the map's path" in (tmp_path / "drift" / "stress.md").read_text()
+    assert "drift 0 (on the map's path)" in (tmp_path / "drift" / "stress.md").read_text()
