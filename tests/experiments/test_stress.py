@@ -277,7 +277,7 @@ def test_cli_bad_input_in_a_real_process(tmp_path):
         text=True,
     )
     assert r.returncode == 2 and r.stderr.strip().splitlines() == [
-        "s3g stress: error: unknown suite 'rain' (expected one of occlusion, drift, segnoise, landmarks)"
+        "s3g stress: error: unknown suite 'rain' (expected one of occlusion, drift, segnoise, landmarks, appearance)"
     ]
     assert not (tmp_path / "o").exists()
 
@@ -355,7 +355,9 @@ def test_sweep_is_byte_identical_under_any_scheduler(
     got = _sweep(suite, tmp_path / "out", tmp_path / "cache", small_config, "--scheduler", scheduler)
     assert "render_chunk" in ran and task in ran, ran  # the clean sessions and the stressed queries ran there
     rows = json.loads(got[f"stress_{suite}.json"])["rows"]
-    assert {r["level"] for r in rows} == {0.0, 1.0} and len(rows) == 2 * 3 * 4  # levels x methods x policies
+    curve = [r for r in rows if r["level"] is not None]  # drift adds its own origin (the map's path) as a row
+    assert {r["level"] for r in curve} == {0.0, 1.0} and len(curve) == 2 * 3 * 4  # levels x methods x policies
+    assert len(rows) - len(curve) == (3 * 4 if suite == "drift" else 0)
     assert got == default_sweep(suite)  # byte-identical to the default run, from a fresh cache
     name = "AU_drift100" if suite == "drift" else "AU_sn100"
     data = tmp_path / "cache"
