@@ -194,7 +194,7 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
 
     Returns:
         ``(source, record)``: record holds ``labels`` (the canonical name) and, for
-        ``learned``, ``segmenter`` (the model's cache key).
+        ``learned``, ``segmenter`` (the first 16 hex digits of the model weights' SHA-256).
     """
     from common.files import atomic_write_text
     from s3g.datasets import load_session
@@ -210,7 +210,9 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
 
         model_dir = train_segmenter(cfg, pipe, src)
         model, _ = load_segnet(model_dir)
-        record["segmenter"] = model_dir.name
+        # The weights' digest, not the cache key (which hashes paths and file times): results.json stays
+        # byte-identical wherever the cache lies.
+        record["segmenter"] = json.loads((model_dir / "config.json").read_text())["weights_sha256"][:16]
         tag = f"learned|{model_dir.name}"
 
         def make_for(code):
