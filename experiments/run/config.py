@@ -38,11 +38,13 @@ from typing import Any
 
 from experiments.run.config_types import ConfigError
 from experiments.run.config_types import coerce_value as _coerce
+from experiments.run.label_spec import parse_labels
 from s3g.env import EnvConfig
 from s3g.gcn import GCNConfig
 from s3g.particle_filter import FilterConfig
 from s3g.places import MAX_GRID_CELLS
 from s3g.planner import NNQLConfig
+from s3g.segment_train import SegTrainConfig
 from s3g.training import TrainConfig
 
 __all__ = ["ExperimentConfig", "ConfigError", "PRESETS", "SECTIONS", "load_config", "resolve_config", "MAX_COUNT"]
@@ -58,6 +60,7 @@ SECTIONS: dict[str, type] = {
     "nnql": NNQLConfig,
     "filter": FilterConfig,
     "env": EnvConfig,
+    "segment": SegTrainConfig,
 }
 #: Section fields the runner sets per model; a config cannot set them and ``to_dict`` leaves them out.
 PER_MODEL: dict[str, tuple[str, ...]] = {"gcn": ("features", "edges", "num_classes")}
@@ -100,6 +103,12 @@ class ExperimentConfig:
         bootstrap: bootstrap resamples for the confidence intervals.
         ci_level: confidence level of the intervals.
         speed_frames: frames timed for the ms-per-S2G figures.
+        labels: label source of every session: ``gt``, ``learned``, ``segnoise:<severity>`` or
+            ``user:<TorchScript file or module:function>`` (:mod:`experiments.run.labels`).
+        segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`);
+            10 epochs by default (``s3g segment train``: 30), so that ``make demo`` stays within its budget.
+        segment_frames: training frames of that segmenter, evenly spaced in time over the training
+            session (0 = every frame).
     """
 
     name: str = "campus-small"
@@ -129,6 +138,9 @@ class ExperimentConfig:
     bootstrap: int = 1000
     ci_level: float = 0.95
     speed_frames: int = 100
+    labels: str = "gt"
+    segment: SegTrainConfig = SegTrainConfig(epochs=10)
+    segment_frames: int = 120
 
     def __post_init__(self) -> None:
         for sec, cls in SECTIONS.items():
@@ -282,6 +294,7 @@ def _validate(c: ExperimentConfig) -> None:
         ("bootstrap", 1),
         ("speed_frames", 1),
         ("nnql_episodes", 0),
+        ("segment_frames", 0),
         ("planning_episodes", 1),
         ("planning_train_episodes", 1),
     ):
@@ -305,6 +318,7 @@ def _validate(c: ExperimentConfig) -> None:
         raise bad("fixed_step_m", f"must be in 1..env.num_actions = {c.env.num_actions}")
     if not 0.0 < c.ci_level < 1.0:
         raise bad("ci_level", "must be in (0, 1)")
+    parse_labels(c.labels)  # one line naming the field and the value
     if c.nnql.step_state == "index" and c.nnql.horizon != c.env.horizon:
         raise bad("nnql.horizon", f"must equal env.horizon = {c.env.horizon} with nnql.step_state = 'index'")
 
@@ -328,6 +342,8 @@ PRESETS: dict[str, dict[str, Any]] = {
         "planning_curve": (20, 40),
         "bootstrap": 200,
         "speed_frames": 20,
+        "segment": {"epochs": 8},
+        "segment_frames": 0,
     },
     "campus-small": {},
     "campus": {
