@@ -246,6 +246,8 @@ def build_graph_dataset(
     progress: bool = True,
     executor=None,
     chunk_frames: int = GRAPH_CHUNK_FRAMES,
+    rig: str | None = None,
+    camera: str | int = "Cam5",
 ) -> GraphDataset:
     """Build (or load from cache) the scene graphs of one session.
 
@@ -261,12 +263,13 @@ def build_graph_dataset(
         executor: build chunks of frames on this executor's workers (see the module
             docstring); default: in this process, one frame after another.
         chunk_frames: frames per executor task.
+        rig, camera: which rig's camera to read (:func:`s3g.datasets.load_session`; default lb3/Cam5).
 
     Raises:
         DatasetError: missing session pieces or a corrupt cache file.
         ImageError, LabelError: a bad label PNG (naming the file).
     """
-    data = load_session(root, session, labels_root=labels_root)
+    data = load_session(root, session, labels_root=labels_root, rig=rig, camera=camera)
     path = None
     if use_cache:
         cache = Path(cache_dir) if cache_dir is not None else Path(root) / "cache" / "graphs"

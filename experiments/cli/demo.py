@@ -7,7 +7,9 @@ run on the ``tiny`` world. Every stage is cached under ``--cache`` (default
 ``--fresh`` ignores the cache. Progress (stage, rate, ETA) goes to stderr.
 
 Outputs in ``--out``: ``results.json``, ``timings.json``, ``table_a.md``,
-``table_b.md``, ``report.md`` and ``plots/*.png`` (see ``docs/experiments.md``).
+``table_b.md``, ``report.md`` and ``plots/*.png`` (see ``docs/experiments.md``); with
+``--robots A,B,...`` (config ``robots``) also ``table_robots.md``, the cross-robot table
+(:mod:`experiments.run.cross_robot`).
 """
 
 from __future__ import annotations
@@ -43,6 +45,12 @@ def add_parser(sub) -> None:
         default=None,
         help="worker processes for rendering and the big stages (default: CPU cores)",
     )
+    p.add_argument(
+        "--robots",
+        default=None,
+        help="rigs of the cross-robot table, e.g. nclt-cam5,car-forward,ground-robot (see s3g rigs); "
+        "adds table_robots.md and results['cross_robot']",
+    )
     p.add_argument("--cache", type=Path, default=None, help="stage cache (default: OUT/cache)")
     p.add_argument("--fresh", action="store_true", help="ignore cached stages")
     p.add_argument("--quiet", action="store_true", help="no progress display")
@@ -58,7 +66,9 @@ def run(args: argparse.Namespace) -> int:
     from worlds import session_track
 
     preset = "quick" if args.quick else (args.preset or "campus-small")
-    cfg = resolve_config(preset, args.config, seed=args.seed, episodes_per_pair=args.episodes, workers=args.workers)
+    cfg = resolve_config(
+        preset, args.config, seed=args.seed, episodes_per_pair=args.episodes, workers=args.workers, robots=args.robots
+    )
     torch.manual_seed(cfg.seed)  # seeded once here; every model also draws from its own derived seed
     # Graph batches are tiny: intra-op threads cost far more than they gain (compare
     # benchmarks/bench_vpr.py --threads 1 and --threads 2); the render workers use the cores instead.
@@ -81,10 +91,16 @@ def run(args: argparse.Namespace) -> int:
         },
     )
     exp = Experiment(src, cfg, pipe).run()
+    extra = {}
+    if cfg.robots:
+        from experiments.report.robots import robots_results
+        from experiments.run.cross_robot import run_cross_robot
+
+        extra["cross_robot"] = robots_results(run_cross_robot(exp, pipe.entry("world", wkey) / "world.json"))
     (out / "plots").mkdir(parents=True, exist_ok=True)
     tracks = {name: session_track(world, name, step=cfg.render_step_m) for name in cfg.sessions}
     map_png = plot_world_map(world, out / "plots" / "map.png", tracks)
-    write_outputs(exp, out, pipe, extra_plots={"Map with each session's route": map_png})
+    write_outputs(exp, out, pipe, extra_plots={"Map with each session's route": map_png}, extra_results=extra)
     if not args.quiet:
         print(f"s3g demo: wrote {out / 'report.md'} ({pipe.elapsed():.0f} s)")
     return 0

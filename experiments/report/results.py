@@ -329,7 +329,9 @@ def expectations(res: dict) -> list[dict]:
     return out
 
 
-def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str] | None = None) -> dict:
+def write_outputs(
+    exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str] | None = None, extra_results: dict | None = None
+) -> dict:
     """Compute the extra figures and write every output of a finished run into ``out_dir``.
 
     Writes ``results.json``, ``timings.json``, ``table_a.md``, ``table_b.md``, ``planning.md``,
@@ -340,6 +342,7 @@ def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str]
         out_dir: output folder (created).
         pipe: its pipeline (stage timings and cache hits go into ``timings.json``).
         extra_plots: more plot title -> relative file name already written (e.g. the world map).
+        extra_results: more top-level results (``cross_robot`` also writes ``table_robots.md``).
     """
     from pathlib import Path
 
@@ -352,6 +355,11 @@ def write_outputs(exp: Experiment, out_dir, pipe, *, extra_plots: dict[str, str]
     (out / "plots").mkdir(parents=True, exist_ok=True)
     pipe.header("report", f"results, tables, plots -> {out}")
     res = build_results(exp, graph_stats=figures.graph_stats(exp), bit_stats=figures.bit_stats(exp))
+    res.update(extra_results or {})
+    if "cross_robot" in res:
+        from experiments.report.robots import robots_markdown
+
+        atomic_write_text(out / "table_robots.md", robots_markdown(res["cross_robot"]))
     speed = figures.speed_figures(exp, n=exp.cfg.speed_frames)
     ta, tb = table_a_markdown(res), table_b_markdown(res)
     atomic_write_text(out / "planning.md", planning_markdown(res["planning"]))

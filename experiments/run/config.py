@@ -100,6 +100,9 @@ class ExperimentConfig:
         bootstrap: bootstrap resamples for the confidence intervals.
         ci_level: confidence level of the intervals.
         speed_frames: frames timed for the ms-per-S2G figures.
+        robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol
+            (:mod:`experiments.run.cross_robot`); empty (the default): no cross-robot part,
+            and ``to_dict`` leaves the field out.
     """
 
     name: str = "campus-small"
@@ -129,6 +132,7 @@ class ExperimentConfig:
     bootstrap: int = 1000
     ci_level: float = 0.95
     speed_frames: int = 100
+    robots: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         for sec, cls in SECTIONS.items():
@@ -158,6 +162,8 @@ class ExperimentConfig:
                 skip = PER_MODEL.get(f.name, ())
                 val = {k: v for k, v in dataclasses.asdict(val).items() if k not in skip}
             d[f.name] = val
+        if not d["robots"]:  # no cross-robot part: the config (and results.json) of a run without one
+            del d["robots"]
         return json.loads(json.dumps(d))
 
     @classmethod
@@ -305,6 +311,12 @@ def _validate(c: ExperimentConfig) -> None:
         raise bad("fixed_step_m", f"must be in 1..env.num_actions = {c.env.num_actions}")
     if not 0.0 < c.ci_level < 1.0:
         raise bad("ci_level", "must be in (0, 1)")
+    if c.robots:
+        from render.rigs import RIGS
+
+        unknown = [r for r in c.robots if r not in RIGS]
+        if unknown or len(set(c.robots)) != len(c.robots):
+            raise bad("robots", f"unknown rig {unknown[0]!r}; known: {', '.join(RIGS)}" if unknown else "repeats a rig")
     if c.nnql.step_state == "index" and c.nnql.horizon != c.env.horizon:
         raise bad("nnql.horizon", f"must equal env.horizon = {c.env.horizon} with nnql.step_state = 'index'")
 
