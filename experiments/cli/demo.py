@@ -76,7 +76,9 @@ def run(args: argparse.Namespace) -> int:
     out: Path = args.out
     if out.exists() and not out.is_dir():
         raise OSError(f"--out {out}: exists and is not a folder")
-    pipe = Pipeline(args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=9)
+    pipe = Pipeline(
+        args.cache or out / "cache", fresh=args.fresh, progress=not args.quiet, total_stages=9 + 6 * bool(cfg.robots)
+    )
     world, root, wkey = render_world(cfg, pipe)
     src = DataSource(
         "synthetic",

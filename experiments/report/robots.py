@@ -29,7 +29,8 @@ _ENC = {"brs": "BRS (paper)", "brs-rig": "BRS-rig (rig-aware)"}
 
 def robots_results(cr) -> dict:
     """The JSON-ready ``results["cross_robot"]`` of a finished ``CrossRobot`` run."""
-    from experiments.run.cross_robot import CLASSIFIERS, robot_rig
+    from experiments.run.cross_robot import CLASSIFIERS
+    from experiments.run.robot_render import robot_rig
     from s3g.encodings import ENCODINGS
 
     cfg = cr.cfg

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +41,7 @@ from common.source_hash import source_digest
 from experiments.run.experiment import Experiment
 from experiments.run.jobs import _episodes_job, _nnql_job, parallel_map
 from experiments.run.protocol import SessionTable, pair_name, session_table
+from experiments.run.robot_render import render_robots, robot_rig
 from experiments.run.scoring import digest_arrays, fit_baseline, predict_all
 from s3g.encodings import ENCODINGS, rig_aware_graph
 from s3g.graph_dataset import build_graph_dataset
@@ -49,61 +49,10 @@ from s3g.intrinsics import CameraIntrinsics, read_intrinsics
 from s3g.planner import NNQL
 from s3g.training import load_model
 
-__all__ = ["CLASSIFIERS", "CrossRobot", "robot_rig", "render_robots", "run_cross_robot"]
+__all__ = ["CLASSIFIERS", "CrossRobot", "run_cross_robot"]
 
 #: Rows of the cross-robot table (each in every encoding).
 CLASSIFIERS = ("gcn-map", "gcn-pooled", "knn", "nbnn")
-_REF_PIXELS = 616 * 808  # NCLT Cam5 at half scale, the nclt-cam5 rig's size
-
-
-def robot_rig(name: str, render_size: tuple[int, int]):
-    """The rig of robot ``name`` as the cross-robot protocol renders it: its forward camera only.
-
-    The forward camera is the one at yaw offset 0 (else the first). ``nclt-cam5`` renders at
-    ``render_size`` with the main protocol's focal length; every other rig is scaled to the same
-    pixel count, keeping its field of view.
-
-    Raises:
-        render.CameraError: an unknown rig name.
-    """
-    from render.camera import NCLT_CAM5_FOCAL_HALF
-    from render.rigs import get_rig
-
-    rig = get_rig(name)
-    cam = next((c for c in rig.cameras if c.yaw_offset == 0.0), rig.cameras[0])
-    rig = dataclasses.replace(rig, cameras=(cam,))
-    w, h = render_size
-    if name == "nclt-cam5":
-        return rig.with_overrides(size=(w, h), focal_px=NCLT_CAM5_FOCAL_HALF * w / 616)
-    s = math.sqrt(w * h / _REF_PIXELS)
-    return rig.with_overrides(size=(max(8, round(cam.spec.width * s)), max(8, round(cam.spec.height * s))))
-
-
-def render_robots(cfg, pipe, world_json: Path, executor=None) -> Path:
-    """Render every robot's sessions into one multi-rig dataset (a cached, resumable stage); its root."""
-    import os
-
-    from render import render_dataset
-
-    rigs = [robot_rig(r, cfg.render_size) for r in cfg.robots]
-    sizes = {r.name: [r.cameras[0].spec.width, r.cameras[0].spec.height] for r in rigs}
-    key = cfg.stage_key("render_size", "render_step_m", "sessions", extra=f"{world_json.parent.name}|{sizes}")
-    pipe.header("render robots", f"{len(rigs)} rigs x {len(cfg.sessions)} sessions ({sizes})")
-
-    def build(out: Path) -> None:
-        for rig in rigs:
-            render_dataset(
-                world_json,
-                list(cfg.sessions),
-                out / "data",
-                rig=rig,
-                step=cfg.render_step_m,
-                workers=cfg.workers or os.cpu_count() or 1,
-                progress=pipe.progress,
-                executor=executor,
-            )
-
-    return pipe.stage("robots-render", key, build, atomic=False, meta={"rigs": sizes}) / "data"
 
 
 def _cached_batch(pipe, stage: str, keys: dict, run_jobs, write, desc: str) -> None:
@@ -382,5 +331,6 @@ class CrossRobot:
 
 def run_cross_robot(exp: Experiment, world_json: Path, executor=None) -> CrossRobot:
     """Render the robots (cached) and run every cross-robot stage over the finished main ``exp``."""
-    root = render_robots(exp.cfg, exp.pipe, Path(world_json), executor)
+    main = exp.src.root if exp.src.kind == "synthetic" else None
+    root = render_robots(exp.cfg, exp.pipe, Path(world_json), executor, main_root=main)
     return CrossRobot(exp, root).run()
