@@ -13,10 +13,11 @@ so the table shows whether a rig-aware vocabulary transfers better between rigs.
 planner of a row is trained, as in the main protocol, on the map robot's map season.
 
 Each robot is its rig's forward camera (:func:`robot_rig`), rendered into one multi-rig
-dataset (``<kind>/<session>/<rig>/Cam<k>/``, :mod:`common.layout`) with the pixel count of
-``render_size``; ``nclt-cam5`` renders exactly the main protocol's frames. Every stage has
-the main runner's cache keys and seeds, so where the setup is the same (the ``nclt-cam5``
-diagonal in BRS) the models, planners and numbers are the main protocol's own.
+dataset (``<kind>/<session>/<rig>/Cam<k>/``, :mod:`common.layout`), each at the fraction of
+its own resolution that ``render_size`` is of NCLT Cam5's; ``nclt-cam5`` renders exactly the
+main protocol's frames. Every stage has the main runner's cache keys and seeds, so where the
+setup is the same (the ``nclt-cam5`` diagonal in BRS) the models, planners and numbers are
+the main protocol's own.
 :mod:`experiments.report.robots` writes ``table_robots.md``.
 """
 

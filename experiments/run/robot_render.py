@@ -1,9 +1,10 @@
 """The renders of the cross-robot protocol: each robot's rig, and one multi-rig dataset of their sessions.
 
-Each robot is its rig's forward camera (:func:`robot_rig`), at the pixel count of the
-config's ``render_size``; :func:`render_robots` renders every robot's sessions into one
-dataset in the multi-rig layout (``<kind>/<session>/<rig>/Cam<k>/``, :mod:`common.layout`),
-a cached and resumable stage like the main render, whose ``nclt-cam5`` frames it reuses.
+Each robot is its rig's forward camera (:func:`robot_rig`), scaled from its own resolution
+as the config's ``render_size`` is from NCLT Cam5's 616x808. :func:`render_robots` renders
+every robot's sessions into one dataset in the multi-rig layout
+(``<kind>/<session>/<rig>/Cam<k>/``, :mod:`common.layout`): a cached and resumable stage
+like the main render, whose ``nclt-cam5`` frames it reuses.
 """
 
 from __future__ import annotations
@@ -21,8 +22,9 @@ def robot_rig(name: str, render_size: tuple[int, int]):
     """The rig of robot ``name`` as the cross-robot protocol renders it: its forward camera only.
 
     The forward camera is the one at yaw offset 0 (else the first). ``nclt-cam5`` renders at
-    ``render_size`` with the main protocol's focal length; every other rig is scaled to the same
-    pixel count, keeping its field of view.
+    ``render_size`` with the main protocol's focal length; every other rig is scaled by the
+    same factor ``sqrt(W * H / (616 * 808))`` (0.5 at campus-small's 308x404), keeping its field
+    of view: each robot keeps the share of its own sensor's resolution that nclt-cam5 has.
 
     Raises:
         render.CameraError: an unknown rig name.
