@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import time
 from pathlib import Path
 
 import numpy as np
@@ -68,9 +69,11 @@ def _cached_batch(pipe, stage: str, keys: dict, run_jobs, write, desc: str) -> N
     for n, k in keys.items():
         if n not in todo:
             pipe.stage(stage, k, _cached_only)
+    t = time.perf_counter()
     done = run_jobs(todo) if todo else []
     for n, res in pipe.bar(zip(todo, done, strict=True), desc, total=len(todo), unit="job"):
         pipe.stage(stage, keys[n], lambda out, res=res: write(out, res), meta={"cross_robot": str(n)})
+    pipe.add_time(f"robot {stage}", time.perf_counter() - t)  # the work ran in worker processes
 
 
 def _digest(items: list, season: str) -> str:
