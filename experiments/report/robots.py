@@ -125,7 +125,10 @@ def robots_markdown(res: dict) -> str:
         "",
         "## Does a rig-aware vocabulary transfer better?",
         "",
-        "Mean top-1 % over same-robot cells (`A->A`) and cross-robot cells (`A->B`, A != B), and the drop.",
+        "Mean top-1 % over same-robot cells (`A->A`) and cross-robot cells (`A->B`, A != B), and the drop. The "
+        "pooled GCN sees no map-robot images (the map robot gives only the filter's route and the planner's "
+        "training domain), so its VPR depends on the query robot alone and its drop is 0 by construction: compare "
+        "its cross-robot column with the per-robot GCN's.",
         "",
         "| encoding | classifier | VPR same | VPR cross | VPR drop | VPR+VP same | VPR+VP cross | VPR+VP drop |",
         "|---|---|---|---|---|---|---|---|",

@@ -131,3 +131,9 @@ def test_multi_rig_dataset_holds_each_robot_with_intrinsics(robots_run):
     assert [k.width, k.height] == res["cross_robot"]["rigs"]["ground-robot"]["size"]
     assert k.fx == pytest.approx(res["cross_robot"]["rigs"]["ground-robot"]["focal_px"], abs=1e-3)
     assert read_intrinsics(root).width == 64  # nclt-cam5 at the quick preset's 64x80
+    # nclt-cam5's frames are the main render's own files (hard links), not a second render
+    (main_root,) = (out / "cache" / "render").glob("*/data")
+    mine = sorted((root / "labels" / "WI" / "lb3" / "Cam5").glob("*.png"))
+    assert mine and [p.stat().st_ino for p in mine] == [
+        (main_root / "labels" / "WI" / "lb3" / "Cam5" / p.name).stat().st_ino for p in mine
+    ]
