@@ -131,6 +131,29 @@ def test_bench_map_curve_spacing_and_full_map_knn() -> None:
     assert "| 2 | dropped | 20 |" in bench.format_table(rows)
 
 
+def test_bench_map_gcn_trained_on_the_decoded_map() -> None:
+    from s3g.gcn import GCNConfig
+    from s3g.training import TrainConfig, train_gcn
+
+    bench = _bench_map()
+    items, queries = _items(40, seed=1), _items(15, seed=2)
+    grid = PlaceGrid(0.0, 60.0, -6.0, 6.0, 4, 1)
+    tc = TrainConfig(epochs=5, patience=5)
+    rows = bench.curve(items, queries, grid, every=(1, 4), gcn=tc, seed=3)
+    assert all(0.0 <= r["gcn_top1"] <= 1.0 for r in rows)
+    assert rows[0]["gcn_top1"] == rows[1]["gcn_top1"] and rows[2]["gcn_top1"] == rows[3]["gcn_top1"]  # nodes-only
+    # the full map is lossless: its GCN is the one trained on the dataset's own graphs, with the same seed
+    labels = grid.classify(np.array([it.pose[:2] for it in items]))
+    truth = grid.classify(np.array([it.pose[:2] for it in queries]))
+    clf = train_gcn(
+        items, labels, GCNConfig(features="brs", edges=False, num_classes=4), tc, seed=3, progress=False
+    ).classifier
+    assert rows[0]["gcn_top1"] == pytest.approx(np.mean(clf.predict_scores(queries).argmax(axis=1) == truth))
+    assert "GCN (nodes) top-1 |" in bench.format_table(rows) and "GCN" not in bench.format_table(
+        bench.curve(items, queries, grid, every=(1,))
+    )
+
+
 def test_no_edges_codes_no_topology_and_old_maps_decode() -> None:
     from s3g.codec import NODES_ONLY, decode, encode
     from s3g.maps import _drop_edges
