@@ -109,6 +109,9 @@ class ExperimentConfig:
             10 epochs by default (``s3g segment train``: 30), so that ``make demo`` stays within its budget.
         segment_frames: training frames of that segmenter, evenly spaced in time over the training
             session (0 = every frame).
+        robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol
+            (:mod:`experiments.run.cross_robot`); empty (the default): no cross-robot part,
+            and ``to_dict`` leaves the field out.
     """
 
     name: str = "campus-small"
@@ -141,6 +144,7 @@ class ExperimentConfig:
     labels: str = "gt"
     segment: SegTrainConfig = SegTrainConfig(epochs=10)
     segment_frames: int = 120
+    robots: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         for sec, cls in SECTIONS.items():
@@ -170,6 +174,8 @@ class ExperimentConfig:
                 skip = PER_MODEL.get(f.name, ())
                 val = {k: v for k, v in dataclasses.asdict(val).items() if k not in skip}
             d[f.name] = val
+        if not d["robots"]:  # no cross-robot part: the config (and results.json) of a run without one
+            del d["robots"]
         return json.loads(json.dumps(d))
 
     @classmethod
@@ -319,6 +325,12 @@ def _validate(c: ExperimentConfig) -> None:
     if not 0.0 < c.ci_level < 1.0:
         raise bad("ci_level", "must be in (0, 1)")
     parse_labels(c.labels)  # one line naming the field and the value
+    if c.robots:
+        from render.rigs import RIGS
+
+        unknown = [r for r in c.robots if r not in RIGS]
+        if unknown or len(set(c.robots)) != len(c.robots):
+            raise bad("robots", f"unknown rig {unknown[0]!r}; known: {', '.join(RIGS)}" if unknown else "repeats a rig")
     if c.nnql.step_state == "index" and c.nnql.horizon != c.env.horizon:
         raise bad("nnql.horizon", f"must equal env.horizon = {c.env.horizon} with nnql.step_state = 'index'")
 
