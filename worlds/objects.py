@@ -21,8 +21,9 @@ from worlds.classes import (
     VEGETATION,
     WALL,
 )
+from worlds.extrude import building_solid
 from worlds.layout import Barrier, Bench, Building, Pole, Sign, Tree
-from worlds.primitives import Mesh, gable, place, segment_cylinder, slab
+from worlds.primitives import Mesh, place, segment_cylinder
 
 __all__ = [
     "Piece",
@@ -40,34 +41,18 @@ __all__ = [
 #: (material, trainId, mesh)
 Piece = tuple[str, int, Mesh]
 
+#: How far a flat roof's slab overhangs the walls, metres.
+ROOF_OVERHANG_M = 0.15
+
 
 def building_pieces(b: Building) -> list[Piece]:
-    out: list[Piece] = []
-    for cx, cy, ha, hb, yaw in b.rects:
-        # The roof (gable on the same footprint, or a flat slab with overhang) covers the walls' top.
-        out.append(
-            (f"wall{b.material}", BUILDING, place("box_open_top", (2 * ha, 2 * hb, b.height), yaw, (cx, cy, 0.0)))
-        )
-        if b.roof == "gabled":
-            along = ha >= hb
-            out.append(
-                (
-                    "roof",
-                    BUILDING,
-                    gable(
-                        cx,
-                        cy,
-                        ha if along else hb,
-                        hb if along else ha,
-                        yaw if along else yaw + np.pi / 2,
-                        b.height,
-                        b.roof_height,
-                    ),
-                )
-            )
-        else:
-            out.append(("roof", BUILDING, slab(cx, cy, ha, hb, 0.15, yaw, b.height, b.roof_height)))
-    return out
+    """Walls and roof of a building: one closed solid over the union of its rectangles.
+
+    See :func:`worlds.extrude.building_solid`: no wall inside the building, no two faces on top
+    of each other (overlapping rectangles used to draw their shared walls and slabs twice).
+    """
+    walls, roof = building_solid(b.rects, b.height, b.roof, b.roof_height, ROOF_OVERHANG_M)
+    return [(f"wall{b.material}", BUILDING, walls), ("roof", BUILDING, roof)]
 
 
 def _branch_tips(t: Tree) -> np.ndarray:
