@@ -5,6 +5,9 @@ renders the chunk's missing frames and writes each file atomically, so it can ru
 in a multiprocessing pool, under Dask, or twice without harm. A process keeps the
 scene of its last session loaded (building a campus scene in pybullet takes a
 while), keyed by the world's content hash, session, camera, step and renderer.
+Levels of detail are picked once per block of :data:`LOD_BLOCK_FRAMES` frames of the
+route (:func:`lod_block`), from all its frames, so a frame's bytes depend neither on
+the worker count, the chunk size, nor on which frames a resumed run renders.
 """
 
 from __future__ import annotations
@@ -30,6 +33,8 @@ __all__ = [
     "frame_files",
     "load_world",
     "encode_depth_mm",
+    "lod_block",
+    "LOD_BLOCK_FRAMES",
 ]
 
 
@@ -51,6 +56,8 @@ class ChunkTask:
         rig: the rig's folder (:func:`common.layout.rig_folder`; ``lb3`` for NCLT's Ladybug3).
         camera_name: the camera's folder, ``Cam<k>``.
         yaw_offset: the camera's yaw, radians, counter-clockwise of the robot's heading.
+        lod: level of detail (:class:`~render.renderer.SceneRenderer`), picked once per block of
+            the route (:func:`lod_block`); False draws every part at full detail.
     """
 
     root: str
@@ -66,6 +73,7 @@ class ChunkTask:
     rig: str = "lb3"
     camera_name: str = "Cam5"
     yaw_offset: float = 0.0
+    lod: bool = True
 
 
 @dataclass(frozen=True)
@@ -154,19 +162,33 @@ def write_frame(
     atomic_write_bytes(paths[-1], encode_png(frame.train_id), fsync=False)
 
 
+#: Frames of a session that share one set of levels of detail: ``[k * LOD_BLOCK_FRAMES, (k + 1) * ...)``.
+LOD_BLOCK_FRAMES = 16
+
+
+def lod_block(i: int) -> slice:
+    """The frames whose poses pick the levels of detail of frame ``i`` (its block of the route).
+
+    Blocks are fixed stretches of the route, so a frame's levels (and bytes) depend neither on
+    how the frames are cut into chunks nor on which of them a run renders.
+    """
+    k = i // LOD_BLOCK_FRAMES
+    return slice(k * LOD_BLOCK_FRAMES, (k + 1) * LOD_BLOCK_FRAMES)
+
+
 # Process-local cache: (key, renderer, frames). One session's scene at a time.
 _STATE: dict[str, object] = {}
 
 
 def _session_state(task: ChunkTask) -> tuple[SceneRenderer, SessionFrames]:
-    key = (task.root, task.world_sha256, task.session, task.camera, task.egl)
+    key = (task.root, task.world_sha256, task.session, task.camera, task.egl, task.lod)
     if _STATE.get("key") != key:
         close_cached_renderer()
         import worlds
 
         world = load_world(Path(task.root) / "world.json")
         scene = worlds.build_scene(world, task.session)
-        _STATE.update(key=key, world=world, renderer=SceneRenderer(scene, task.camera, egl=task.egl))
+        _STATE.update(key=key, world=world, renderer=SceneRenderer(scene, task.camera, egl=task.egl, lod=task.lod))
     # The cameras of one rig share the scene and differ only in their poses.
     frames_key = (task.step, task.yaw_offset)
     if _STATE.get("frames_key") != frames_key:
@@ -201,7 +223,12 @@ def render_chunk(task: ChunkTask) -> ChunkResult:
         renderer, frames = _session_state(task)
         if [int(frames.utimes[i]) for i in range(task.start, task.stop)] != list(task.utimes):
             raise ValueError(f"chunk {task.session}[{task.start}:{task.stop}]: frame times differ from the world's")
+        block = None
         for i in pending:
+            if task.lod and lod_block(i) != block:
+                # Levels of detail from all the block's frames, not the pending ones: a resumed chunk matches.
+                block = lod_block(i)
+                renderer.select_lod(frames.poses[block])
             frame = renderer.render(frames.poses[i], want_depth=task.depth)
             write_frame(root, task.session, int(frames.utimes[i]), frame, task.depth, task.rig, task.camera_name)
     return ChunkResult(task.session, task.start, task.stop, len(pending), task.stop - task.start - len(pending))

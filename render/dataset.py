@@ -100,7 +100,7 @@ def _source(rig: Rig, camera: RigCamera) -> str:
     return f"rig {rig.name}: {rig.description}"
 
 
-def _settings(rig: Rig, step: float, depth: bool, egl: bool) -> dict:
+def _settings(rig: Rig, step: float, depth: bool, egl: bool, lod: bool = True) -> dict:
     return {
         "rig": rig_block(rig, {c.name: _source(rig, c) for c in rig.cameras}),
         "render": {
@@ -109,6 +109,7 @@ def _settings(rig: Rig, step: float, depth: bool, egl: bool) -> dict:
             "depth": bool(depth),
             "depth_unit": "mm, z-depth along the optical axis, 0 = sky",
             "renderer": "egl" if egl else "tinyrenderer",
+            "lod": "on" if lod and not egl else "off",
             "ground": "exact ray-plane intersection",
             "pose": "camera centre, NED (x north, y east, z down), yaw = -heading",
         },
@@ -190,6 +191,7 @@ def render_dataset(
     workers: int | None = None,
     depth: bool = False,
     egl: bool = False,
+    lod: bool = True,
     chunk_frames: int = CHUNK_FRAMES,
     progress: bool = True,
     executor=None,
@@ -207,6 +209,8 @@ def render_dataset(
         workers: worker processes (default: number of CPU cores); 1 renders in-process.
         depth: also write 16-bit depth PNGs in millimetres.
         egl: render with pybullet's EGL plugin (TinyRenderer stays the reference).
+        lod: level of detail (coarser trees far away, sub-pixel parts left out), picked once per
+            chunk; False renders every part at full detail. Recorded in the manifest (EGL: off).
         chunk_frames: consecutive frames per work unit.
         progress: show a tqdm bar (frames/s, ETA) on stderr.
         executor: run the chunks on this executor (e.g. a Dask cluster whose workers
@@ -236,7 +240,7 @@ def render_dataset(
     for name in sessions:
         world.session(name)  # raises WorldError naming the unknown session
     out = Path(out)
-    settings = {**_settings(rig, step, depth, egl), "rig_name": rig.name}
+    settings = {**_settings(rig, step, depth, egl, lod), "rig_name": rig.name}
     cams = rig.cameras
     by_session = {  # a bad route fails here
         name: [session_frames(world, name, step, c.spec, c.yaw_offset) for c in cams] for name in sessions
@@ -273,7 +277,9 @@ def render_dataset(
                     task = ChunkTask(
                         str(out.resolve()), digest, name, s0, s1, c.spec, float(step), depth, egl, tuple(ut[s0:s1])
                     )
-                    tasks.append(dataclasses.replace(task, rig=rig.folder, camera_name=c.name, yaw_offset=c.yaw_offset))
+                    tasks.append(
+                        dataclasses.replace(task, rig=rig.folder, camera_name=c.name, yaw_offset=c.yaw_offset, lod=lod)
+                    )
         all_frames[name] = (n * len(cams), ut)
         held = blocks.get(name, {}).get("rigs", [DEFAULT_RIG] if name in blocks else [])
         blocks[name] = session_block(world.session(name), n, ut[0] if ut else 0, ut[-1] if ut else 0)

@@ -20,6 +20,7 @@ Example:
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 import tempfile
@@ -35,11 +36,23 @@ from render.ground import GroundCaster
 from render.meshes import shape_arrays, write_obj
 from worlds.scene import Scene
 
-__all__ = ["RenderedFrame", "SceneRenderer", "RenderError", "SKY_TRAIN_ID", "egl_available"]
+__all__ = [
+    "RenderedFrame",
+    "SceneRenderer",
+    "RenderError",
+    "SKY_TRAIN_ID",
+    "egl_available",
+    "LOD_TOLERANCE_PX",
+    "SUBPIXEL_PX",
+]
 
 SKY_TRAIN_ID = 10
 # Lighting: specular off so that the ground's closed-form shading matches TinyRenderer's.
 AMBIENT, DIFFUSE, SPECULAR = 0.6, 0.4, 0.0
+#: Level of detail: a part's coarser mesh is drawn where its error spans at most this many pixels.
+LOD_TOLERANCE_PX = 1.0
+#: Level of detail: a part whose bounding sphere spans fewer pixels than this is not drawn.
+SUBPIXEL_PX = 1.0
 
 
 class RenderError(ValueError):
@@ -100,6 +113,10 @@ class SceneRenderer:
         shadows: let pybullet cast shadows (off by default: faster, and the
             ray-cast ground carries none).
         cull: skip parts whose bounding sphere lies wholly outside the view frustum.
+        lod: level of detail (TinyRenderer only): draw a part's coarser mesh (``MeshPart.lods``)
+            where its error spans at most :data:`LOD_TOLERANCE_PX` pixels, and no mesh where the
+            part spans fewer than :data:`SUBPIXEL_PX`; off draws every part at full detail.
+            Levels follow each frame's pose, or :meth:`select_lod`'s poses once it is called.
 
     Raises:
         RenderError: ``egl`` asked for but the plugin is missing or fails to load.
@@ -113,12 +130,15 @@ class SceneRenderer:
         egl: bool = False,
         shadows: bool = False,
         cull: bool = True,
+        lod: bool = False,
     ) -> None:
         self.scene = scene
         self.camera = camera or CameraSpec()
         self.egl = egl
         self.shadows = shadows
         self.cull = cull
+        self.lod = lod and not egl  # EGL draws transparent shapes too: hiding saves nothing there
+        self._fixed_levels: np.ndarray | None = None
         self._tmp = tempfile.TemporaryDirectory(prefix="s3g-render-")
         self._cid = pb.connect(pb.DIRECT)
         try:
@@ -145,73 +165,129 @@ class SceneRenderer:
             cache[key] = pb.loadTexture(str(path), physicsClientId=self._cid)
         return cache[key]
 
+    def _body(self, k: int, level: int, part, rgba: list[float], textures: dict) -> tuple[int, object] | None:
+        arr = shape_arrays(part)
+        if len(arr.indices) == 0:
+            return None
+        cid = self._cid
+        if self.egl:
+            obj = Path(self._tmp.name) / f"part_{k:06d}.obj"
+            write_obj(arr, obj)
+            vs = pb.createVisualShape(pb.GEOM_MESH, fileName=str(obj), rgbaColor=rgba, physicsClientId=cid)
+        else:
+            vs = pb.createVisualShape(
+                pb.GEOM_MESH,
+                vertices=arr.vertices.tolist(),
+                indices=arr.indices.tolist(),
+                normals=arr.normals.tolist(),
+                uvs=arr.uvs.tolist(),
+                rgbaColor=rgba,
+                physicsClientId=cid,
+            )
+        uid = pb.createMultiBody(baseMass=0, baseVisualShapeIndex=vs, physicsClientId=cid)
+        # Coarser levels start hidden, so that a bare camera_image draws full detail only.
+        pb.changeVisualShape(uid, -1, rgbaColor=rgba if level == 0 else rgba[:3] + [0.0], physicsClientId=cid)
+        if part.texture is not None:
+            pb.changeVisualShape(uid, -1, textureUniqueId=self._texture_id(part.texture, textures), physicsClientId=cid)
+        return uid, arr
+
     def _load(self, scene: Scene) -> None:
-        cid, textures = self._cid, {}
+        textures: dict[str, int] = {}
         lut, centres, radii, self._bodies, self._rgba = [], [], [], [], []
+        body_part, body_level, errors, p_centres, p_radii = [], [], [], [], []
         for k, part in enumerate(scene.parts):
-            arr = shape_arrays(part)
-            if len(arr.indices) == 0:
-                continue
             rgba = [float(c) for c in np.asarray(part.rgba, dtype=np.float64)]
-            if self.egl:
-                obj = Path(self._tmp.name) / f"part_{k:06d}.obj"
-                write_obj(arr, obj)
-                vs = pb.createVisualShape(pb.GEOM_MESH, fileName=str(obj), rgbaColor=rgba, physicsClientId=cid)
-            else:
-                vs = pb.createVisualShape(
-                    pb.GEOM_MESH,
-                    vertices=arr.vertices.tolist(),
-                    indices=arr.indices.tolist(),
-                    normals=arr.normals.tolist(),
-                    uvs=arr.uvs.tolist(),
-                    rgbaColor=rgba,
-                    physicsClientId=cid,
-                )
-            uid = pb.createMultiBody(baseMass=0, baseVisualShapeIndex=vs, physicsClientId=cid)
-            pb.changeVisualShape(uid, -1, rgbaColor=rgba, physicsClientId=cid)
-            if part.texture is not None:
-                pb.changeVisualShape(
-                    uid, -1, textureUniqueId=self._texture_id(part.texture, textures), physicsClientId=cid
-                )
-            if uid != len(lut):
-                raise RenderError(f"pybullet gave body id {uid}, expected {len(lut)}")
-            lut.append(int(part.train_id))
-            centres.append(arr.centre)
-            radii.append(arr.radius)
-            self._bodies.append(uid)
-            self._rgba.append(rgba)
+            levels = [part] + [
+                dataclasses.replace(part, vertices=m.vertices, faces=m.faces, lods=()) for m in part.lods if self.lod
+            ]
+            made = [self._body(k, level, mesh, rgba, textures) for level, mesh in enumerate(levels)]
+            if made[0] is None:  # nothing to draw at full detail (nor, then, coarser)
+                continue
+            for level, m in enumerate(made):
+                if m is None:  # this level draws nothing of the part
+                    continue
+                uid, arr = m
+                if uid != len(lut):
+                    raise RenderError(f"pybullet gave body id {uid}, expected {len(lut)}")
+                lut.append(int(part.train_id))
+                centres.append(arr.centre)
+                radii.append(arr.radius)
+                self._bodies.append(uid)
+                self._rgba.append(rgba)
+                body_part.append(len(errors))
+                body_level.append(level)
+            errors.append([0.0] + [m.error_m for m in part.lods][: len(levels) - 1])
+            p_centres.append(made[0][1].centre)
+            p_radii.append(made[0][1].radius)
         # Indexed by the segmentation value: body uid, and -1 (background) -> last entry.
         self._lut = np.array(lut + [SKY_TRAIN_ID], dtype=np.uint8)
         self._centres = np.array(centres, dtype=np.float64).reshape(-1, 3)
         self._radii = np.array(radii, dtype=np.float64)
-        self._hidden = np.zeros(len(self._bodies), dtype=bool)
+        self._body_part = np.array(body_part, dtype=np.int64)
+        self._body_level = np.array(body_level, dtype=np.int64)
+        self._hidden = self._body_level > 0
+        width = max((len(e) for e in errors), default=1)
+        self._errors = np.array([e + [np.inf] * (width - len(e)) for e in errors], dtype=np.float64).reshape(-1, width)
+        self._part_centres = np.array(p_centres, dtype=np.float64).reshape(-1, 3)
+        self._part_radii = np.array(p_radii, dtype=np.float64)
 
     # -- per frame -----------------------------------------------------------------
+    def lod_levels(self, poses) -> np.ndarray:
+        """(P,) int level of detail of each loaded part for ``poses``: 0 full, -1 not drawn.
+
+        A part takes its coarsest level whose error spans at most :data:`LOD_TOLERANCE_PX`
+        pixels at the nearest point of its bounding sphere from any of the poses; a part whose
+        bounding sphere spans under :data:`SUBPIXEL_PX` pixels from every pose is not drawn.
+        All zeros when level of detail is off.
+        """
+        levels = np.zeros(len(self._part_radii), dtype=np.int64)
+        if not self.lod or not len(levels):
+            return levels
+        eyes = np.array([[p.x, p.y, p.height] for p in poses], dtype=np.float64).reshape(-1, 3)
+        dist = np.linalg.norm(self._part_centres[None, :, :] - eyes[:, None, :], axis=2).min(axis=0)
+        f = self.camera.focal_px
+        nearest = np.maximum(dist - self._part_radii, self.camera.near)
+        ok = self._errors * f <= LOD_TOLERANCE_PX * nearest[:, None]
+        levels = ok.shape[1] - 1 - np.argmax(ok[:, ::-1], axis=1)  # the last allowed level
+        levels[2 * self._part_radii * f < SUBPIXEL_PX * dist] = -1
+        return levels
+
+    def select_lod(self, poses) -> None:
+        """Fix the parts' levels of detail for ``poses`` (e.g. a chunk's frames) until the next call.
+
+        The levels then depend on the poses given here only, not on the frame rendered, so
+        every frame of a chunk is the same whichever frames of it a run renders.
+        """
+        self._fixed_levels = self.lod_levels(poses)
+
     def _apply_culling(self, pose: CameraPose) -> None:
         # Only TinyRenderer skips fully transparent shapes (they then cost nothing);
         # a shape moved out of view would still cost its vertex processing.
-        if not self.cull or self.egl or not self._bodies:
+        if self.egl or not self._bodies or not (self.cull or self.lod):
             return
-        cam = self.camera
-        forward, right, down = pose.axes()
-        rel = self._centres - np.array([pose.x, pose.y, pose.height])
-        z, x, y = rel @ forward, rel @ right, rel @ down
-        r = self._radii
-        # Side planes through the eye, |x| <= z * hx etc. (a pixel of margin), as signed distances.
-        hx, hy = (cam.width / 2 + 1) / cam.focal_px, (cam.height / 2 + 1) / cam.focal_px
-        nx, ny = 1 / math.hypot(1, hx), 1 / math.hypot(1, hy)
-        outside = (
-            (z + r < cam.near)
-            | (z - r > cam.far)
-            | ((x - hx * z) * nx > r)
-            | ((-x - hx * z) * nx > r)
-            | ((y - hy * z) * ny > r)
-            | ((-y - hy * z) * ny > r)
-        )
-        for i in np.flatnonzero(outside != self._hidden):
-            rgba = self._rgba[i][:3] + [0.0] if outside[i] else self._rgba[i]
+        levels = self._fixed_levels if self._fixed_levels is not None else self.lod_levels([pose])
+        hidden = levels[self._body_part] != self._body_level
+        if self.cull:
+            cam = self.camera
+            forward, right, down = pose.axes()
+            rel = self._centres - np.array([pose.x, pose.y, pose.height])
+            z, x, y = rel @ forward, rel @ right, rel @ down
+            r = self._radii
+            # Side planes through the eye, |x| <= z * hx etc. (a pixel of margin), as signed distances.
+            hx, hy = (cam.width / 2 + 1) / cam.focal_px, (cam.height / 2 + 1) / cam.focal_px
+            nx, ny = 1 / math.hypot(1, hx), 1 / math.hypot(1, hy)
+            hidden |= (
+                (z + r < cam.near)
+                | (z - r > cam.far)
+                | ((x - hx * z) * nx > r)
+                | ((-x - hx * z) * nx > r)
+                | ((y - hy * z) * ny > r)
+                | ((-y - hy * z) * ny > r)
+            )
+        for i in np.flatnonzero(hidden != self._hidden):
+            rgba = self._rgba[i][:3] + [0.0] if hidden[i] else self._rgba[i]
             pb.changeVisualShape(self._bodies[i], -1, rgbaColor=rgba, physicsClientId=self._cid)
-        self._hidden = outside
+        self._hidden = hidden
 
     def camera_image(self, pose: CameraPose, *, flags: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The raw ``getCameraImage`` call: (rgba (H,W,4) uint8, zbuf (H,W) float32, seg (H,W) int32)."""

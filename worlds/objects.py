@@ -23,6 +23,7 @@ from worlds.classes import (
 )
 from worlds.extrude import building_solid
 from worlds.layout import Barrier, Bench, Building, Pole, Sign, Tree
+from worlds.lod import EMPTY_MESH, lod_place, substitute
 from worlds.primitives import Mesh, place, segment_cylinder
 
 __all__ = [
@@ -32,6 +33,7 @@ __all__ = [
     "tree_static_pieces",
     "crown_pieces",
     "crown_blobs",
+    "tree_lod_error",
     "pole_pieces",
     "sign_pieces",
     "barrier_pieces",
@@ -95,49 +97,66 @@ def tree_pieces(t: Tree, keep: np.ndarray | None = None, crown_material: str = "
     return tree_static_pieces(t) + crown_pieces(t, keep, crown_material)
 
 
-def crown_pieces(t: Tree, keep: np.ndarray | None = None, crown_material: str = "crown") -> list[Piece]:
+def crown_pieces(t: Tree, keep: np.ndarray | None = None, crown_material: str = "crown", lod: int = 0) -> list[Piece]:
     """The deciduous crown blobs selected by ``keep`` ((K,) bool; None = all); nothing for evergreens.
 
     Each blob is a low-poly ellipsoid (``"blob"``, 32 faces), flattened to 0.85 of
-    its radius in height.
+    its radius in height; ``lod`` > 0 gives its coarser stand-in (:mod:`worlds.lod`),
+    one piece per blob at every level.
     """
     if t.kind == "evergreen":
         return []
     return [
-        (crown_material, VEGETATION, place("blob", (r, r, r * 0.85), 0.0, (x, y, z)))
+        (crown_material, VEGETATION, lod_place("blob", (r, r, r * 0.85), 0.0, (x, y, z), lod))
         for i, (x, y, z, r) in enumerate(crown_blobs(t))
         if keep is None or keep[i]
     ]
 
 
-def tree_static_pieces(t: Tree) -> list[Piece]:
+def tree_static_pieces(t: Tree, lod: int = 0) -> list[Piece]:
     """What a tree keeps all year: trunk and branches, or an evergreen's cones.
 
     An evergreen's trunk is an open tube (its top is inside the lowest cone, its
     foot on the ground); branches are square sticks whose foot lies inside the
     trunk. Bottoms on the ground are dropped later (:mod:`worlds.scene_build`).
+    ``lod`` > 0 gives the coarser stand-ins (:mod:`worlds.lod`): the same pieces in the
+    same order, a left-out one as an empty mesh.
     """
     out: list[Piece] = []
     if t.kind == "evergreen":
-        out.append(
-            (
-                "trunk",
-                VEGETATION,
-                place("tube6", (t.trunk_radius, t.trunk_radius, t.height * 0.35), 0.0, (t.x, t.y, 0.0)),
-            )
-        )
+        scale = (t.trunk_radius, t.trunk_radius, t.height * 0.35)
+        out.append(("trunk", VEGETATION, lod_place("tube6", scale, 0.0, (t.x, t.y, 0.0), lod)))
         z, r = t.height * 0.25, t.crown_radius
         for i, (hf, rf) in enumerate(((0.45, 1.0), (0.35, 0.75), (0.3, 0.5))):
             h = t.height * hf * 1.15
-            out.append(("conifer", VEGETATION, place("cone", (r * rf, r * rf, h), i * 0.5, (t.x, t.y, z))))
+            out.append(("conifer", VEGETATION, lod_place("cone", (r * rf, r * rf, h), i * 0.5, (t.x, t.y, z), lod)))
             z += t.height * hf * 0.75
         return out
     top = t.height - t.crown_radius
-    out.append(("trunk", VEGETATION, place("cylinder6", (t.trunk_radius, t.trunk_radius, top), 0.0, (t.x, t.y, 0.0))))
+    scale = (t.trunk_radius, t.trunk_radius, top)
+    out.append(("trunk", VEGETATION, lod_place("cylinder6", scale, 0.0, (t.x, t.y, 0.0), lod)))
     base = np.array([t.x, t.y, top * 0.65])
+    stick = substitute("stick4", lod)[0]
     for tip in _branch_tips(t):
-        out.append(("trunk", VEGETATION, segment_cylinder(base, tip, t.trunk_radius * 0.35, "stick4")))
+        mesh = EMPTY_MESH if stick is None else segment_cylinder(base, tip, t.trunk_radius * 0.35, stick)
+        out.append(("trunk", VEGETATION, mesh))
     return out
+
+
+def tree_lod_error(t: Tree, lod: int, material: str) -> float:
+    """Largest distance, metres, between the tree's ``material`` pieces at ``lod`` and at full detail.
+
+    ``material`` is ``"trunk"`` (trunk and branches), ``"conifer"`` or a crown material.
+    """
+    if lod == 0:
+        return 0.0
+    if material == "trunk":
+        if t.kind == "evergreen":
+            return substitute("tube6", lod)[2] * t.trunk_radius
+        return max(substitute("cylinder6", lod)[2], substitute("stick4", lod)[2] * 0.35) * t.trunk_radius
+    if material == "conifer":
+        return substitute("cone", lod)[2] * t.crown_radius
+    return substitute("blob", lod)[2] * float(crown_blobs(t)[:, 3].max())
 
 
 def pole_pieces(p: Pole) -> list[Piece]:

@@ -44,6 +44,18 @@ def _unit(kind: str) -> Mesh:
         t = v[f]
         up = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])[:, 2] > 0.5
         return v, np.ascontiguousarray(f[~up])
+    elif kind == "ico":  # icosahedron, circumradius 1 (20 faces): a coarse "blob"
+        m = trimesh.creation.icosahedron()
+        v = m.vertices
+    elif kind == "octa":  # octahedron, circumradius 1 (8 faces): a coarser "blob"
+        return _octahedron()
+    elif kind in ("cone6", "cone4"):  # coarse "cone"s: 6 or 4 sections
+        m = trimesh.creation.cone(radius=1.0, height=1.0, sections=int(kind[4:]))
+        v = m.vertices
+    elif kind == "cylinder4":  # square prism with both caps: a coarse "cylinder6"
+        return _prism(4, bottom=True, top=True)
+    elif kind == "tube4":  # square tube without caps: a coarse "tube6"
+        return _prism(4, bottom=False, top=False)
     elif kind == "blob":  # low-poly sphere (octahedron subdivided once): 32 faces instead of 80
         return _octasphere()
     elif kind == "tube6":  # "cylinder6" without its end caps (for ends that no camera can see)
@@ -69,6 +81,14 @@ def _prism(sections: int, bottom: bool, top: bool) -> Mesh:
     if top:
         faces.append(np.column_stack([np.full_like(fan, sections), sections + fan, sections + fan + 1]))
     return v.astype(np.float64), np.vstack(faces).astype(np.int64)
+
+
+def _octahedron() -> Mesh:
+    """Unit octahedron (6 V, 8 F), faces counter-clockwise from outside."""
+    ax = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=np.float64)
+    ring = ((0, 2), (2, 1), (1, 3), (3, 0))
+    faces = [(a, b, 4) for a, b in ring] + [(b, a, 5) for a, b in ring]
+    return ax, np.array(faces, dtype=np.int64)
 
 
 def _octasphere() -> Mesh:
@@ -99,8 +119,10 @@ def unit(kind: str) -> Mesh:
 
     Kinds: "box", "box_open_top", "cylinder" (8 sides), "cylinder6", "octagon", "cone", "sphere"
     (icosphere, 80 faces), "blob" (low-poly sphere, 32 faces), "tube6" (6-sided
-    tube without end caps) and "stick4" (square prism, top cap only). All but the
-    open "box_open_top", "tube6" and "stick4" are closed; all triangles face outwards.
+    tube without end caps) and "stick4" (square prism, top cap only); the coarse
+    stand-ins of :mod:`worlds.lod`: "ico", "octa" (for "blob"), "cone6", "cone4",
+    "cylinder4" and "tube4". All but the open "box_open_top", "tube6", "tube4" and
+    "stick4" are closed; all triangles face outwards.
     """
     return _unit(kind)
 

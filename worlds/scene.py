@@ -16,7 +16,22 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["MeshPart", "GroundMap", "Scene", "Track"]
+__all__ = ["MeshLod", "MeshPart", "GroundMap", "Scene", "Track"]
+
+
+@dataclass(frozen=True, eq=False)
+class MeshLod:
+    """A coarser mesh of a :class:`MeshPart` (one level of detail).
+
+    Attributes:
+        vertices: (V, 3) float32, world metres.
+        faces: (F, 3) int32, counter-clockwise seen from outside.
+        error_m: largest distance of its surface from the full-detail one, metres.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    error_m: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,6 +45,7 @@ class MeshPart:
         faces: (F, 3) int32 vertex indices, counter-clockwise seen from outside.
         rgba: (4,) float32 in 0..1, this session's appearance.
         texture: optional (h, w, 3) uint8 texture tiled over the part, or None.
+        lods: coarser meshes of the part, level 1, 2, ... (errors growing); empty for most parts.
     """
 
     name: str
@@ -38,6 +54,7 @@ class MeshPart:
     faces: np.ndarray
     rgba: np.ndarray
     texture: np.ndarray | None = None
+    lods: tuple[MeshLod, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)

@@ -12,6 +12,7 @@ any list of pieces (the stress occluders of :mod:`worlds.occluders` use it too).
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 
 import numpy as np
@@ -19,6 +20,7 @@ import numpy as np
 from worlds.appearance import light_dir, material_rgba, sky_rgb
 from worlds.classes import CLASS_NAMES
 from worlds.ground import ground_map
+from worlds.lod import LOD_LEVELS, group_lods
 from worlds.objects import (
     Piece,
     barrier_pieces,
@@ -26,6 +28,7 @@ from worlds.objects import (
     building_pieces,
     pole_pieces,
     sign_pieces,
+    tree_lod_error,
     tree_static_pieces,
 )
 from worlds.primitives import drop_ground_faces, merge
@@ -57,6 +60,21 @@ _Merged = dict[tuple[int, str, int, int], tuple[str, np.ndarray, np.ndarray]]
 _STATIC_CACHE: dict[tuple, _Merged] = {}
 
 
+def _key(mat: str, tid: int, mesh, tile: float) -> tuple[int, str, int, int]:
+    c = mesh[0][0]  # tile of the first vertex: cheap and deterministic
+    return (tid, mat, int(c[0] // tile), int(c[1] // tile))
+
+
+def _lods(merged: _Merged, full: list[Piece], coarse: list[list[tuple[Piece, float]]], tile: float) -> dict:
+    """Part name -> its :class:`~worlds.scene.MeshLod` levels, for the groups of ``full`` with stand-ins.
+
+    ``coarse[level - 1]`` holds (stand-in piece, error) for the first pieces of ``full``, in order.
+    """
+    keys = [(_key(m, t, mesh, tile), mesh) for m, t, mesh in full]
+    levels = [{i: (p[2], e) for i, (p, e) in enumerate(lv)} for lv in coarse]
+    return {merged[k][0]: lods for k, lods in group_lods(keys, levels).items()}
+
+
 def group_pieces(pieces: list[Piece], tile: float, prefix: str = "") -> _Merged:
     """Merge pieces per (trainId, material, tile), ground-facing bottoms dropped.
 
@@ -71,9 +89,7 @@ def group_pieces(pieces: list[Piece], tile: float, prefix: str = "") -> _Merged:
     """
     groups: dict[tuple[int, str, int, int], list] = {}
     for mat, tid, mesh in pieces:
-        c = mesh[0][0]  # tile of the first vertex: cheap and deterministic
-        key = (tid, mat, int(c[0] // tile), int(c[1] // tile))
-        groups.setdefault(key, []).append(mesh)
+        groups.setdefault(_key(mat, tid, mesh, tile), []).append(mesh)
     out: _Merged = {}
     for key in sorted(groups):
         tid, mat, i, j = key
@@ -87,12 +103,19 @@ def group_pieces(pieces: list[Piece], tile: float, prefix: str = "") -> _Merged:
     return out
 
 
-def _static_groups(world) -> _Merged:
+def _static_groups(world) -> tuple[_Merged, dict]:
     key = (world.seed, world.config, hash(world.layout))
     if key not in _STATIC_CACHE:
         if len(_STATIC_CACHE) > 4:
             _STATIC_CACHE.clear()
-        _STATIC_CACHE[key] = group_pieces(static_pieces(world), world.config.mesh_tile)
+        full, tile = static_pieces(world), world.config.mesh_tile
+        merged = group_pieces(full, tile)
+        # Trees come first in static_pieces: their stand-ins line up with its first pieces.
+        coarse = [
+            [(p, tree_lod_error(t, lv, p[0])) for t in world.layout.trees for p in tree_static_pieces(t, lv)]
+            for lv in range(1, LOD_LEVELS + 1)
+        ]
+        _STATIC_CACHE[key] = (merged, _lods(merged, full, coarse, tile))
     return _STATIC_CACHE[key]
 
 
@@ -105,6 +128,14 @@ def mesh_parts(pieces: list[Piece], tile: float, spec, prefix: str = "") -> list
     """One :class:`~worlds.scene.MeshPart` per (trainId, material, tile) of ``pieces``, coloured for
     session ``spec``, in key order (see :func:`group_pieces`)."""
     return _parts(group_pieces(pieces, tile, prefix), spec)
+
+
+def _crown_lods(world, spec, level: int) -> list[tuple[Piece, float]]:
+    """Stand-ins of the session's crown pieces at ``level``, with each tree's error, in piece order."""
+    from worlds.seasonal import tree_season_pieces
+
+    per_tree = tree_season_pieces(world, spec, lod=level, per_tree=True)
+    return [(p, tree_lod_error(t, level, p[0])) for t, ps in zip(world.layout.trees, per_tree, strict=True) for p in ps]
 
 
 def build_scene(world, session_name: str) -> Scene:
@@ -122,7 +153,13 @@ def build_scene(world, session_name: str) -> Scene:
     from worlds.seasonal import seasonal_pieces, tree_season_pieces
 
     spec = world.session(session_name)
-    pieces = tree_season_pieces(world, spec) + seasonal_pieces(world, spec) + dynamic_pieces(world, spec)
-    parts = _parts(_static_groups(world), spec) + mesh_parts(pieces, world.config.mesh_tile, spec)
+    crowns, tile = tree_season_pieces(world, spec), world.config.mesh_tile
+    pieces = crowns + seasonal_pieces(world, spec) + dynamic_pieces(world, spec)
+    static, lods = _static_groups(world)
+    merged = group_pieces(pieces, tile)
+    coarse = [_crown_lods(world, spec, lv) for lv in range(1, LOD_LEVELS + 1)]
+    lods = {**lods, **_lods(merged, pieces, coarse, tile)}
+    parts = _parts(static, spec) + _parts(merged, spec)
+    parts = [dataclasses.replace(p, lods=lods[p.name]) if p.name in lods else p for p in parts]
     parts.sort(key=lambda p: p.name)
     return Scene(tuple(parts), ground_map(world, spec), sky_rgb(spec), light_dir(spec))

@@ -36,13 +36,17 @@ def crown_keep(world, spec) -> list[np.ndarray]:
     return out
 
 
-def tree_season_pieces(world, spec) -> list[Piece]:
-    """The deciduous crowns of session ``spec`` (trunks, branches and evergreens are static)."""
-    out: list[Piece] = []
+def tree_season_pieces(world, spec, lod: int = 0, per_tree: bool = False) -> list:
+    """The deciduous crowns of session ``spec`` (trunks, branches and evergreens are static).
+
+    ``lod`` > 0: their coarser stand-ins (:mod:`worlds.lod`); ``per_tree``: one list of pieces per tree.
+    """
+    out: list = []
     rng = factor_rng(spec.season_seed, "leaf_colour")
     for t, keep in zip(world.layout.trees, crown_keep(world, spec), strict=True):
         mat = "crown_b" if rng.random() < 0.4 else "crown"
-        out += crown_pieces(t, keep, crown_material=mat)
+        ps = crown_pieces(t, keep, crown_material=mat, lod=lod)
+        out += [ps] if per_tree else ps
     return out
 
 
