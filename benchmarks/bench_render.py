@@ -1,21 +1,33 @@
-"""Rendering speed: label + RGB frames/s, the bare getCameraImage loop, writer overhead, 2 workers.
+"""Rendering speed and label fidelity: the writer with level of detail against bare getCameraImage.
 
 Usage::
 
-    .venv/bin/python benchmarks/bench_render.py [--preset campus] [--frames 30] [--workers-frames 96]
+    .venv/bin/python benchmarks/bench_render.py [--preset campus] [--frames 48] [--workers-frames 96]
+    .venv/bin/python benchmarks/bench_render.py --quick        # few frames, 616x808 only: for iterating
 
-Prints, for 616x808 and 308x404 on the preset's SU session (poses spread along the route):
+Prints, for 616x808 (and 308x404 unless ``--quick``) on the preset's SU session:
 
-* poses come in runs of 8 consecutive frames (1 m apart), as in a chunk;
-* ``bare``: a loop of bare ``getCameraImage`` calls on the scene (every part loaded, no culling);
-* ``render``: :meth:`SceneRenderer.render` (culling, ray-cast ground, compositing), no files;
-* ``writer``: render + PNG encoding + atomic writes of RGB and labels, as ``render_chunk`` does;
-* writer overhead = writer time / bare time - 1 (negative: faster than the bare loop);
+* poses come in blocks of 16 consecutive frames (1 m apart) spread along the route: the
+  stretches over which a chunk picks its levels of detail (:func:`render.chunks.lod_block`);
+* ``bare``: a loop of bare ``getCameraImage`` calls on the full-detail scene (every part loaded,
+  no culling, no level of detail): today's baseline;
+* ``render``: :meth:`SceneRenderer.render` with level of detail (culling, ray-cast ground,
+  compositing), no files;
+* ``writer``: that render + PNG encoding + atomic writes of RGB and labels, as ``render_chunk``
+  does (levels picked once per block, timed with it);
+* label fidelity of the level-of-detail frames against full-detail renders (``--lod off``) of
+  the same poses: the share of label pixels that differ, and the share of frames whose merged
+  S2G (``s3g.graph.build_scene_graph``) is identical (same node codes, edges and edge codes);
 * the speed-up of 2 worker processes over 1 on the same chunks (steady state: frames finished
   after every worker's first chunk, so the one-off scene load per worker is excluded);
-* where the time goes: bare frame time with only one class of parts visible.
+* where the time goes (not with ``--quick``): bare frame time with only one class visible.
 
-Timings are wall clock on a shared machine: other jobs make them noisy.
+It ends with one line::
+
+    RESULT writer_fps=<f> bare_fps=<f> ratio=<f> workers2_speedup=<f> pixel_diff_pct=<f> graph_identical_pct=<f>
+
+(616x808; ratio = writer / bare). Timings are wall clock on a shared machine: other jobs make
+them noisy, so compare ratios from one run, and mind the load average it prints.
 """
 
 from __future__ import annotations
@@ -36,8 +48,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import worlds  # noqa: E402
 from render import CameraSpec, SceneRenderer  # noqa: E402
-from render.chunks import ChunkTask, render_chunk, session_frames, write_frame  # noqa: E402
+from render.chunks import LOD_BLOCK_FRAMES, ChunkTask, lod_block, render_chunk, session_frames, write_frame  # noqa: E402
 from render.files import CAMERA_SUBDIR  # noqa: E402
+from s3g.graph import build_scene_graph  # noqa: E402
 
 
 def _world(preset: str):
@@ -56,30 +69,68 @@ def _time(fn, items) -> float:
     return (time.perf_counter() - t) / len(items)
 
 
-def bench_size(scene, poses, camera: CameraSpec, out: Path) -> None:
+def _same_graph(a: np.ndarray, b: np.ndarray) -> bool:
+    ga, gb = build_scene_graph(a), build_scene_graph(b)
+    return (
+        np.array_equal(ga.code, gb.code)
+        and np.array_equal(ga.edge_index, gb.edge_index)
+        and np.array_equal(ga.edge_attr, gb.edge_attr)
+    )
+
+
+def fidelity(scene, poses: dict[int, object], all_poses, camera: CameraSpec) -> tuple[float, float]:
+    """(% of label pixels that differ, % of frames with an identical merged S2G): level of detail
+    (levels per block, as the writer picks them) against full detail, same poses."""
+    with SceneRenderer(scene, camera) as full, SceneRenderer(scene, camera, lod=True) as r:
+        block, diff, same = None, 0, 0
+        for i, pose in poses.items():
+            if lod_block(i) != block:
+                block = lod_block(i)
+                r.select_lod(all_poses[block])
+            a = full.render(pose, want_depth=False).train_id
+            b = r.render(pose, want_depth=False).train_id
+            diff += int(np.count_nonzero(a != b))
+            same += _same_graph(a, b)
+    n = len(poses)
+    return 100.0 * diff / (n * camera.width * camera.height), 100.0 * same / n
+
+
+def bench_size(scene, poses: dict[int, object], all_poses, camera: CameraSpec, out: Path) -> dict[str, float]:
+    """Best-of-2 seconds per frame of the bare, render and writer loops (see the module docstring)."""
     for kind in ("images", "labels"):
         (out / kind / "SU" / CAMERA_SUBDIR).mkdir(parents=True, exist_ok=True)
-    with SceneRenderer(scene, camera, cull=False) as bare_r, SceneRenderer(scene, camera) as r:
-        items = list(enumerate(poses))
+    items = list(poses.items())
+    with SceneRenderer(scene, camera, cull=False) as bare_r, SceneRenderer(scene, camera, lod=True) as r:
+        state = {"block": None}
+
+        def levels(i: int) -> None:  # once per block of the route, as render_chunk does
+            if lod_block(i) != state["block"]:
+                state["block"] = lod_block(i)
+                r.select_lod(all_poses[state["block"]])
+
+        def render(it):
+            levels(it[0])
+            return r.render(it[1], want_depth=False)
+
+        def writer(it):
+            write_frame(out, "SU", 1_000_000 + it[0], render(it), False)
+
         # Interleave the three loops twice and keep the best of each: less noise from other jobs.
         best = {"bare": 1e9, "render": 1e9, "writer": 1e9}
         for _ in range(2):
             best["bare"] = min(best["bare"], _time(lambda it: bare_r.camera_image(it[1]), items))
-            best["render"] = min(best["render"], _time(lambda it: r.render(it[1], want_depth=False), items))
-            best["writer"] = min(
-                best["writer"],
-                _time(
-                    lambda it: write_frame(out, "SU", 1_000_000 + it[0], r.render(it[1], want_depth=False), False),
-                    items,
-                ),
-            )
+            state["block"] = None
+            best["render"] = min(best["render"], _time(render, items))
+            state["block"] = None
+            best["writer"] = min(best["writer"], _time(writer, items))
     w, h = camera.width, camera.height
     print(
         f"  {w}x{h}: bare getCameraImage {1 / best['bare']:6.1f} fps ({best['bare'] * 1e3:6.1f} ms) | "
         f"render {1 / best['render']:6.1f} fps ({best['render'] * 1e3:6.1f} ms) | "
         f"writer {1 / best['writer']:6.1f} fps ({best['writer'] * 1e3:6.1f} ms) | "
-        f"writer overhead {100 * (best['writer'] / best['bare'] - 1):+5.1f} % vs bare"
+        f"writer / bare {best['bare'] / best['writer']:4.2f}x"
     )
+    return best
 
 
 def class_breakdown(scene, poses, camera: CameraSpec) -> None:
@@ -110,7 +161,7 @@ def _warm_worker(task: ChunkTask, barrier) -> None:
     barrier.wait()
 
 
-def bench_workers(world, n_frames: int, camera: CameraSpec, tmp: Path) -> None:
+def bench_workers(world, n_frames: int, camera: CameraSpec, tmp: Path) -> float:
     """Wall time of the same chunks with 1 and 2 worker processes, after every worker has
     loaded the scene (its one-off cost, seconds on campus, is left out)."""
     frames = session_frames(world, "SU", 1.0, camera)
@@ -145,36 +196,58 @@ def bench_workers(world, n_frames: int, camera: CameraSpec, tmp: Path) -> None:
             pool.join()
         print(f"  {workers} worker(s): {rates[workers]:.1f} frames/s ({n} frames)")
     print(f"  speed-up with 2 workers: {rates[2] / rates[1]:.2f}x (machine has {os.cpu_count()} cores, shared)")
+    return rates[2] / rates[1]
 
 
 def main() -> None:
     sys.stdout.reconfigure(line_buffering=True)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--preset", default="campus")
-    ap.add_argument("--frames", type=int, default=30, help="poses per timing loop")
+    ap.add_argument("--frames", type=int, default=48, help="poses per timing loop (blocks of 16)")
     ap.add_argument("--workers-frames", type=int, default=96, help="frames for the worker speed-up")
+    ap.add_argument("--quick", action="store_true", help="16 frames, 616x808 only, no class breakdown")
     args = ap.parse_args()
+    if args.quick:
+        args.frames, args.workers_frames = 16, 24
     cv2.setNumThreads(1)
     world, preset = _world(args.preset)
     t = time.perf_counter()
     scene = worlds.build_scene(world, "SU")
+    coarse = sum(len(p.lods[-1].faces) if p.lods else len(p.faces) for p in scene.parts)
     print(
         f"preset {preset}, session SU: {len(scene.parts)} parts, {sum(len(p.faces) for p in scene.parts)} "
-        f"triangles, ground raster {scene.ground.train_id.shape} ({time.perf_counter() - t:.1f} s to build)"
+        f"triangles ({coarse} at the coarsest level), ground raster {scene.ground.train_id.shape} "
+        f"({time.perf_counter() - t:.1f} s to build); load average {os.getloadavg()[0]:.2f}"
     )
     full = CameraSpec()
     frames = session_frames(world, "SU", 1.0, full)
-    # Runs of 8 consecutive frames at spread-out places: what a chunk renders.
-    starts = np.linspace(0, len(frames.poses) - 9, max(1, args.frames // 8)).astype(int)
-    poses = [frames.poses[i + k] for i in starts for k in range(8)]
+    # Whole blocks of consecutive frames at spread-out places: what the chunks render.
+    blocks = max(1, args.frames // LOD_BLOCK_FRAMES)
+    n_blocks = len(frames.poses) // LOD_BLOCK_FRAMES
+    starts = np.linspace(0, n_blocks - 1, blocks).astype(int) * LOD_BLOCK_FRAMES
+    poses = {int(i + k): frames.poses[i + k] for i in starts for k in range(LOD_BLOCK_FRAMES)}
     with tempfile.TemporaryDirectory() as tmp:
-        print("label + RGB frames/s, one process:")
-        for cam in (full, CameraSpec(308, 404, full.focal_px / 2)):
-            bench_size(scene, poses, cam, Path(tmp) / f"{cam.width}")
-        print("where the bare frame time goes (616x808):")
-        class_breakdown(scene, poses[::4], full)
-        print("worker processes (616x808, writer incl. PNGs):")
-        bench_workers(world, args.workers_frames, full, Path(tmp))
+        print("label + RGB frames/s, one process (level of detail on; bare = full detail):")
+        best = bench_size(scene, poses, frames.poses, full, Path(tmp) / f"{full.width}")
+        if not args.quick:
+            half = CameraSpec(308, 404, full.focal_px / 2)
+            bench_size(scene, poses, session_frames(world, "SU", 1.0, half).poses, half, Path(tmp) / "308")
+        pixel_diff, graph_same = fidelity(scene, poses, frames.poses, full)
+        print(
+            f"label fidelity vs full detail (616x808, {len(poses)} frames): {pixel_diff:.3f} % of pixels differ, "
+            f"{graph_same:.1f} % of merged S2Gs identical"
+        )
+        if not args.quick:
+            print("where the bare frame time goes (616x808, full detail):")
+            class_breakdown(scene, list(poses.values())[::4], full)
+        print("worker processes (616x808, writer incl. PNGs, level of detail on):")
+        speedup = bench_workers(world, args.workers_frames, full, Path(tmp))
+    print(f"load average {os.getloadavg()[0]:.2f} (1 min)")
+    print(
+        f"RESULT writer_fps={1 / best['writer']:.2f} bare_fps={1 / best['bare']:.2f} "
+        f"ratio={best['bare'] / best['writer']:.3f} workers2_speedup={speedup:.3f} "
+        f"pixel_diff_pct={pixel_diff:.4f} graph_identical_pct={graph_same:.2f}"
+    )
 
 
 if __name__ == "__main__":

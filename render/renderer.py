@@ -33,6 +33,7 @@ import numpy as np
 from render.bullet import pb
 from render.camera import CameraPose, CameraSpec
 from render.ground import GroundCaster
+from render.lod import LOD_TOLERANCE_PX, SUBPIXEL_PX, back_facing, face_planes, facing_groups, lod_levels
 from render.meshes import shape_arrays, write_obj
 from worlds.scene import Scene
 
@@ -49,10 +50,6 @@ __all__ = [
 SKY_TRAIN_ID = 10
 # Lighting: specular off so that the ground's closed-form shading matches TinyRenderer's.
 AMBIENT, DIFFUSE, SPECULAR = 0.6, 0.4, 0.0
-#: Level of detail: a part's coarser mesh is drawn where its error spans at most this many pixels.
-LOD_TOLERANCE_PX = 1.0
-#: Level of detail: a part whose bounding sphere spans fewer pixels than this is not drawn.
-SUBPIXEL_PX = 1.0
 
 
 class RenderError(ValueError):
@@ -116,7 +113,9 @@ class SceneRenderer:
         lod: level of detail (TinyRenderer only): draw a part's coarser mesh (``MeshPart.lods``)
             where its error spans at most :data:`LOD_TOLERANCE_PX` pixels, and no mesh where the
             part spans fewer than :data:`SUBPIXEL_PX`; off draws every part at full detail.
-            Levels follow each frame's pose, or :meth:`select_lod`'s poses once it is called.
+            Also skips the back faces of closed parts (``MeshPart.closed``: buildings), which
+            changes no pixel. Levels follow each frame's pose, or :meth:`select_lod`'s poses once
+            it is called (:mod:`render.lod`).
 
     Raises:
         RenderError: ``egl`` asked for but the plugin is missing or fails to load.
@@ -138,7 +137,7 @@ class SceneRenderer:
         self.shadows = shadows
         self.cull = cull
         self.lod = lod and not egl  # EGL draws transparent shapes too: hiding saves nothing there
-        self._fixed_levels: np.ndarray | None = None
+        self._fixed_hidden: np.ndarray | None = None
         self._tmp = tempfile.TemporaryDirectory(prefix="s3g-render-")
         self._cid = pb.connect(pb.DIRECT)
         try:
@@ -191,22 +190,36 @@ class SceneRenderer:
             pb.changeVisualShape(uid, -1, textureUniqueId=self._texture_id(part.texture, textures), physicsClientId=cid)
         return uid, arr
 
+    def _variants(self, part) -> list[tuple[int, object, np.ndarray | None]]:
+        """(level, mesh part, face planes or None) of each body of ``part``: level 0 first."""
+        if not self.lod:
+            return [(0, part, None)]
+        full = [(0, part, None)]
+        if part.closed and len(part.faces):
+            full = [
+                (0, dataclasses.replace(part, faces=part.faces[g]), face_planes(part.vertices, part.faces[g]))
+                for g in facing_groups(part.vertices, part.faces)
+            ]
+        coarse = [
+            (k + 1, dataclasses.replace(part, vertices=m.vertices, faces=m.faces), None)
+            for k, m in enumerate(part.lods)
+        ]
+        return full + coarse
+
     def _load(self, scene: Scene) -> None:
         textures: dict[str, int] = {}
-        lut, centres, radii, self._bodies, self._rgba = [], [], [], [], []
+        lut, centres, radii, self._bodies, self._rgba, self._planes = [], [], [], [], [], []
         body_part, body_level, errors, p_centres, p_radii = [], [], [], [], []
         for k, part in enumerate(scene.parts):
             rgba = [float(c) for c in np.asarray(part.rgba, dtype=np.float64)]
-            levels = [part] + [
-                dataclasses.replace(part, vertices=m.vertices, faces=m.faces, lods=()) for m in part.lods if self.lod
-            ]
-            made = [self._body(k, level, mesh, rgba, textures) for level, mesh in enumerate(levels)]
-            if made[0] is None:  # nothing to draw at full detail (nor, then, coarser)
+            whole = shape_arrays(part)
+            if len(whole.indices) == 0:
                 continue
-            for level, m in enumerate(made):
-                if m is None:  # this level draws nothing of the part
+            for level, mesh, planes in self._variants(part):
+                made = self._body(k, level, mesh, rgba, textures)
+                if made is None:  # this level draws nothing of the part
                     continue
-                uid, arr = m
+                uid, arr = made
                 if uid != len(lut):
                     raise RenderError(f"pybullet gave body id {uid}, expected {len(lut)}")
                 lut.append(int(part.train_id))
@@ -214,11 +227,12 @@ class SceneRenderer:
                 radii.append(arr.radius)
                 self._bodies.append(uid)
                 self._rgba.append(rgba)
+                self._planes.append(planes)
                 body_part.append(len(errors))
                 body_level.append(level)
-            errors.append([0.0] + [m.error_m for m in part.lods][: len(levels) - 1])
-            p_centres.append(made[0][1].centre)
-            p_radii.append(made[0][1].radius)
+            errors.append([0.0] + [m.error_m for m in part.lods] if self.lod else [0.0])
+            p_centres.append(whole.centre)
+            p_radii.append(whole.radius)
         # Indexed by the segmentation value: body uid, and -1 (background) -> last entry.
         self._lut = np.array(lut + [SKY_TRAIN_ID], dtype=np.uint8)
         self._centres = np.array(centres, dtype=np.float64).reshape(-1, 3)
@@ -233,40 +247,41 @@ class SceneRenderer:
 
     # -- per frame -----------------------------------------------------------------
     def lod_levels(self, poses) -> np.ndarray:
-        """(P,) int level of detail of each loaded part for ``poses``: 0 full, -1 not drawn.
-
-        A part takes its coarsest level whose error spans at most :data:`LOD_TOLERANCE_PX`
-        pixels at the nearest point of its bounding sphere from any of the poses; a part whose
-        bounding sphere spans under :data:`SUBPIXEL_PX` pixels from every pose is not drawn.
-        All zeros when level of detail is off.
-        """
-        levels = np.zeros(len(self._part_radii), dtype=np.int64)
-        if not self.lod or not len(levels):
-            return levels
+        """(P,) int level of detail of each loaded part for ``poses``: 0 full, -1 not drawn
+        (:func:`render.lod.lod_levels`); all zeros when level of detail is off."""
+        if not self.lod:
+            return np.zeros(len(self._part_radii), dtype=np.int64)
         eyes = np.array([[p.x, p.y, p.height] for p in poses], dtype=np.float64).reshape(-1, 3)
-        dist = np.linalg.norm(self._part_centres[None, :, :] - eyes[:, None, :], axis=2).min(axis=0)
-        f = self.camera.focal_px
-        nearest = np.maximum(dist - self._part_radii, self.camera.near)
-        ok = self._errors * f <= LOD_TOLERANCE_PX * nearest[:, None]
-        levels = ok.shape[1] - 1 - np.argmax(ok[:, ::-1], axis=1)  # the last allowed level
-        levels[2 * self._part_radii * f < SUBPIXEL_PX * dist] = -1
-        return levels
+        return lod_levels(
+            self._part_centres, self._part_radii, self._errors, eyes, self.camera.focal_px, self.camera.near
+        )
+
+    def _lod_hidden(self, poses) -> np.ndarray:
+        """(B,) bool: bodies left out for ``poses`` by level of detail and back faces."""
+        hidden = self.lod_levels(poses)[self._body_part] != self._body_level
+        if self.lod:
+            eyes = np.array([[p.x, p.y, p.height] for p in poses], dtype=np.float64).reshape(-1, 3)
+            for i, planes in enumerate(self._planes):
+                if planes is not None and not hidden[i]:
+                    hidden[i] = back_facing(planes, eyes)
+        return hidden
 
     def select_lod(self, poses) -> None:
-        """Fix the parts' levels of detail for ``poses`` (e.g. a chunk's frames) until the next call.
+        """Fix the levels of detail (and back faces left out) for ``poses``, e.g. a block of the
+        route's frames, until the next call.
 
-        The levels then depend on the poses given here only, not on the frame rendered, so
-        every frame of a chunk is the same whichever frames of it a run renders.
+        What a frame draws then depends on these poses only, not on the frame rendered, so
+        every frame of a block is the same whichever of its frames a run renders.
         """
-        self._fixed_levels = self.lod_levels(poses)
+        self._fixed_hidden = self._lod_hidden(poses)
 
     def _apply_culling(self, pose: CameraPose) -> None:
         # Only TinyRenderer skips fully transparent shapes (they then cost nothing);
         # a shape moved out of view would still cost its vertex processing.
         if self.egl or not self._bodies or not (self.cull or self.lod):
             return
-        levels = self._fixed_levels if self._fixed_levels is not None else self.lod_levels([pose])
-        hidden = levels[self._body_part] != self._body_level
+        fixed = self._fixed_hidden
+        hidden = fixed.copy() if fixed is not None else self._lod_hidden([pose])
         if self.cull:
             cam = self.camera
             forward, right, down = pose.axes()

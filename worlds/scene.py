@@ -46,6 +46,8 @@ class MeshPart:
         rgba: (4,) float32 in 0..1, this session's appearance.
         texture: optional (h, w, 3) uint8 texture tiled over the part, or None.
         lods: coarser meshes of the part, level 1, 2, ... (errors growing); empty for most parts.
+        closed: its faces bound closed solids standing on the ground (buildings), so no
+            viewpoint above the ground sees a back face; a renderer may skip those.
     """
 
     name: str
@@ -55,6 +57,7 @@ class MeshPart:
     rgba: np.ndarray
     texture: np.ndarray | None = None
     lods: tuple[MeshLod, ...] = ()
+    closed: bool = False
 
 
 @dataclass(frozen=True, eq=False)

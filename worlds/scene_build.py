@@ -18,7 +18,7 @@ import hashlib
 import numpy as np
 
 from worlds.appearance import light_dir, material_rgba, sky_rgb
-from worlds.classes import CLASS_NAMES
+from worlds.classes import BUILDING, CLASS_NAMES
 from worlds.ground import ground_map
 from worlds.lod import LOD_LEVELS, group_lods
 from worlds.objects import (
@@ -161,5 +161,7 @@ def build_scene(world, session_name: str) -> Scene:
     lods = {**lods, **_lods(merged, pieces, coarse, tile)}
     parts = _parts(static, spec) + _parts(merged, spec)
     parts = [dataclasses.replace(p, lods=lods[p.name]) if p.name in lods else p for p in parts]
+    # Building solids are closed (worlds.extrude): a renderer may skip their back faces.
+    parts = [dataclasses.replace(p, closed=True) if p.train_id == BUILDING else p for p in parts]
     parts.sort(key=lambda p: p.name)
     return Scene(tuple(parts), ground_map(world, spec), sky_rgb(spec), light_dir(spec))

@@ -101,6 +101,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--depth", action="store_true", help="also write 16-bit depth PNGs in millimetres")
     p.add_argument("--egl", action="store_true", help="render with pybullet's EGL plugin (default TinyRenderer)")
+    p.add_argument(
+        "--lod",
+        choices=("on", "off"),
+        default="on",
+        help="level of detail: coarser trees far away, sub-pixel parts left out (default on); "
+        "off renders every part at full detail",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
         "--color-labels",
@@ -173,6 +180,7 @@ def run(args: argparse.Namespace) -> int:
             workers=args.workers,
             depth=args.depth,
             egl=args.egl,
+            lod=args.lod == "on",
             executor=executor,
             progress=not args.no_progress,
             **chunk,

@@ -73,6 +73,8 @@ class ExperimentConfig:
         world_preset: ``worlds`` preset (``tiny``, ``campus-small``, ``campus``).
         render_size: (width, height) of rendered frames, pixels. Graph thresholds scale with W*H.
         render_step_m: spacing of frames along the route, metres.
+        render_lod: level of detail in the renders (``s3g render --lod``); False renders every
+            part at full detail.
         workers: render worker processes; 0 means one per CPU core.
         train_session: the season the GCN is trained on (once).
         sessions: all sessions used; must contain ``train_session`` and every pair's seasons.
@@ -107,6 +109,7 @@ class ExperimentConfig:
     world_preset: str = "campus-small"
     render_size: tuple[int, int] = (308, 404)
     render_step_m: float = 1.0
+    render_lod: bool = True
     workers: int = 0
     train_session: str = "EX"
     sessions: tuple[str, ...] = ("EX", "WI", "SP", "SU", "AU")

@@ -55,7 +55,7 @@ def render_world(cfg: ExperimentConfig, pipe: Pipeline, executor=None):
     w, h = cfg.render_size
     # Keep the field of view of NCLT Cam5 at any size: the focal length scales with the width.
     camera = CameraSpec(width=w, height=h, focal_px=NCLT_CAM5_FOCAL_HALF * w / 616)
-    rkey = cfg.stage_key("render_size", "render_step_m", "sessions", extra=wkey)
+    rkey = cfg.stage_key("render_size", "render_step_m", "render_lod", "sessions", extra=wkey)
     pipe.header("render", f"{len(cfg.sessions)} sessions at {w}x{h}, every {cfg.render_step_m} m")
     workers = cfg.workers or os.cpu_count() or 1
 
@@ -67,6 +67,7 @@ def render_world(cfg: ExperimentConfig, pipe: Pipeline, executor=None):
             camera=camera,
             step=cfg.render_step_m,
             workers=workers,
+            lod=cfg.render_lod,
             progress=pipe.progress,
             executor=executor,
         )
