@@ -108,3 +108,15 @@ def test_bad_input_is_one_line_exit_2(world_json, tmp_path, capsys, case, match)
     assert rc == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("s3g render: error:") and match in lines[0], err
+
+
+def test_lod_flag_reaches_the_manifest(world_json, tmp_path, capsys):
+    base = ["render", "--world", str(world_json), "--sessions", "WI", "--size", "40x52", "--step", "6"]
+    base += ["--workers", "1", "--no-progress"]
+    for lod in ("on", "off"):
+        rc, _, err = _run(base + ["--out", str(tmp_path / lod), "--lod", lod], capsys)
+        assert rc == 0, err
+        assert json.loads((tmp_path / lod / "manifest.json").read_text())["render"]["lod"] == lod
+    with pytest.raises(SystemExit) as exc:
+        main(base + ["--out", str(tmp_path / "x"), "--lod", "maybe"])
+    assert exc.value.code == 2
