@@ -5,6 +5,7 @@ Example::
     s3g render --world W/world.json --sessions WI,SP,SU,AU,EX --out DATA --size 616x808 --depth
     s3g render --world W/world.json --out DATA --rig car-forward          # a second rig, same dataset
     s3g render --world W/world.json --out /shared/DATA --scheduler tcp://SCHEDULER:8786   # a Dask cluster
+    s3g render --world W/world.json --out FULL --lod off    # every part at full detail (default: level of detail)
 """
 
 from __future__ import annotations
