@@ -61,11 +61,16 @@ def _world(preset: str):
         return worlds.generate_world(worlds.WorldConfig.preset("campus-small"), seed=0), "campus-small"
 
 
+_CPU: dict[str, float] = {}  # CPU seconds per item of the last _time call
+
+
 def _time(fn, items) -> float:
+    """Wall seconds per item (the CPU seconds of this process go to ``_CPU["last"]``)."""
     fn(items[0])
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     for it in items:
         fn(it)
+    _CPU["last"] = (time.process_time() - c) / len(items)
     return (time.perf_counter() - t) / len(items)
 
 
@@ -117,18 +122,24 @@ def bench_size(scene, poses: dict[int, object], all_poses, camera: CameraSpec, o
 
         # Interleave the three loops twice and keep the best of each: less noise from other jobs.
         best = {"bare": 1e9, "render": 1e9, "writer": 1e9}
+        cpu = dict(best)
+        loops = {"bare": lambda it: bare_r.camera_image(it[1]), "render": render, "writer": writer}
         for _ in range(2):
-            best["bare"] = min(best["bare"], _time(lambda it: bare_r.camera_image(it[1]), items))
-            state["block"] = None
-            best["render"] = min(best["render"], _time(render, items))
-            state["block"] = None
-            best["writer"] = min(best["writer"], _time(writer, items))
+            for name, fn in loops.items():
+                state["block"] = None
+                best[name] = min(best[name], _time(fn, items))
+                cpu[name] = min(cpu[name], _CPU["last"])
     w, h = camera.width, camera.height
     print(
         f"  {w}x{h}: bare getCameraImage {1 / best['bare']:6.1f} fps ({best['bare'] * 1e3:6.1f} ms) | "
         f"render {1 / best['render']:6.1f} fps ({best['render'] * 1e3:6.1f} ms) | "
         f"writer {1 / best['writer']:6.1f} fps ({best['writer'] * 1e3:6.1f} ms) | "
         f"writer / bare {best['bare'] / best['writer']:4.2f}x"
+    )
+    # CPU time of this process: less sensitive to other jobs than wall clock (PNG writes and the OS aside).
+    print(
+        f"    CPU ms/frame: bare {cpu['bare'] * 1e3:.1f} | render {cpu['render'] * 1e3:.1f} | "
+        f"writer {cpu['writer'] * 1e3:.1f} | writer / bare {cpu['bare'] / cpu['writer']:4.2f}x"
     )
     return best
 
