@@ -19,7 +19,7 @@ from functools import cache
 
 import numpy as np
 
-from worlds.primitives import Mesh, drop_ground_faces, merge, unit
+from worlds.primitives import Mesh, drop_ground_faces, merge, place, unit
 from worlds.scene import MeshLod
 
 __all__ = ["LOD_LEVELS", "SUBSTITUTES", "substitute", "lod_place", "group_lods", "EMPTY_MESH"]
@@ -95,8 +95,6 @@ def substitute(kind: str, level: int) -> tuple[str | None, float, float]:
 
 def lod_place(kind: str, scale, yaw: float, at, level: int) -> Mesh:
     """:func:`worlds.primitives.place` of ``kind``'s stand-in at ``level`` (an empty mesh if left out)."""
-    from worlds.primitives import place
-
     coarse, k, _ = substitute(kind, level)
     if coarse is None:
         return EMPTY_MESH
