@@ -19,7 +19,22 @@ import numpy as np
 
 from worlds.errors import WorldError
 
-__all__ = ["MeshPart", "GroundMap", "Lighting", "Scene", "Track"]
+__all__ = ["MeshLod", "MeshPart", "GroundMap", "Lighting", "Scene", "Track"]
+
+
+@dataclass(frozen=True, eq=False)
+class MeshLod:
+    """A coarser mesh of a :class:`MeshPart` (one level of detail).
+
+    Attributes:
+        vertices: (V, 3) float32, world metres.
+        faces: (F, 3) int32, counter-clockwise seen from outside.
+        error_m: largest distance of its surface from the full-detail one, metres.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    error_m: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,6 +48,9 @@ class MeshPart:
         faces: (F, 3) int32 vertex indices, counter-clockwise seen from outside.
         rgba: (4,) float32 in 0..1, this session's appearance.
         texture: optional (h, w, 3) uint8 texture tiled over the part, or None.
+        lods: coarser meshes of the part, level 1, 2, ... (errors growing); empty for most parts.
+        closed: its faces bound closed solids standing on the ground (buildings), so no
+            viewpoint above the ground sees a back face; a renderer may skip those.
     """
 
     name: str
@@ -41,6 +59,8 @@ class MeshPart:
     faces: np.ndarray
     rgba: np.ndarray
     texture: np.ndarray | None = None
+    lods: tuple[MeshLod, ...] = ()
+    closed: bool = False
 
 
 @dataclass(frozen=True, eq=False)
