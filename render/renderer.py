@@ -20,6 +20,7 @@ Example:
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 import tempfile
@@ -32,10 +33,19 @@ import numpy as np
 from render.bullet import pb
 from render.camera import CameraPose, CameraSpec
 from render.ground import GroundCaster
+from render.lod import LOD_TOLERANCE_PX, SUBPIXEL_PX, back_facing, face_planes, facing_groups, lod_levels
 from render.meshes import shape_arrays, write_obj
 from worlds.scene import Scene
 
-__all__ = ["RenderedFrame", "SceneRenderer", "RenderError", "SKY_TRAIN_ID", "egl_available"]
+__all__ = [
+    "RenderedFrame",
+    "SceneRenderer",
+    "RenderError",
+    "SKY_TRAIN_ID",
+    "egl_available",
+    "LOD_TOLERANCE_PX",
+    "SUBPIXEL_PX",
+]
 
 SKY_TRAIN_ID = 10
 # Lighting: the scene's ambient/diffuse (these are the defaults of worlds.scene.Lighting);
@@ -101,6 +111,12 @@ class SceneRenderer:
         shadows: let pybullet cast shadows (off by default: faster, and the
             ray-cast ground carries none).
         cull: skip parts whose bounding sphere lies wholly outside the view frustum.
+        lod: level of detail (TinyRenderer only): draw a part's coarser mesh (``MeshPart.lods``)
+            where its error spans at most :data:`LOD_TOLERANCE_PX` pixels, and no mesh where the
+            part spans fewer than :data:`SUBPIXEL_PX`; off draws every part at full detail.
+            Also skips the back faces of closed parts (``MeshPart.closed``: buildings), which
+            changes no pixel. Levels follow each frame's pose, or :meth:`select_lod`'s poses once
+            it is called (:mod:`render.lod`).
 
     Raises:
         RenderError: ``egl`` asked for but the plugin is missing or fails to load, or the
@@ -119,6 +135,7 @@ class SceneRenderer:
         egl: bool = False,
         shadows: bool = False,
         cull: bool = True,
+        lod: bool = False,
     ) -> None:
         self.scene = scene
         self.camera = camera or CameraSpec()
@@ -128,6 +145,8 @@ class SceneRenderer:
         pano = scene.sky_texture
         if pano is not None and (np.ndim(pano) != 3 or np.shape(pano)[2] != 3 or min(np.shape(pano)[:2]) < 1):
             raise RenderError(f"scene.sky_texture: expected (Hs, Ws, 3) uint8, got shape {np.shape(pano)}")
+        self.lod = lod and not egl  # EGL draws transparent shapes too: hiding saves nothing there
+        self._fixed_hidden: np.ndarray | None = None
         self._tmp = tempfile.TemporaryDirectory(prefix="s3g-render-")
         self._cid = pb.connect(pb.DIRECT)
         try:
@@ -170,73 +189,145 @@ class SceneRenderer:
             cache[key] = pb.loadTexture(str(path), physicsClientId=self._cid)
         return cache[key]
 
+    def _body(self, k: int, level: int, part, rgba: list[float], textures: dict) -> tuple[int, object] | None:
+        arr = shape_arrays(part)
+        if len(arr.indices) == 0:
+            return None
+        cid = self._cid
+        if self.egl:
+            obj = Path(self._tmp.name) / f"part_{k:06d}.obj"
+            write_obj(arr, obj)
+            vs = pb.createVisualShape(pb.GEOM_MESH, fileName=str(obj), rgbaColor=rgba, physicsClientId=cid)
+        else:
+            vs = pb.createVisualShape(
+                pb.GEOM_MESH,
+                vertices=arr.vertices.tolist(),
+                indices=arr.indices.tolist(),
+                normals=arr.normals.tolist(),
+                uvs=arr.uvs.tolist(),
+                rgbaColor=rgba,
+                physicsClientId=cid,
+            )
+        uid = pb.createMultiBody(baseMass=0, baseVisualShapeIndex=vs, physicsClientId=cid)
+        # Coarser levels start hidden, so that a bare camera_image draws full detail only.
+        pb.changeVisualShape(uid, -1, rgbaColor=rgba if level == 0 else rgba[:3] + [0.0], physicsClientId=cid)
+        if part.texture is not None:
+            pb.changeVisualShape(uid, -1, textureUniqueId=self._texture_id(part.texture, textures), physicsClientId=cid)
+        return uid, arr
+
+    def _variants(self, part) -> list[tuple[int, object, np.ndarray | None]]:
+        """(level, mesh part, face planes or None) of each body of ``part``: level 0 first."""
+        if not self.lod:
+            return [(0, part, None)]
+        full = [(0, part, None)]
+        if part.closed and len(part.faces):
+            full = [
+                (0, dataclasses.replace(part, faces=part.faces[g]), face_planes(part.vertices, part.faces[g]))
+                for g in facing_groups(part.vertices, part.faces)
+            ]
+        coarse = [
+            (k + 1, dataclasses.replace(part, vertices=m.vertices, faces=m.faces), None)
+            for k, m in enumerate(part.lods)
+        ]
+        return full + coarse
+
     def _load(self, scene: Scene) -> None:
-        cid, textures = self._cid, {}
-        lut, centres, radii, self._bodies, self._rgba = [], [], [], [], []
+        textures: dict[str, int] = {}
+        lut, centres, radii, self._bodies, self._rgba, self._planes = [], [], [], [], [], []
+        body_part, body_level, errors, p_centres, p_radii = [], [], [], [], []
         for k, part in enumerate(scene.parts):
-            arr = shape_arrays(part)
-            if len(arr.indices) == 0:
-                continue
             rgba = [float(c) for c in np.asarray(part.rgba, dtype=np.float64)]
-            if self.egl:
-                obj = Path(self._tmp.name) / f"part_{k:06d}.obj"
-                write_obj(arr, obj)
-                vs = pb.createVisualShape(pb.GEOM_MESH, fileName=str(obj), rgbaColor=rgba, physicsClientId=cid)
-            else:
-                vs = pb.createVisualShape(
-                    pb.GEOM_MESH,
-                    vertices=arr.vertices.tolist(),
-                    indices=arr.indices.tolist(),
-                    normals=arr.normals.tolist(),
-                    uvs=arr.uvs.tolist(),
-                    rgbaColor=rgba,
-                    physicsClientId=cid,
-                )
-            uid = pb.createMultiBody(baseMass=0, baseVisualShapeIndex=vs, physicsClientId=cid)
-            pb.changeVisualShape(uid, -1, rgbaColor=rgba, physicsClientId=cid)
-            if part.texture is not None:
-                pb.changeVisualShape(
-                    uid, -1, textureUniqueId=self._texture_id(part.texture, textures), physicsClientId=cid
-                )
-            if uid != len(lut):
-                raise RenderError(f"pybullet gave body id {uid}, expected {len(lut)}")
-            lut.append(int(part.train_id))
-            centres.append(arr.centre)
-            radii.append(arr.radius)
-            self._bodies.append(uid)
-            self._rgba.append(rgba)
+            whole = shape_arrays(part)
+            if len(whole.indices) == 0:
+                continue
+            for level, mesh, planes in self._variants(part):
+                made = self._body(k, level, mesh, rgba, textures)
+                if made is None:  # this level draws nothing of the part
+                    continue
+                uid, arr = made
+                if uid != len(lut):
+                    raise RenderError(f"pybullet gave body id {uid}, expected {len(lut)}")
+                lut.append(int(part.train_id))
+                centres.append(arr.centre)
+                radii.append(arr.radius)
+                self._bodies.append(uid)
+                self._rgba.append(rgba)
+                self._planes.append(planes)
+                body_part.append(len(errors))
+                body_level.append(level)
+            errors.append([0.0] + [m.error_m for m in part.lods] if self.lod else [0.0])
+            p_centres.append(whole.centre)
+            p_radii.append(whole.radius)
         # Indexed by the segmentation value: body uid, and -1 (background) -> last entry.
         self._lut = np.array(lut + [SKY_TRAIN_ID], dtype=np.uint8)
         self._centres = np.array(centres, dtype=np.float64).reshape(-1, 3)
         self._radii = np.array(radii, dtype=np.float64)
-        self._hidden = np.zeros(len(self._bodies), dtype=bool)
+        self._body_part = np.array(body_part, dtype=np.int64)
+        self._body_level = np.array(body_level, dtype=np.int64)
+        self._hidden = self._body_level > 0
+        width = max((len(e) for e in errors), default=1)
+        self._errors = np.array([e + [np.inf] * (width - len(e)) for e in errors], dtype=np.float64).reshape(-1, width)
+        self._part_centres = np.array(p_centres, dtype=np.float64).reshape(-1, 3)
+        self._part_radii = np.array(p_radii, dtype=np.float64)
 
     # -- per frame -----------------------------------------------------------------
+    def lod_levels(self, poses) -> np.ndarray:
+        """(P,) int level of detail of each loaded part for ``poses``: 0 full, -1 not drawn
+        (:func:`render.lod.lod_levels`); all zeros when level of detail is off."""
+        if not self.lod:
+            return np.zeros(len(self._part_radii), dtype=np.int64)
+        eyes = np.array([[p.x, p.y, p.height] for p in poses], dtype=np.float64).reshape(-1, 3)
+        return lod_levels(
+            self._part_centres, self._part_radii, self._errors, eyes, self.camera.focal_px, self.camera.near
+        )
+
+    def _lod_hidden(self, poses) -> np.ndarray:
+        """(B,) bool: bodies left out for ``poses`` by level of detail and back faces."""
+        hidden = self.lod_levels(poses)[self._body_part] != self._body_level
+        if self.lod:
+            eyes = np.array([[p.x, p.y, p.height] for p in poses], dtype=np.float64).reshape(-1, 3)
+            for i, planes in enumerate(self._planes):
+                if planes is not None and not hidden[i]:
+                    hidden[i] = back_facing(planes, eyes)
+        return hidden
+
+    def select_lod(self, poses) -> None:
+        """Fix the levels of detail (and back faces left out) for ``poses``, e.g. a block of the
+        route's frames, until the next call.
+
+        What a frame draws then depends on these poses only, not on the frame rendered, so
+        every frame of a block is the same whichever of its frames a run renders.
+        """
+        self._fixed_hidden = self._lod_hidden(poses)
+
     def _apply_culling(self, pose: CameraPose) -> None:
         # Only TinyRenderer skips fully transparent shapes (they then cost nothing);
         # a shape moved out of view would still cost its vertex processing.
-        if not self.cull or self.egl or not self._bodies:
+        if self.egl or not self._bodies or not (self.cull or self.lod):
             return
-        cam = self.camera
-        forward, right, down = pose.axes()
-        rel = self._centres - np.array([pose.x, pose.y, pose.height])
-        z, x, y = rel @ forward, rel @ right, rel @ down
-        r = self._radii
-        # Side planes through the eye, |x| <= z * hx etc. (a pixel of margin), as signed distances.
-        hx, hy = (cam.width / 2 + 1) / cam.focal_px, (cam.height / 2 + 1) / cam.focal_px
-        nx, ny = 1 / math.hypot(1, hx), 1 / math.hypot(1, hy)
-        outside = (
-            (z + r < cam.near)
-            | (z - r > cam.far)
-            | ((x - hx * z) * nx > r)
-            | ((-x - hx * z) * nx > r)
-            | ((y - hy * z) * ny > r)
-            | ((-y - hy * z) * ny > r)
-        )
-        for i in np.flatnonzero(outside != self._hidden):
-            rgba = self._rgba[i][:3] + [0.0] if outside[i] else self._rgba[i]
+        fixed = self._fixed_hidden
+        hidden = fixed.copy() if fixed is not None else self._lod_hidden([pose])
+        if self.cull:
+            cam = self.camera
+            forward, right, down = pose.axes()
+            rel = self._centres - np.array([pose.x, pose.y, pose.height])
+            z, x, y = rel @ forward, rel @ right, rel @ down
+            r = self._radii
+            # Side planes through the eye, |x| <= z * hx etc. (a pixel of margin), as signed distances.
+            hx, hy = (cam.width / 2 + 1) / cam.focal_px, (cam.height / 2 + 1) / cam.focal_px
+            nx, ny = 1 / math.hypot(1, hx), 1 / math.hypot(1, hy)
+            hidden |= (
+                (z + r < cam.near)
+                | (z - r > cam.far)
+                | ((x - hx * z) * nx > r)
+                | ((-x - hx * z) * nx > r)
+                | ((y - hy * z) * ny > r)
+                | ((-y - hy * z) * ny > r)
+            )
+        for i in np.flatnonzero(hidden != self._hidden):
+            rgba = self._rgba[i][:3] + [0.0] if hidden[i] else self._rgba[i]
             pb.changeVisualShape(self._bodies[i], -1, rgbaColor=rgba, physicsClientId=self._cid)
-        self._hidden = outside
+        self._hidden = hidden
 
     def camera_image(self, pose: CameraPose, *, flags: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The raw ``getCameraImage`` call: (rgba (H,W,4) uint8, zbuf (H,W) float32, seg (H,W) int32)."""

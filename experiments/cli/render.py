@@ -5,6 +5,7 @@ Example::
     s3g render --world W/world.json --sessions WI,SP,SU,AU,EX --out DATA --size 616x808 --depth
     s3g render --world W/world.json --out DATA --rig car-forward          # a second rig, same dataset
     s3g render --world W/world.json --out /shared/DATA --scheduler tcp://SCHEDULER:8786   # a Dask cluster
+    s3g render --world W/world.json --out FULL --lod off    # every part at full detail (default: level of detail)
 """
 
 from __future__ import annotations
@@ -101,6 +102,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--depth", action="store_true", help="also write 16-bit depth PNGs in millimetres")
     p.add_argument("--egl", action="store_true", help="render with pybullet's EGL plugin (default TinyRenderer)")
+    p.add_argument(
+        "--lod",
+        choices=("on", "off"),
+        default="on",
+        help="level of detail: coarser trees far away, sub-pixel parts left out (default on); "
+        "off renders every part at full detail",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
         "--color-labels",
@@ -173,6 +181,7 @@ def run(args: argparse.Namespace) -> int:
             workers=args.workers,
             depth=args.depth,
             egl=args.egl,
+            lod=args.lod == "on",
             executor=executor,
             progress=not args.no_progress,
             **chunk,
