@@ -33,7 +33,7 @@ import numpy as np
 from common.files import atomic_write_text
 from common.progress import progress_bar as tqdm  # the one bar helper: sparse off a terminal, --quiet
 from render.camera import CameraPose, CameraSpec
-from render.chunks import write_frame
+from render.chunks import lod_block, write_frame
 from render.files import CAMERA_SUBDIR
 from render.nclt import groundtruth_csv, world_to_ned
 from render.png import read_png
@@ -170,6 +170,8 @@ def render_session(
     clean_labels: str | Path | None = None,
     follow: Scene | None = None,
     progress: bool = True,
+    lod_poses: Sequence[CameraPose] | None = None,
+    lod: bool = False,
 ) -> np.ndarray | None:
     """Render one session from explicit poses into ``root`` (NCLT layout), optionally measuring occlusion.
 
@@ -192,6 +194,11 @@ def render_session(
             camera's ground frame: x forward along the heading, y left, z up from the ground. Each
             frame renders them from the camera's height and pitch and composites them by depth.
         progress: tqdm bar on stderr.
+        lod_poses: the whole route whose first ``len(poses)`` frames ``poses`` are (default
+            ``poses``): each frame's levels of detail come from its block of this route
+            (:func:`render.chunks.lod_block`), as the dataset writer picks them, so that a capped
+            render of a session draws the same labels as the session's full render.
+        lod: level of detail (:class:`render.renderer.SceneRenderer`); match the dataset's renders.
 
     Returns:
         (N,) float64 occlusion ratios when measured, else None.
@@ -220,9 +227,20 @@ def render_session(
     static_clean = clean_scene is not None and len(clean_scene.parts) == len(scene.parts)
     clean_r: SceneRenderer | None = None  # built on first need: loading a campus takes seconds
     follow_r = SceneRenderer(follow, camera) if follow is not None else None
-    with SceneRenderer(scene, camera) as full_r:
+    route = list(poses) if lod_poses is None else list(lod_poses)
+    if len(route) < len(poses):
+        raise OcclusionError(
+            f"session {session}: lod_poses has {len(route)} poses, fewer than the {len(poses)} rendered"
+        )
+    block = None
+    with SceneRenderer(scene, camera, lod=lod) as full_r:
         try:
-            for pose, t in zip(poses, utimes, strict=True):
+            for k, (pose, t) in enumerate(zip(poses, utimes, strict=True)):
+                if lod_block(k) != block:
+                    block = lod_block(k)
+                    full_r.select_lod(route[block])
+                    if clean_r is not None:
+                        clean_r.select_lod(route[block])
                 static = full_r.render(pose, want_depth=follow_r is not None)
                 frame = static
                 if follow_r is not None:
@@ -235,7 +253,9 @@ def render_session(
                     elif cached is not None and cached.is_file():
                         clean = read_png(cached)
                     else:
-                        clean_r = clean_r or SceneRenderer(clean_scene, camera)
+                        if clean_r is None:
+                            clean_r = SceneRenderer(clean_scene, camera, lod=lod)
+                            clean_r.select_lod(route[block])
                         clean = clean_r.render(pose, want_depth=False).train_id
                     a, b = occlusion_counts(clean, frame.train_id)
                     n_lm.append(a)

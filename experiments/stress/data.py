@@ -52,8 +52,8 @@ ORIGINS = {"occlusion": "occluders 0 (own objects removed)", "drift": "drift 0 (
 
 
 def _render_job(args: tuple) -> tuple[str, dict]:
-    root, world_path, variant, camera, step, max_frames = args
-    return variant.name, render_variant(root, world_path, variant, camera, step, max_frames)
+    root, world_path, variant, camera, step, max_frames, lod = args
+    return variant.name, render_variant(root, world_path, variant, camera, step, max_frames, lod=lod)
 
 
 def _segnoise_job(args: tuple) -> tuple[str, int, int]:
@@ -148,6 +148,7 @@ class StressData:
                 "camera": cam,
                 "step": self.step,
                 "max_frames": self.max_frames,
+                "lod": self.base.render_lod,
                 "seed": self.base.seed,
                 "world": self.base.world_preset,
             },
@@ -174,6 +175,7 @@ class StressData:
                 self.camera,
                 self.step,
                 self.max_frames if capped is None or v.name in capped else 0,
+                self.base.render_lod,
             )
             for v in todo
         ]

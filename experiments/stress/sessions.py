@@ -172,8 +172,13 @@ def render_variant(
     step: float,
     max_frames: int = 0,
     progress: bool = False,
+    lod: bool = True,
 ) -> dict:
-    """Render variant ``v`` into ``root`` and log its per-frame measure; returns a summary dict."""
+    """Render variant ``v`` into ``root`` and log its per-frame measure; returns a summary dict.
+
+    ``lod`` must match the session renders of ``root`` (``ExperimentConfig.render_lod``), so that a
+    variant that changes no geometry draws their labels byte for byte.
+    """
     from render.chunks import load_world
 
     world = load_world(Path(root) / v.world if v.world is not None else Path(world_path))
@@ -198,6 +203,8 @@ def render_variant(
             clean_labels=v.clean_labels,
             follow=follow,
             progress=progress,
+            lod_poses=fr.poses,
+            lod=lod,
         )
         return {"frames": len(poses), "occlusion_mean": float(np.mean(ratio)) if len(ratio) else 0.0}
     if (v.world is not None or v.appearance_shift is not None) and v.occluders is None and v.drift is None:
@@ -205,7 +212,8 @@ def render_variant(
         w2 = worlds.with_session(world, world.session(v.base).replace(name=v.name, **look))
         fr = session_frames(w2, v.name, step, camera)
         poses, ut = list(fr.poses[:n_cap]), fr.utimes[:n_cap]
-        render_session(root, v.name, worlds.build_scene(w2, v.name), poses, ut, camera, progress=progress)
+        scene = worlds.build_scene(w2, v.name)
+        render_session(root, v.name, scene, poses, ut, camera, progress=progress, lod_poses=fr.poses, lod=lod)
         return {"frames": len(poses)}
     if v.drift is None or v.map_session is None:
         raise ValueError(f"stress variant {v.name}: needs occluders, or a drift and a map session")
@@ -215,9 +223,10 @@ def render_variant(
     w2 = worlds.with_session(world, spec)
     scene = worlds.build_scene(w2, v.name)
     map_fr = session_frames(world, v.map_session, step, camera)
-    poses = drifted_poses(list(map_fr.poses[:n_cap]), d)
+    route = drifted_poses(list(map_fr.poses), d)
+    poses = route[: len(map_fr.poses[:n_cap])]
     ut = session_frames(w2, v.name, step, camera).utimes[: len(poses)]
-    render_session(root, v.name, scene, poses, ut, camera, progress=progress)
+    render_session(root, v.name, scene, poses, ut, camera, progress=progress, lod_poses=route, lod=lod)
     drift = pose_drift(_pose_rows(list(map_fr.poses[: len(poses)])), _pose_rows(poses))
     rows = ["utime,lateral_m,heading_deg,height_m,pitch_deg"]
     rows += [
