@@ -35,6 +35,7 @@ from render.camera import CameraPose, CameraSpec
 from render.ground import GroundCaster
 from render.lod import LOD_TOLERANCE_PX, SUBPIXEL_PX, back_facing, face_planes, facing_groups, lod_levels
 from render.meshes import shape_arrays, write_obj
+from render.sky import SKY_TRAIN_ID, Sky
 from worlds.scene import Scene
 
 __all__ = [
@@ -47,7 +48,6 @@ __all__ = [
     "SUBPIXEL_PX",
 ]
 
-SKY_TRAIN_ID = 10
 # Lighting: the scene's ambient/diffuse (these are the defaults of worlds.scene.Lighting);
 # specular off so that the ground's closed-form shading matches TinyRenderer's.
 AMBIENT, DIFFUSE, SPECULAR = 0.6, 0.4, 0.0
@@ -142,9 +142,14 @@ class SceneRenderer:
         self.egl = egl
         self.shadows = shadows
         self.cull = cull
-        pano = scene.sky_texture
-        if pano is not None and (np.ndim(pano) != 3 or np.shape(pano)[2] != 3 or min(np.shape(pano)[:2]) < 1):
-            raise RenderError(f"scene.sky_texture: expected (Hs, Ws, 3) uint8, got shape {np.shape(pano)}")
+        lit = scene.lighting
+        # The tone curve (exposure, white balance): one LUT over pybullet's RGBA (it replaces the copy
+        # that compositing needs anyway); the ground raster and the sky take it once, here.
+        tone = None if lit.identity_tone else lit.tone_lut()
+        try:
+            self._sky = Sky(self.camera, scene.sky_rgb, scene.sky_texture, tone)
+        except ValueError as e:
+            raise RenderError(str(e)) from None
         self.lod = lod and not egl  # EGL draws transparent shapes too: hiding saves nothing there
         self._fixed_hidden: np.ndarray | None = None
         self._tmp = tempfile.TemporaryDirectory(prefix="s3g-render-")
@@ -159,24 +164,9 @@ class SceneRenderer:
             self.close()
             raise
         self._proj = self.camera.projection_matrix(tiny_renderer=not egl)
-        lit = scene.lighting
         self._ambient, self._diffuse = float(lit.ambient), float(lit.diffuse)
-        # The tone curve (exposure, white balance): one LUT over pybullet's RGBA (it replaces the copy
-        # that compositing needs anyway); the ground raster and the sky take it once, here.
-        tone = None if lit.identity_tone else lit.tone_lut()
         self._tone = None if tone is None else np.ascontiguousarray(np.hstack([tone, tone[:, :1]])[None])
         self._ground = GroundCaster(self.camera, scene.ground, scene.light_dir, self._ambient, self._diffuse, tone=tone)
-        self._sky = np.asarray(scene.sky_rgb, dtype=np.uint8)
-        if tone is not None:
-            self._sky = tone[self._sky, np.arange(3)]
-        self._pano = None
-        if scene.sky_texture is not None:
-            pano = np.asarray(scene.sky_texture, dtype=np.uint8)
-            pano = tone[pano, np.arange(3)] if tone is not None else pano
-            tid = np.full(pano.shape[:2] + (1,), SKY_TRAIN_ID, np.uint8)
-            self._pano = np.ascontiguousarray(np.concatenate([pano, tid], axis=2)).view(np.uint32)[..., 0]
-            a, b = self.camera.ray_slopes()
-            self._sky_az, self._sky_el = np.arctan(a), np.arctan(b)
         self._light = [float(v) for v in np.asarray(scene.light_dir, dtype=np.float64)]
 
     # -- scene loading -------------------------------------------------------------
@@ -368,15 +358,7 @@ class SceneRenderer:
         px = packed.view(np.uint32).reshape(cam.height, cam.width)
         band = self._ground.cast(pose)
         r0 = band.row0
-        if self._pano is None:
-            sky = np.array([[*self._sky, SKY_TRAIN_ID]], np.uint8).view(np.uint32)[0, 0]
-        else:  # the panorama row of each image row's elevation, the column of each image column's azimuth
-            hs, ws = self._pano.shape
-            el = (pose.pitch - self._sky_el[:r0]) * (2 * hs / math.pi)
-            az = (pose.heading - self._sky_az) * (ws / (2 * math.pi))
-            rows = np.clip(el, 0, hs - 1).astype(np.intp)
-            sky = np.take(np.take(self._pano, np.floor(az).astype(np.intp) % ws, axis=1), rows, axis=0)
-        np.copyto(px[:r0], sky, where=bg[:r0])
+        np.copyto(px[:r0], self._sky.pixels(pose, r0), where=bg[:r0])
         mask = None
         if r0 < cam.height:
             # Ground hides what lies behind it (parts below z = 0), compared in z-buffer

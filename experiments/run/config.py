@@ -39,6 +39,7 @@ from typing import Any
 from experiments.run.config_types import ConfigError
 from experiments.run.config_types import coerce_value as _coerce
 from experiments.run.label_spec import parse_labels
+from experiments.run.presets import PRESETS
 from s3g.env import EnvConfig
 from s3g.gcn import GCNConfig
 from s3g.particle_filter import FilterConfig
@@ -336,38 +337,6 @@ def _validate(c: ExperimentConfig) -> None:
             raise bad("robots", f"unknown rig {unknown[0]!r}; known: {', '.join(RIGS)}" if unknown else "repeats a rig")
     if c.nnql.step_state == "index" and c.nnql.horizon != c.env.horizon:
         raise bad("nnql.horizon", f"must equal env.horizon = {c.env.horizon} with nnql.step_state = 'index'")
-
-
-#: Field overrides of each preset over the dataclass defaults (sections as nested dicts).
-PRESETS: dict[str, dict[str, Any]] = {
-    "quick": {
-        "world_preset": "tiny",
-        "render_size": (64, 80),
-        "grid": (4, 4),
-        "train": {"epochs": 10, "patience": 5},
-        "gcn": {"hidden_channels": 32},
-        "episodes_per_pair": 20,
-        "env": {"horizon": 5, "num_actions": 5},
-        "fixed_step_m": 3,
-        "filter": {"num_particles": 300},
-        "nnql_episodes": 30,
-        "planning_episodes": 20,
-        "planning_train_episodes": 40,
-        "planning_seeds": (0,),
-        "planning_curve": (20, 40),
-        "bootstrap": 200,
-        "speed_frames": 20,
-        "segment": {"epochs": 8},
-        "segment_frames": 0,
-    },
-    "campus-small": {},
-    "campus": {
-        "world_preset": "campus",
-        "render_size": (616, 808),
-        "episodes_per_pair": 200,
-        "nnql_episodes": 300,
-    },
-}
 
 
 def load_config(path: str | Path, *, base: ExperimentConfig | None = None) -> ExperimentConfig:
