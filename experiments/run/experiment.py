@@ -166,8 +166,8 @@ class Experiment:
             if sp[1] not in {t[1] for t in todo}:
                 self.pipe.stage("models", sp[1], _cached_only)  # a cache hit: recorded, nothing built
         work = sum(len(sp[2][0]) for sp in todo) * cfg.train.epochs
+        t, before = time.perf_counter(), self.pipe.timings.get("models", 0.0)
         results = parallel_map(_gcn_job, [sp[2] for sp in todo], self.workers(work))
-        t = time.perf_counter()
         for ((feature, merge, edges), key, _), files in self.pipe.bar(
             zip(todo, results, strict=True), "GCN models", total=len(todo), unit="model"
         ):
@@ -177,7 +177,8 @@ class Experiment:
                 lambda out, files=files: _write_files(out, files),
                 meta={"feature": feature, "merge": merge, "edges": edges},
             )
-        self.pipe.add_time("models", time.perf_counter() - t - self.pipe.timings.get("models", 0.0))
+        # Worker time (parallel_map) plus the writes, less what stage() already counted in this window.
+        self.pipe.add_time("models", time.perf_counter() - t - (self.pipe.timings.get("models", 0.0) - before))
         for (feature, merge, edges), key, job in specs:
             clf, _, info = load_model(self.pipe.entry("models", key))
             self.models[(feature, merge, edges)] = clf
@@ -290,8 +291,8 @@ class Experiment:
             if sp[1] not in {t[1] for t in todo}:
                 self.pipe.stage("planners", sp[1], _cached_only)  # a cache hit: recorded, nothing built
         work = len(todo) * cfg.nnql_episodes * cfg.env.horizon
+        t, before = time.perf_counter(), self.pipe.timings.get("planners", 0.0)
         results = parallel_map(_nnql_job, [sp[2] for sp in todo], self.workers(work))
-        t = time.perf_counter()
         for (job, key, _), blob in self.pipe.bar(
             zip(todo, results, strict=True), "NNQL planners", total=len(todo), unit="planner"
         ):
@@ -301,7 +302,8 @@ class Experiment:
                 lambda out, blob=blob: atomic_write_bytes(out / "nnql.npz", blob),
                 meta=dict(zip(("method", "feature", "merge", "map"), job, strict=True)),
             )
-        self.pipe.add_time("planners", time.perf_counter() - t - self.pipe.timings.get("planners", 0.0))
+        # Worker time (parallel_map) plus the writes, less what stage() already counted in this window.
+        self.pipe.add_time("planners", time.perf_counter() - t - (self.pipe.timings.get("planners", 0.0) - before))
         for job, key, _ in specs:
             self.planners[job] = NNQL.load(self.pipe.entry("planners", key) / "nnql.npz")
             self.planner_keys[job] = key

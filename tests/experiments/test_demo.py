@@ -87,6 +87,9 @@ def test_second_run_reuses_every_stage_and_gives_same_bytes(quick_run):
     assert (quick_run / "results.json").read_bytes() == before
     hits = {h.split("/")[0] for h in json.loads((quick_run / "timings.json").read_text())["cache_hits"]}
     assert {"world", "render", "models", "scores", "planners", "episodes", "planning"} <= hits
+    # Stage times add up wall time; none may come out negative, even for stages that ran twice.
+    stages = json.loads((quick_run / "timings.json").read_text())["stages_s"]
+    assert stages and all(v >= 0 for v in stages.values()), stages
 
 
 def test_changed_nnql_k_retrains_planners_but_reuses_gcns(quick_run, tmp_path):
