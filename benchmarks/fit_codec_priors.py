@@ -1,4 +1,4 @@
-"""Fit the version-2 codec's prior count tables and write ``s3g/codec_priors.py``.
+"""Fit the version-4 codec's prior count tables and write ``s3g/codec_priors_v4.py``.
 
 Fitting data: merged S2Gs (``build_scene_graph(labels, merge=True)``) of every
 rendered frame of ``campus-small`` worlds with seeds ``FIT_SEEDS`` (never used
@@ -30,7 +30,7 @@ STREET_SEED = 4242
 STREET_IMAGES = 300
 SIZE = "404x308"
 STEP = "10"
-OUT = Path(__file__).resolve().parents[1] / "s3g" / "codec_priors.py"
+OUT = Path(__file__).resolve().parents[1] / "s3g" / "codec_priors_v4.py"
 
 
 def render_world(seed: int, work: Path) -> Path:
@@ -70,7 +70,7 @@ def street_graphs(n: int = STREET_IMAGES) -> list:
 
 def fit(graphs: list) -> dict[str, np.ndarray]:
     """Raw count tables of the codec's events over ``graphs``."""
-    from s3g import codec_context
+    from s3g import codec_context_v4 as codec_context
     from s3g.codec import GraphDescriptor, _is_strict
 
     rec = codec_context.Recorder()
@@ -92,13 +92,15 @@ def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT)
                 line = "  "
             line += w + " "
         body.append(line.rstrip())
-    text = f'''"""Fitted count tables of the version-2 codec (generated: do not edit).
+    text = f'''"""Fitted count tables of the version-4 codec (generated: do not edit).
 
 Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of {n_graphs} frames: renders of
 campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {STEP} m, {SIZE}) and
 {STREET_IMAGES} procedural street scenes (``bench_graph.street_labels``, seed {STREET_SEED}).
-Each table is flat, C order, shaped ``s3g.codec_context.TABLES[name]`` (context..., symbol).
-Changing any number changes the byte format of codec version 2.
+Each table is flat, C order, shaped ``s3g.codec_context_v4.TABLES[name]`` (context..., symbol).
+Changing any number changes the byte format of codec version 4. The evaluation data of
+``benchmarks/bench_graph.py`` (world seed ``HELD_OUT_SEED``, the real Cityscapes frame, street seed 0)
+is not among them.
 """
 
 __all__ = ["COUNTS"]

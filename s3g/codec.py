@@ -41,23 +41,27 @@ from __future__ import annotations
 
 import struct
 import zlib
+from collections import defaultdict
 from dataclasses import dataclass
 
 import numpy as np
 
-from s3g import arith, codec_context
-from s3g.codec_models import MAX_NODES, Models, edge_bit_context, implied_edge_bits, topo_context
+from s3g import arith, codec_context, codec_context_v4, codec_models
+from s3g.codec_models import MAX_NODES, implied_edge_bits
 from s3g.errors import CodecError
 from s3g.graph import SceneGraph
 
-__all__ = ["GraphDescriptor", "BitCosts", "encode", "decode", "bit_costs", "MAX_NODES", "NODES_ONLY"]
+__all__ = ["GraphDescriptor", "BitCosts", "encode", "decode", "bit_costs", "part_bits", "MAX_NODES", "NODES_ONLY"]
 
 MAGIC = 0xB3
-#: Container version written by :func:`encode`; 1 (the hand-set coder) stays decodable.
-VERSION = 2
-VERSIONS = (1, 2)
-#: Container version of a nodes-only descriptor (version 2's node models, no topology or edges coded).
-NODES_ONLY = 3
+#: Container version written by :func:`encode`; 1 (hand-set) and 2 (first fitted coder) stay decodable.
+VERSION = 4
+VERSIONS = (1, 2, 4)
+#: Container version of a nodes-only descriptor (version 4's node models, no topology or edges coded).
+NODES_ONLY = 5
+#: The nodes-only version of version 2's node models: still decoded (older maps), no longer written.
+NODES_ONLY_V2 = 3
+_ALL = (*VERSIONS, NODES_ONLY_V2, NODES_ONLY)
 
 
 @dataclass(frozen=True, eq=False)
@@ -201,59 +205,6 @@ def _is_strict(d: GraphDescriptor) -> bool:
     return True
 
 
-def _walk(coder, strict: bool, d: GraphDescriptor | None, tally: dict | None) -> tuple:
-    """Code a descriptor through ``coder`` (encoding when ``d`` is given, else decoding)."""
-    m = Models()
-
-    def c(model: arith.Model, sym: int | None, part: str) -> int:
-        if tally is not None:
-            tally[part] += model.cost(sym)
-        return coder.code(model, sym)
-
-    n = d.num_nodes if d is not None else None
-    esc = len(m.count.counts) - 1
-    k = c(m.count, None if n is None else min(n, esc), "topology")
-    if k == esc:
-        extra = 0
-        for bit in range(10):
-            extra |= c(m.raw, None if n is None else ((n - esc) >> bit) & 1, "topology") << bit
-        k = esc + extra
-        if k > MAX_NODES:
-            raise CodecError(f"corrupt descriptor: node count {k} exceeds {MAX_NODES}")
-    n = k
-    codes = []
-    for v in range(n):
-        code = None if d is None else int(d.code[v])
-        s = c(m.category, None if code is None else code // 27, "nodes")
-        b = c(m.bearing[s], None if code is None else code // 3 % 9, "nodes")
-        r = c(m.range[s], None if code is None else code % 3, "nodes")
-        codes.append(s * 27 + b * 3 + r)
-    have = set() if d is None else set(map(tuple, d.edge_index.T.tolist()))
-    edges = []
-    for j in range(1, n):
-        for i in range(j):
-            if strict and codes[i] // 27 == codes[j] // 27:
-                continue
-            bit = c(m.topology[topo_context(codes[i], codes[j])], int((i, j) in have), "topology")
-            if bit:
-                edges.append((i, j))
-    edges.sort()
-    attr_of = {} if d is None else dict(zip(map(tuple, d.edge_index.T.tolist()), d.edge_attr.tolist(), strict=True))
-    attrs = []
-    for i, j in edges:
-        implied = implied_edge_bits(codes[i], codes[j])
-        a = 0
-        for k in range(3):
-            bit = None if d is None else (attr_of[(i, j)] >> k) & 1
-            if strict and implied[k] is not None:
-                bit = implied[k]
-            else:
-                bit = c(m.edge[edge_bit_context(k, codes[i], codes[j], implied[k])], bit, "edges")
-            a |= bit << k
-        attrs.append(a)
-    return codes, edges, attrs
-
-
 def _varint(x: int) -> bytes:
     out = bytearray()
     while True:
@@ -278,26 +229,38 @@ def _read_varint(data: bytes, pos: int) -> tuple[int, int]:
 
 
 def _check_version(version: int) -> int:
-    if version not in (*VERSIONS, NODES_ONLY):
+    if version not in _ALL:
         raise CodecError(f"codec_version must be one of {VERSIONS} or NODES_ONLY ({NODES_ONLY}), got {version!r}")
     return int(version)
 
 
 def _run_walk(version: int, coder, strict: bool, d: GraphDescriptor | None, tally: dict | None) -> tuple:
     if version == 1:
-        return _walk(coder, strict, d, tally)
-    return codec_context.walk(coder, codec_context.ContextModels(), strict, d, tally, topology=version != NODES_ONLY)
+        return codec_models.walk(coder, strict, d, tally)
+    if version in (2, NODES_ONLY_V2):
+        ctx = codec_context
+        return ctx.walk(coder, ctx.ContextModels(), strict, d, tally, topology=version != NODES_ONLY_V2)
+    ctx = codec_context_v4
+    return ctx.walk(coder, ctx.ContextModels(), strict, d, tally, topology=version != NODES_ONLY)
 
 
 def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None, version: int = VERSION) -> bytes:
     version = _check_version(version)
     d = GraphDescriptor.from_graph(graph)
     _validate(d)
-    if version == NODES_ONLY and d.num_edges:
-        raise CodecError(f"codec_version NODES_ONLY stores no edges; the graph has {d.num_edges}")
+    if version in (NODES_ONLY, NODES_ONLY_V2) and d.num_edges:
+        raise CodecError(f"codec_version {version} (nodes only) stores no edges; the graph has {d.num_edges}")
     strict = _is_strict(d)
-    enc = arith.Encoder()
-    _run_walk(version, enc, strict, d, tally)
+    parts = defaultdict(float)
+    try:
+        enc = arith.Encoder()
+        _run_walk(version, enc, strict, d, parts)
+    except codec_context_v4.NotStrict:  # open edge bits contradict each other: code them all
+        strict, parts = False, defaultdict(float)
+        enc = arith.Encoder()
+        _run_walk(version, enc, strict, d, parts)
+    if tally is not None:
+        tally.update(parts)
     payload = enc.finish()
     body = (
         bytes([MAGIC, (version << 1) | int(strict)])
@@ -335,7 +298,7 @@ def decode(data: bytes) -> GraphDescriptor:
         raise CodecError(f"truncated descriptor: {len(data)} bytes")
     if data[0] != MAGIC:
         raise CodecError(f"not a scene-graph descriptor (first byte 0x{data[0]:02x})")
-    if data[1] >> 1 not in (*VERSIONS, NODES_ONLY) or data[1] > 2 * NODES_ONLY + 1:
+    if data[1] >> 1 not in _ALL or data[1] > 2 * max(_ALL) + 1:
         raise CodecError(f"unsupported descriptor version byte 0x{data[1]:02x}")
     strict = bool(data[1] & 1)
     width, pos = _read_varint(data, 2)
@@ -359,8 +322,10 @@ def decode(data: bytes) -> GraphDescriptor:
 
 def bit_costs(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION) -> BitCosts:
     """Fixed-width and entropy-coded bits of ``graph``'s descriptor, by part, under ``codec_version``."""
-    tally = {"nodes": 0.0, "topology": 0.0, "edges": 0.0}
+    tally: dict[str, float] = {}
     data = _encode(graph, tally, codec_version)
+    nodes = sum(tally.get(k, 0.0) for k in ("nodes", "category", "bearing", "range"))
+    topology = tally.get("topology", 0.0) + tally.get("count", 0.0)
     _, pos = _read_varint(data, 2)
     _, pos = _read_varint(data, pos)
     length, _ = _read_varint(data, pos)
@@ -369,9 +334,21 @@ def bit_costs(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION)
         fixed_nodes=8 * n,
         fixed_topology=n * (n - 1) // 2,
         fixed_edges=3 * e,
-        entropy_nodes=tally["nodes"],
-        entropy_topology=tally["topology"],
-        entropy_edges=tally["edges"],
+        entropy_nodes=nodes,
+        entropy_topology=topology,
+        entropy_edges=tally.get("edges", 0.0),
         payload_bits=8 * length,
         container_bytes=len(data),
     )
+
+
+def part_bits(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION) -> dict[str, float]:
+    """Ideal bits of ``graph``'s descriptor by part under ``codec_version``.
+
+    Version 4 (and its nodes-only form) reports count, category, bearing, range,
+    topology and edges; versions 1 and 2 report nodes, topology (node count
+    included) and edges. The values sum to :attr:`BitCosts.entropy_total`.
+    """
+    tally: dict[str, float] = {}
+    _encode(graph, tally, codec_version)
+    return dict(tally)

@@ -18,9 +18,11 @@ from __future__ import annotations
 
 import math
 
+from s3g import arith
 from s3g.arith import Model
+from s3g.errors import CodecError
 
-__all__ = ["MAX_NODES", "Models", "implied_edge_bits", "topo_context", "edge_bit_context"]
+__all__ = ["MAX_NODES", "Models", "implied_edge_bits", "topo_context", "edge_bit_context", "walk"]
 
 #: Largest node count the codec accepts (a 10-bit escape after 64).
 MAX_NODES = 64 + 1023
@@ -104,3 +106,59 @@ class Models:
         edge = [[1, 3], [1, 1], [3, 1], [1, 2], [1, 1]]  # P(bit = 0), P(bit = 1) priors
         edge += [[8, 1], [1, 8]] * 3  # implied bits (non-strict mode): almost always as implied
         self.edge = [Model([4 * a, 4 * b], increment=4) for a, b in edge]
+
+
+def walk(coder, strict: bool, d, tally: dict | None) -> tuple[list, list, list]:
+    """Version 1: code a descriptor ``d`` through ``coder`` (encoding when ``d`` is given, else decoding).
+
+    Returns (codes, edges, attrs); ``tally`` collects ideal bits by part (nodes, topology, edges).
+    """
+    m = Models()
+
+    def c(model: arith.Model, sym: int | None, part: str) -> int:
+        if tally is not None:
+            tally[part] += model.cost(sym)
+        return coder.code(model, sym)
+
+    n = d.num_nodes if d is not None else None
+    esc = len(m.count.counts) - 1
+    k = c(m.count, None if n is None else min(n, esc), "topology")
+    if k == esc:
+        extra = 0
+        for bit in range(10):
+            extra |= c(m.raw, None if n is None else ((n - esc) >> bit) & 1, "topology") << bit
+        k = esc + extra
+        if k > MAX_NODES:
+            raise CodecError(f"corrupt descriptor: node count {k} exceeds {MAX_NODES}")
+    n = k
+    codes = []
+    for v in range(n):
+        code = None if d is None else int(d.code[v])
+        s = c(m.category, None if code is None else code // 27, "nodes")
+        b = c(m.bearing[s], None if code is None else code // 3 % 9, "nodes")
+        r = c(m.range[s], None if code is None else code % 3, "nodes")
+        codes.append(s * 27 + b * 3 + r)
+    have = set() if d is None else set(map(tuple, d.edge_index.T.tolist()))
+    edges = []
+    for j in range(1, n):
+        for i in range(j):
+            if strict and codes[i] // 27 == codes[j] // 27:
+                continue
+            bit = c(m.topology[topo_context(codes[i], codes[j])], int((i, j) in have), "topology")
+            if bit:
+                edges.append((i, j))
+    edges.sort()
+    attr_of = {} if d is None else dict(zip(map(tuple, d.edge_index.T.tolist()), d.edge_attr.tolist(), strict=True))
+    attrs = []
+    for i, j in edges:
+        implied = implied_edge_bits(codes[i], codes[j])
+        a = 0
+        for k in range(3):
+            bit = None if d is None else (attr_of[(i, j)] >> k) & 1
+            if strict and implied[k] is not None:
+                bit = implied[k]
+            else:
+                bit = c(m.edge[edge_bit_context(k, codes[i], codes[j], implied[k])], bit, "edges")
+            a |= bit << k
+        attrs.append(a)
+    return codes, edges, attrs

@@ -1,0 +1,275 @@
+"""Context models of the version-4 scene-graph codec (see :mod:`s3g.codec`).
+
+Version 4 keeps the layout of version 2 (:mod:`s3g.codec_context`: node count,
+then per node category, bearing and range, then one adjacency bit per pair, then
+the edge bits the codes leave open) and changes what the models see:
+
+- node ``v`` of ``N``: category | (category of node ``v-1``, ``8v // N``): nodes
+  are in raster order of their first pixel, so the position in that order says
+  roughly how far down the image a region starts (sky and buildings early, road
+  and cars late); bearing | (category, bearing of node ``v-1``, ``4v // N``);
+  range | (category, grid row);
+- adjacency bit of the pair (i, j), i < j, visited for each j over its
+  candidates i in raster order (in strict mode, nodes of another category):
+  context (category of i, category of j, row offset ``row_j - row_i`` and column
+  distance of their grid cells, the larger region's range, the state of j: has an
+  edge already / has none yet / has none and this is its last candidate, whether
+  a triangle would close). Region adjacency is mostly between neighbouring grid
+  cells, and a region whose first pixel is not in the top image row almost
+  always touches the region above that pixel, which comes earlier;
+- an edge bit that the two codes leave open (equal range, row or column): in
+  strict mode it is first *deduced* when the bits already coded fix it (:class:`_Order`:
+  a chain ``v_i < v_a <= v_j`` of coded bits among the other edges, ``v`` the
+  negated area, cy or cx), else coded with context (bit, category of i, category
+  of j, the shared range / row / column, the sign of the difference of the other
+  quantity: row for "larger", range for "above" and "left of").
+
+The initial counts are fitted tables (:mod:`s3g.codec_priors_v4`, written by
+``benchmarks/fit_codec_priors.py``), smoothed towards a coarser context
+(:func:`prior_counts`), so a context never seen in fitting still has a sane
+distribution. :class:`Recorder` runs the same walk without coding, to collect
+(table, context, symbol) events for fitting.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from s3g import codec_priors_v4 as codec_priors
+from s3g.arith import Model
+from s3g.codec_models import MAX_NODES, implied_edge_bits
+from s3g.errors import CodecError
+
+__all__ = [
+    "TABLES",
+    "ContextModels",
+    "Recorder",
+    "prior_counts",
+    "node_contexts",
+    "pair_context",
+    "edge_context",
+    "walk",
+    "NotStrict",
+]
+
+#: Table name -> (context shape, alphabet size, backoff axes summed for smoothing).
+TABLES: dict[str, tuple[tuple[int, ...], int, tuple[int, ...]]] = {
+    "count": ((1,), 65, ()),
+    "category": ((8, 8), 7, (0,)),
+    "bearing": ((7, 10, 4), 9, (1, 2)),
+    "range": ((7, 3), 3, (1,)),
+    "topology": ((7, 7, 15, 3, 3, 2), 2, (0, 1)),
+    "edge": ((3, 7, 7, 3, 3), 2, (1, 2)),
+    "implied": ((3, 2), 2, ()),
+    "raw": ((1,), 2, ()),
+}
+_TOTAL = 4096  # initial total of a fitted model
+_CAP = 64.0  # a context's fitted counts weigh at most this many observations
+_BACKOFF = 8.0  # pseudo-observations of the coarser context's distribution
+_FLOOR = 0.03  # share of a uniform distribution mixed in: no symbol costs more than log2(K / _FLOOR)
+_INCREMENT = 256  # adaptation per coded symbol, in prior units (_TOTAL / _CAP * 4)
+
+
+def prior_counts(name: str, counts: np.ndarray | None = None) -> np.ndarray:
+    """(*context, K) int initial counts of table ``name`` from raw fitted counts.
+
+    A context's fitted counts ``n`` (``N`` in all) are scaled down to at most
+    ``_CAP`` observations, smoothed with ``_BACKOFF`` pseudo-observations of ``q``,
+    the add-one-smoothed distribution of the coarser context (``counts`` summed
+    over the backoff axes), mixed with ``_FLOOR`` of a uniform distribution and
+    scaled to a total of about ``_TOTAL`` (each count at least 1).
+    """
+    shape, k, backoff = TABLES[name]
+    if counts is None:
+        counts = codec_priors.COUNTS.get(name, np.zeros(int(np.prod(shape)) * k, dtype=np.int64))
+    c = np.asarray(counts, dtype=np.float64).reshape(*shape, k)
+    coarse = c.sum(axis=backoff, keepdims=True) if backoff else c
+    q = (coarse + 1.0) / (coarse + 1.0).sum(axis=-1, keepdims=True)
+    total = c.sum(axis=-1, keepdims=True)
+    c = c * np.minimum(1.0, _CAP / np.maximum(total, 1.0))
+    p = (c + _BACKOFF * q) / (c.sum(axis=-1, keepdims=True) + _BACKOFF)
+    p = (1.0 - _FLOOR) * p + _FLOOR / k
+    return np.maximum(1, np.rint(p * _TOTAL)).astype(np.int64)
+
+
+_PRIORS: dict[str, np.ndarray] = {}  # filled on first use, from codec_priors
+
+
+class ContextModels:
+    """Fresh adaptive models for one descriptor, created lazily per context."""
+
+    def __init__(self) -> None:
+        self._models: dict[tuple, Model] = {}
+
+    def get(self, name: str, ctx: tuple[int, ...]) -> Model:
+        key = (name, *ctx)
+        m = self._models.get(key)
+        if m is None:
+            inc = 0 if name in ("count", "raw") else _INCREMENT
+            if name not in _PRIORS:
+                _PRIORS[name] = prior_counts(name)
+            m = self._models[key] = Model(_PRIORS[name][ctx].tolist(), increment=inc)
+        return m
+
+
+class Recorder:
+    """A coder stand-in that records (table, context, symbol) and codes nothing."""
+
+    def __init__(self) -> None:
+        self.events: list[tuple[str, tuple[int, ...], int]] = []
+
+    def get(self, name: str, ctx: tuple[int, ...]) -> tuple:
+        return (name, ctx)
+
+    def code(self, model: tuple, sym: int) -> int:
+        self.events.append((model[0], model[1], int(sym)))
+        return sym
+
+    def counts(self) -> dict[str, np.ndarray]:
+        """Raw count tables (*context, K) int64 of the recorded events."""
+        out = {name: np.zeros((*shape, k), dtype=np.int64) for name, (shape, k, _) in TABLES.items()}
+        for name, ctx, sym in self.events:
+            out[name][(*ctx, sym)] += 1
+        return out
+
+
+def node_contexts(prev: int | None) -> tuple[int, int]:
+    """(category context, bearing context) of a node whose predecessor has code ``prev``."""
+    if prev is None:
+        return 7, 9
+    return prev // 27, prev // 3 % 9
+
+
+def pair_context(ci: int, cj: int, state: int, common: bool) -> tuple[int, ...]:
+    """Adjacency context of nodes with codes ``ci``, ``cj`` (i before j in raster order).
+
+    ``state``: 1 if j is adjacent to a candidate before i, else 2 if i is j's last
+    candidate, else 0; ``common``: some node before i is adjacent to both i and j
+    (a triangle would close).
+    """
+    bi, bj = ci // 3 % 9, cj // 3 % 9
+    dist = 3 * (bj // 3 - bi // 3 + 2) + abs(bi % 3 - bj % 3)
+    return ci // 27, cj // 27, dist, min(ci % 3, cj % 3), state, int(common)
+
+
+def edge_context(k: int, ci: int, cj: int) -> tuple[int, ...]:
+    """Context of open edge bit ``k`` (0 larger, 1 above, 2 left of) of edge (i, j)."""
+    shared = (ci % 3, ci // 9 % 3, ci // 3 % 3)[k]
+    other = (ci // 9 % 3 - cj // 9 % 3) if k == 0 else (ci % 3 - cj % 3)
+    return k, ci // 27, cj // 27, shared, int(np.sign(other)) + 1
+
+
+class NotStrict(ValueError):
+    """An edge bit contradicts what the other edges imply (the encoder then codes it non-strict)."""
+
+
+class _Order:
+    """What coded edge bits say about one node quantity ``v`` (-area, cy or cx).
+
+    Bit 1 of edge (i, j) means ``v_i < v_j``, bit 0 means ``v_j <= v_i``; both are
+    arcs of a graph whose paths are chains of ``<=`` (strict if one arc is).
+    """
+
+    def __init__(self) -> None:
+        self.arcs: dict[int, list[tuple[int, bool]]] = {}
+
+    def add(self, i: int, j: int, bit: int) -> None:
+        src, dst = (i, j) if bit else (j, i)
+        self.arcs.setdefault(src, []).append((dst, bool(bit)))
+
+    def _reach(self, src: int, dst: int, need_strict: bool) -> bool:
+        seen, stack = set(), [(src, False)]
+        while stack:
+            node, strict = stack.pop()
+            if node == dst and (strict or not need_strict):
+                return True
+            for nxt, s in self.arcs.get(node, ()):
+                key = (nxt, strict or s)
+                if key not in seen:
+                    seen.add(key)
+                    stack.append(key)
+        return False
+
+    def deduce(self, i: int, j: int) -> int | None:
+        """Bit ``v_i < v_j`` if a chain of coded bits fixes it, else None."""
+        if self._reach(j, i, False):
+            return 0
+        if self._reach(i, j, True):
+            return 1
+        return None
+
+
+def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = True) -> tuple[list, list, list]:
+    """Code a descriptor ``d`` through ``coder`` (or decode when ``d`` is None).
+
+    ``models`` is a :class:`ContextModels` (or a :class:`Recorder`, also passed as
+    ``coder``); ``tally`` (a ``defaultdict(float)``) collects ideal bits by part:
+    count, category, bearing, range, topology, edges. Returns (codes, edges, attrs).
+
+    Raises:
+        NotStrict: encoding in strict mode a descriptor whose open edge bits
+            contradict each other (the encoder then codes it non-strict).
+        CodecError: decoding a node count above ``MAX_NODES``.
+    ``topology=False`` codes node count and codes only (no adjacency, no edges).
+    """
+
+    def c(name: str, ctx: tuple[int, ...], sym: int | None, part: str) -> int:
+        model = models.get(name, ctx)
+        if tally is not None:
+            tally[part] += model.cost(sym)
+        return coder.code(model, sym)
+
+    n = None if d is None else d.num_nodes
+    k = c("count", (0,), None if n is None else min(n, 64), "count")
+    if k == 64:
+        extra = 0
+        for bit in range(10):
+            extra |= c("raw", (0,), None if n is None else ((n - 64) >> bit) & 1, "count") << bit
+        k = 64 + extra
+        if k > MAX_NODES:
+            raise CodecError(f"corrupt descriptor: node count {k} exceeds {MAX_NODES}")
+    codes: list[int] = []
+    for v in range(k):
+        code = None if d is None else int(d.code[v])
+        cctx, rctx = node_contexts(codes[-1] if codes else None)
+        s = c("category", (cctx, 8 * v // max(k, 1)), None if code is None else code // 27, "category")
+        b = c("bearing", (s, rctx, 4 * v // max(k, 1)), None if code is None else code // 3 % 9, "bearing")
+        r = c("range", (s, b // 3), None if code is None else code % 3, "range")
+        codes.append(s * 27 + b * 3 + r)
+    have = set() if d is None else set(map(tuple, d.edge_index.T.tolist()))
+    edges = []
+    nbrs: list[set[int]] = [set() for _ in range(k)]
+    for j in range(1 if topology else k, k):
+        cands = [i for i in range(j) if not (strict and codes[i] // 27 == codes[j] // 27)]
+        for t, i in enumerate(cands):
+            state = 1 if nbrs[j] else (2 if t == len(cands) - 1 else 0)
+            ctx = pair_context(codes[i], codes[j], state, not nbrs[i].isdisjoint(nbrs[j]))
+            if c("topology", ctx, int((i, j) in have), "topology"):
+                edges.append((i, j))
+                nbrs[i].add(j)
+                nbrs[j].add(i)
+    edges.sort()
+    attr_of = {} if d is None else dict(zip(map(tuple, d.edge_index.T.tolist()), d.edge_attr.tolist(), strict=True))
+    attrs = []
+    orders = [_Order(), _Order(), _Order()]
+    for i, j in edges:
+        implied = implied_edge_bits(codes[i], codes[j])
+        a = 0
+        for b in range(3):
+            bit = None if d is None else (attr_of[(i, j)] >> b) & 1
+            if implied[b] is None:
+                known = orders[b].deduce(i, j) if strict else None
+                if known is None:
+                    bit = c("edge", edge_context(b, codes[i], codes[j]), bit, "edges")
+                elif bit is not None and bit != known:
+                    raise NotStrict(f"edge ({i}, {j}) bit {b} contradicts the order of the other edges")
+                else:
+                    bit = known
+                orders[b].add(i, j, bit)
+            elif strict:
+                bit = implied[b]
+            else:
+                bit = c("implied", (b, implied[b]), bit, "edges")
+            a |= bit << b
+        attrs.append(a)
+    return codes, edges, attrs
