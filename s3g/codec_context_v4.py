@@ -55,7 +55,7 @@ __all__ = [
 #: Table name -> (context shape, alphabet size, backoff axes summed for smoothing).
 TABLES: dict[str, tuple[tuple[int, ...], int, tuple[int, ...]]] = {
     "count": ((1,), 65, ()),
-    "category": ((8, 8), 7, (0,)),
+    "category": ((8, 8, 8), 7, (1,)),
     "bearing": ((7, 10, 4), 9, (1, 2)),
     "range": ((7, 3), 3, (1,)),
     "topology": ((7, 7, 15, 3, 3, 2), 2, (0, 1)),
@@ -138,6 +138,12 @@ def node_contexts(prev: int | None) -> tuple[int, int]:
     if prev is None:
         return 7, 9
     return prev // 27, prev // 3 % 9
+
+
+def _cell_distance(ci: int, cj: int) -> int:
+    """Chebyshev distance of the grid cells of codes ``ci`` and ``cj``."""
+    bi, bj = ci // 3 % 9, cj // 3 % 9
+    return max(abs(bi // 3 - bj // 3), abs(bi % 3 - bj % 3))
 
 
 def pair_context(ci: int, cj: int, state: int, common: bool) -> tuple[int, ...]:
@@ -232,7 +238,12 @@ def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = Tr
     for v in range(k):
         code = None if d is None else int(d.code[v])
         cctx, rctx = node_contexts(codes[-1] if codes else None)
-        s = c("category", (cctx, 8 * v // max(k, 1)), None if code is None else code // 27, "category")
+        s = c(
+            "category",
+            (cctx, codes[-2] // 27 if v > 1 else 7, 8 * v // max(k, 1)),
+            None if code is None else code // 27,
+            "category",
+        )
         b = c("bearing", (s, rctx, 4 * v // max(k, 1)), None if code is None else code // 3 % 9, "bearing")
         r = c("range", (s, b // 3), None if code is None else code % 3, "range")
         codes.append(s * 27 + b * 3 + r)
@@ -241,6 +252,7 @@ def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = Tr
     nbrs: list[set[int]] = [set() for _ in range(k)]
     for j in range(1 if topology else k, k):
         cands = [i for i in range(j) if not (strict and codes[i] // 27 == codes[j] // 27)]
+        cands.sort(key=lambda i: -_cell_distance(codes[i], codes[j]))  # nearest cells last: see ``state``
         for t, i in enumerate(cands):
             state = 1 if nbrs[j] else (2 if t == len(cands) - 1 else 0)
             ctx = pair_context(codes[i], codes[j], state, not nbrs[i].isdisjoint(nbrs[j]))
