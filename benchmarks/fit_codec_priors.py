@@ -80,11 +80,27 @@ def fit(graphs: list) -> dict[str, np.ndarray]:
     return rec.counts()
 
 
+def _sparse_words(values: list[int]) -> list[str]:
+    """Counts as words, a run of k zeros written ``+k`` (most contexts are never seen)."""
+    words, zeros = [], 0
+    for v in values:
+        if v == 0:
+            zeros += 1
+            continue
+        if zeros:
+            words.append(f"+{zeros}")
+            zeros = 0
+        words.append(str(v))
+    if zeros:
+        words.append(f"+{zeros}")
+    return words
+
+
 def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT) -> None:
     """Write the tables as ``name: v v v ...`` lines of a text block that the module parses."""
     body = []
     for name, table in counts.items():
-        words = [f"{name}:"] + [str(v) for v in table.reshape(-1).tolist()]
+        words = [f"{name}:"] + _sparse_words(table.reshape(-1).tolist())
         line = ""
         for w in words:
             if len(line) + len(w) > 100:
@@ -97,7 +113,8 @@ def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT)
 Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of {n_graphs} frames: renders of
 campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {STEP} m, {SIZE}) and
 {STREET_IMAGES} procedural street scenes (``bench_graph.street_labels``, seed {STREET_SEED}).
-Each table is flat, C order, shaped ``s3g.codec_context_v4.TABLES[name]`` (context..., symbol).
+Each table is flat, C order, shaped ``s3g.codec_context_v4.TABLES[name]`` (context..., symbol);
+a word ``+k`` stands for k zero counts.
 Changing any number changes the byte format of codec version 4. The evaluation data of
 ``benchmarks/bench_graph.py`` (world seed ``HELD_OUT_SEED``, the real Cityscapes frame, street seed 0)
 is not among them.
@@ -117,6 +134,8 @@ def _parse(text: str) -> dict[str, list[int]]:
         if word.endswith(":"):
             name = word[:-1]
             out[name] = []
+        elif word.startswith("+"):
+            out[name].extend([0] * int(word[1:]))
         else:
             out[name].append(int(word))
     return out

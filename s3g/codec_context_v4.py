@@ -57,8 +57,8 @@ TABLES: dict[str, tuple[tuple[int, ...], int, tuple[int, ...]]] = {
     "count": ((1,), 65, ()),
     "category": ((8, 8, 8), 7, (1,)),
     "bearing": ((7, 10, 4), 9, (1, 2)),
-    "range": ((7, 3), 3, (1,)),
-    "topology": ((7, 7, 15, 3, 3, 2), 2, (0, 1)),
+    "range": ((7, 9), 3, (1,)),
+    "topology": ((7, 7, 15, 9, 3, 3, 3, 3), 2, (0, 1)),
     "edge": ((3, 7, 7, 3, 3), 2, (1, 2)),
     "implied": ((3, 2), 2, ()),
     "raw": ((1,), 2, ()),
@@ -146,22 +146,24 @@ def _cell_distance(ci: int, cj: int) -> int:
     return max(abs(bi // 3 - bj // 3), abs(bi % 3 - bj % 3))
 
 
-def pair_context(ci: int, cj: int, state: int, common: bool) -> tuple[int, ...]:
+def pair_context(ci: int, cj: int, state: int, common: int, degree: int) -> tuple[int, ...]:
     """Adjacency context of nodes with codes ``ci``, ``cj`` (i before j in raster order).
 
-    ``state``: 1 if j is adjacent to a candidate before i, else 2 if i is j's last
-    candidate, else 0; ``common``: some node before i is adjacent to both i and j
-    (a triangle would close).
+    ``state``: 1 if j is adjacent to a candidate visited before i, else 2 if i is
+    j's last candidate, else 0; ``common``: how many nodes are known adjacent to
+    both i and j (triangles; clipped at 2); ``degree``: edges of i known so far
+    (clipped at 2). Context: (category of i, category of j, ``3 * (row_j - row_i + 2)
+    + |col_j - col_i|``, ``3 * range_i + range_j``, state, common, degree, row of j).
     """
     bi, bj = ci // 3 % 9, cj // 3 % 9
-    dist = 3 * (bj // 3 - bi // 3 + 2) + abs(bi % 3 - bj % 3)
-    return ci // 27, cj // 27, dist, min(ci % 3, cj % 3), state, int(common)
+    rel = 3 * (bj // 3 - bi // 3 + 2) + abs(bi % 3 - bj % 3)
+    return ci // 27, cj // 27, rel, 3 * (ci % 3) + cj % 3, state, min(common, 2), min(degree, 2), bj // 3
 
 
 def edge_context(k: int, ci: int, cj: int) -> tuple[int, ...]:
     """Context of open edge bit ``k`` (0 larger, 1 above, 2 left of) of edge (i, j)."""
     shared = (ci % 3, ci // 9 % 3, ci // 3 % 3)[k]
-    other = (ci // 9 % 3 - cj // 9 % 3) if k == 0 else (ci % 3 - cj % 3)
+    other = (ci // 9 % 3 - cj // 9 % 3) if k != 1 else (ci % 3 - cj % 3)
     return k, ci // 27, cj // 27, shared, int(np.sign(other)) + 1
 
 
@@ -245,7 +247,7 @@ def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = Tr
             "category",
         )
         b = c("bearing", (s, rctx, 4 * v // max(k, 1)), None if code is None else code // 3 % 9, "bearing")
-        r = c("range", (s, b // 3), None if code is None else code % 3, "range")
+        r = c("range", (s, b), None if code is None else code % 3, "range")
         codes.append(s * 27 + b * 3 + r)
     have = set() if d is None else set(map(tuple, d.edge_index.T.tolist()))
     edges = []
@@ -255,7 +257,7 @@ def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = Tr
         cands.sort(key=lambda i: -_cell_distance(codes[i], codes[j]))  # nearest cells last: see ``state``
         for t, i in enumerate(cands):
             state = 1 if nbrs[j] else (2 if t == len(cands) - 1 else 0)
-            ctx = pair_context(codes[i], codes[j], state, not nbrs[i].isdisjoint(nbrs[j]))
+            ctx = pair_context(codes[i], codes[j], state, len(nbrs[i] & nbrs[j]), len(nbrs[i]))
             if c("topology", ctx, int((i, j) in have), "topology"):
                 edges.append((i, j))
                 nbrs[i].add(j)
