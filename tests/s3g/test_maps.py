@@ -171,7 +171,7 @@ def test_no_edges_codes_no_topology_and_old_maps_decode() -> None:
     new = encode_map(graphs, utimes, poses, edges=False)
     body = bytearray(MAP_MAGIC + bytes([1, 2]) + bytes([len(items)]))
     for d in bare:
-        blob = encode(d)
+        blob = encode(d, 2)
         body += bytes([len(blob)]) + blob
     body += new[len(new) - 4 - 32 * len(items) : -4]
 
