@@ -8,10 +8,13 @@ Prints, single-threaded (``cv2.setNumThreads(1)``):
 - the ratio of each to the floor (target <= 5x, stretch 3x);
 - bits per S2G of the codec (fixed-width and entropy-coded, by part);
 - all-in bits per node (nodes + topology + edge codes, ideal code length) of merged
-  S2Gs, codec version 1 -> 2, on the synthetic images, the real frame and a rendered
-  campus-small world of seed ``HELD_OUT_SEED`` (sessions WI and SU, a frame every
-  10 m, 404x308), a seed the version-2 priors never saw
-  (``benchmarks/fit_codec_priors.py`` fits on seeds 101, 202, 303 and street seed 4242).
+  S2Gs, codec versions 1 -> 2 -> 4 and version 2's and 4's bits by part, on the
+  synthetic images, the real frame and a rendered campus-small world of seed
+  ``HELD_OUT_SEED`` (sessions WI and SU, a frame every 10 m, 404x308), a seed the
+  fitted priors never saw (``benchmarks/fit_codec_priors.py`` fits on world seeds
+  101, 202, 303 and street seed 4242; neither the real frame nor street seed 0 is
+  fitting data), then one line ``RESULT heldout_bits_per_node=<f> real_bits_per_node=<f>``
+  (version 4).
 
 Images: ``--images`` synthetic street scenes (sky, skyline of buildings, trees,
 poles with signs and lights, road and sidewalks, cars, people, terrain, a void
@@ -33,13 +36,15 @@ import cv2
 import numpy as np
 
 from common.seeds import factor_rng
-from s3g.codec import bit_costs
+from s3g.codec import bit_costs, part_bits
 from s3g.graph import build_scene_graph
 from s3g.label_io import read_label_png
 from s3g.labels import to_categories
 
 H, W = 616, 808
 HELD_OUT_SEED = 0
+BENCH_VERSIONS = ("1", "2", "4")
+PRIOR_DATA = "campus-small seeds 101, 202, 303 (all sessions) and street scenes of seed 4242"
 FRAME = Path(__file__).resolve().parents[1] / "tests/data/frankfurt_000000_000294_gtFine_labelTrainIds.png"
 SKY, BUILDING, ROAD, SIDEWALK, VEG, POLE, LIGHT, SIGN, CAR, PERSON, TERRAIN, FENCE = (
     10,
@@ -143,6 +148,16 @@ def bits_per_node(graphs: list, version: int) -> float:
     )
 
 
+def part_bits_per_node(graphs: list, version: int) -> dict[str, float]:
+    """Ideal bits per node of ``graphs`` under codec ``version``, by part (:func:`s3g.codec.part_bits`)."""
+    total: dict[str, float] = {}
+    for g in graphs:
+        for part, bits in part_bits(g, codec_version=version).items():
+            total[part] = total.get(part, 0.0) + bits
+    n = max(1, sum(g.num_nodes for g in graphs))
+    return {part: bits / n for part, bits in total.items()}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--images", type=int, default=20, help="synthetic images")
@@ -157,15 +172,23 @@ def main() -> None:
     real = cv2.resize(read_label_png(FRAME), (W, H), interpolation=cv2.INTER_NEAREST)
     held = held_out_graphs(args.world_data)
     frame = build_scene_graph(read_label_png(FRAME))
-    print("== codec all-in bits per node (nodes + topology + edge codes), merged S2Gs, version 1 -> 2")
-    for name, graphs in (
-        (f"held-out world campus-small seed {HELD_OUT_SEED}", held),
-        ("real Cityscapes frame (256x128)", [frame]),
-        (f"synthetic street scenes seed {args.seed}", [build_scene_graph(img) for img in synth]),
+    versions = " -> ".join(BENCH_VERSIONS)
+    print(f"== codec all-in bits per node (nodes + topology + edge codes), merged S2Gs, version {versions}")
+    print(f"   (version 2 and 4 priors: {PRIOR_DATA}; none of the sets below)")
+    result = {}
+    for key, name, graphs in (
+        ("heldout", f"held-out world campus-small seed {HELD_OUT_SEED}", held),
+        ("real", "real Cityscapes frame (256x128)", [frame]),
+        ("synthetic", f"synthetic street scenes seed {args.seed}", [build_scene_graph(img) for img in synth]),
     ):
         n = sum(g.num_nodes for g in graphs) / max(1, len(graphs))
-        before, after = bits_per_node(graphs, 1), bits_per_node(graphs, 2)
-        print(f"{name}: {len(graphs)} graphs, {n:.2f} nodes: {before:.2f} -> {after:.2f}")
+        bpn = [bits_per_node(graphs, int(v)) for v in BENCH_VERSIONS]
+        result[key] = bpn[-1]
+        print(f"{name}: {len(graphs)} graphs, {n:.2f} nodes: {' -> '.join(f'{b:.2f}' for b in bpn)}")
+        for v in BENCH_VERSIONS[1:]:
+            parts = ", ".join(f"{p} {b:.2f}" for p, b in part_bits_per_node(graphs, int(v)).items())
+            print(f"    version {v} by part: {parts}")
+    print(f"RESULT heldout_bits_per_node={result['heldout']:.3f} real_bits_per_node={result['real']:.3f}")
     if args.codec_only:
         return
     for name, images in (("synthetic", synth), ("real frame x nearest", [real])):
