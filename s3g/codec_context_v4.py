@@ -59,7 +59,7 @@ TABLES: dict[str, tuple[tuple[int, ...], int, tuple[int, ...]]] = {
     "bearing": ((7, 10, 4), 9, (1, 2)),
     "range": ((7, 9), 3, (1,)),
     "topology": ((7, 7, 15, 9, 3, 3, 3, 3), 2, (0, 1)),
-    "edge": ((3, 7, 7, 3, 3), 2, (1, 2)),
+    "edge": ((3, 7, 7, 3, 3, 5), 2, (1, 2)),
     "implied": ((3, 2), 2, ()),
     "raw": ((1,), 2, ()),
 }
@@ -160,11 +160,11 @@ def pair_context(ci: int, cj: int, state: int, common: int, degree: int) -> tupl
     return ci // 27, cj // 27, rel, 3 * (ci % 3) + cj % 3, state, min(common, 2), min(degree, 2), bj // 3
 
 
-def edge_context(k: int, ci: int, cj: int) -> tuple[int, ...]:
+def edge_context(k: int, ci: int, cj: int, di: int = 0, dj: int = 0) -> tuple[int, ...]:
     """Context of open edge bit ``k`` (0 larger, 1 above, 2 left of) of edge (i, j)."""
     shared = (ci % 3, ci // 9 % 3, ci // 3 % 3)[k]
     other = (ci // 9 % 3 - cj // 9 % 3) if k != 1 else (ci % 3 - cj % 3)
-    return k, ci // 27, cj // 27, shared, int(np.sign(other)) + 1
+    return k, ci // 27, cj // 27, shared, int(np.sign(other)) + 1, min(max(di - dj, -2), 2) + 2
 
 
 class NotStrict(ValueError):
@@ -274,7 +274,7 @@ def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = Tr
             if implied[b] is None:
                 known = orders[b].deduce(i, j) if strict else None
                 if known is None:
-                    bit = c("edge", edge_context(b, codes[i], codes[j]), bit, "edges")
+                    bit = c("edge", edge_context(b, codes[i], codes[j], len(nbrs[i]), len(nbrs[j])), bit, "edges")
                 elif bit is not None and bit != known:
                     raise NotStrict(f"edge ({i}, {j}) bit {b} contradicts the order of the other edges")
                 else:
