@@ -57,7 +57,7 @@ TABLES: dict[str, tuple[tuple[int, ...], int, tuple[int, ...]]] = {
     "count": ((1,), 65, ()),
     "category": ((8, 8, 8), 7, (1,)),
     "bearing": ((7, 10, 4), 9, (1, 2)),
-    "range": ((7, 9), 3, (1,)),
+    "range": ((7, 9, 2), 3, (1,)),
     "topology": ((7, 7, 15, 9, 3, 3, 3, 3), 2, (0, 1)),
     "edge": ((3, 7, 7, 3, 3, 5), 2, (1, 2)),
     "implied": ((3, 2), 2, ()),
@@ -247,7 +247,7 @@ def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = Tr
             "category",
         )
         b = c("bearing", (s, rctx, 4 * v // max(k, 1)), None if code is None else code // 3 % 9, "bearing")
-        r = c("range", (s, b), None if code is None else code % 3, "range")
+        r = c("range", (s, b, int(any(x // 27 == s for x in codes))), None if code is None else code % 3, "range")
         codes.append(s * 27 + b * 3 + r)
     have = set() if d is None else set(map(tuple, d.edge_index.T.tolist()))
     edges = []
