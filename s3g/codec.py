@@ -16,17 +16,28 @@ The CRC-32 covers everything before it and the length L is checked, so corrupt
 or truncated bytes raise :class:`~s3g.errors.CodecError` before decoding starts;
 the decoder's loops are bounded by the decoded node count (<= ``MAX_NODES``).
 
-Payload: one arithmetic-coded stream (:mod:`s3g.arith`) with adaptive models whose
-initial counts are priors from street-scene structure (sky high up, road low,
-poles and signs small). Node count, then per node category, bearing | category,
-range | category; then one adjacency bit per node pair with context (bearing-cell
-distance, larger range); then the edge codes. In *strict* mode, which the encoder
-picks whenever the graph allows it (always, for graphs from
-:func:`~s3g.graph.build_scene_graph`), information the codes already imply is not
-coded at all: two regions of one category are never 4-adjacent (they would be one
-region), and an edge bit is implied whenever the two nodes differ in grid row
-(``above``), grid column (``left of``) or range (``larger``), because bearing and
-range are monotone in cy, cx and area.
+Payload: one arithmetic-coded stream (:mod:`s3g.arith`) with adaptive models:
+node count, then per node category, bearing and range, then one adjacency bit
+per candidate node pair, then the edge bits. Versions (the version byte says
+which; all of them decode):
+
+- 4 (written by default): context models with fitted priors,
+  :mod:`s3g.codec_context_v4` (what each symbol is conditioned on) and
+  :mod:`s3g.codec_priors_v4` (the tables; ``benchmarks/fit_codec_priors.py``
+  names the fitting data, ``benchmarks/bench_graph.py`` measures bits per node on
+  data outside it); :data:`NODES_ONLY` (5) is its node models alone;
+- 2: the first fitted context models, :mod:`s3g.codec_context`; 3 its node models alone;
+- 1: hand-set priors, :mod:`s3g.codec_models`.
+
+In *strict* mode, which the encoder picks whenever the graph allows it (always,
+for graphs from :func:`~s3g.graph.build_scene_graph`), information the codes
+already imply is not coded at all: two regions of one category are never
+4-adjacent (they would be one region), and an edge bit is implied whenever the
+two nodes differ in grid row (``above``), grid column (``left of``) or range
+(``larger``), because bearing and range are monotone in cy, cx and area. Version
+4 also deduces an open edge bit that a chain of other edges' bits fixes
+(``cy_i < cy_a < cy_j``); a descriptor whose bits contradict such a chain is
+coded non-strict. Node order is part of the descriptor and is kept.
 
 Example:
     >>> import numpy as np
@@ -275,9 +286,9 @@ def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None, version: in
 def encode(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION) -> bytes:
     """Encode the descriptor of ``graph`` to bytes; :func:`decode` inverts it exactly.
 
-    ``codec_version`` 2 (default) is the context-model coder, 1 the hand-set one;
-    :data:`NODES_ONLY` codes node count and codes only, for a graph without edges
-    (0 bits of topology).
+    ``codec_version`` 4 (default) is the current context-model coder, 2 the first
+    one, 1 the hand-set one; :data:`NODES_ONLY` codes node count and codes only
+    (version 4's node models), for a graph without edges (0 bits of topology).
 
     Raises:
         CodecError: an invalid descriptor (codes out of range, unsorted edges,

@@ -4,25 +4,27 @@ Version 4 keeps the layout of version 2 (:mod:`s3g.codec_context`: node count,
 then per node category, bearing and range, then one adjacency bit per pair, then
 the edge bits the codes leave open) and changes what the models see:
 
-- node ``v`` of ``N``: category | (category of node ``v-1``, ``8v // N``): nodes
-  are in raster order of their first pixel, so the position in that order says
-  roughly how far down the image a region starts (sky and buildings early, road
-  and cars late); bearing | (category, bearing of node ``v-1``, ``4v // N``);
-  range | (category, grid row);
-- adjacency bit of the pair (i, j), i < j, visited for each j over its
-  candidates i in raster order (in strict mode, nodes of another category):
-  context (category of i, category of j, row offset ``row_j - row_i`` and column
-  distance of their grid cells, the larger region's range, the state of j: has an
-  edge already / has none yet / has none and this is its last candidate, whether
-  a triangle would close). Region adjacency is mostly between neighbouring grid
-  cells, and a region whose first pixel is not in the top image row almost
-  always touches the region above that pixel, which comes earlier;
+- node ``v`` of ``N``: category | (categories of nodes ``v-1`` and ``v-2``,
+  ``8v // N``): nodes are in raster order of their first pixel, so the position
+  in that order says roughly how far down the image a region starts (sky and
+  buildings early, road and cars late); bearing | (category, bearing of node
+  ``v-1``, ``4v // N``); range | (category, bearing, whether an earlier node has
+  this category: the first sky or road region is the large one);
+- adjacency: for each node j, its candidates i < j (in strict mode, nodes of
+  another category) are visited farthest grid cell first, one bit each, with the
+  context of :func:`pair_context` (categories, relative grid position, both
+  ranges, whether j has an edge yet or this is its last candidate, triangles
+  that would close, edges of i so far, grid row of j). Region adjacency is
+  mostly between neighbouring grid cells, and a region whose first pixel is not
+  in the top image row nearly always touches the region above that pixel, which
+  comes earlier: hence the nearest candidates last and the "last candidate" state;
 - an edge bit that the two codes leave open (equal range, row or column): in
-  strict mode it is first *deduced* when the bits already coded fix it (:class:`_Order`:
-  a chain ``v_i < v_a <= v_j`` of coded bits among the other edges, ``v`` the
-  negated area, cy or cx), else coded with context (bit, category of i, category
-  of j, the shared range / row / column, the sign of the difference of the other
-  quantity: row for "larger", range for "above" and "left of").
+  strict mode it is first *deduced* when the bits already coded fix it
+  (:class:`_Order`: a chain ``v_i < v_a <= ... <= v_j`` of coded bits of other
+  edges, ``v`` the negated area, cy or cx), else coded with :func:`edge_context`
+  (bit, categories, the shared range / row / column, the sign of the other
+  quantity's difference: row for "larger" and "left of", range for "above", and
+  the difference of the two nodes' degrees: larger regions have more neighbours).
 
 The initial counts are fitted tables (:mod:`s3g.codec_priors_v4`, written by
 ``benchmarks/fit_codec_priors.py``), smoothed towards a coarser context
@@ -160,8 +162,11 @@ def pair_context(ci: int, cj: int, state: int, common: int, degree: int) -> tupl
     return ci // 27, cj // 27, rel, 3 * (ci % 3) + cj % 3, state, min(common, 2), min(degree, 2), bj // 3
 
 
-def edge_context(k: int, ci: int, cj: int, di: int = 0, dj: int = 0) -> tuple[int, ...]:
-    """Context of open edge bit ``k`` (0 larger, 1 above, 2 left of) of edge (i, j)."""
+def edge_context(k: int, ci: int, cj: int, di: int, dj: int) -> tuple[int, ...]:
+    """Context of open edge bit ``k`` (0 larger, 1 above, 2 left of) of edge (i, j).
+
+    ``di``, ``dj``: degrees of nodes i and j (the topology is coded before any edge bit).
+    """
     shared = (ci % 3, ci // 9 % 3, ci // 3 % 3)[k]
     other = (ci // 9 % 3 - cj // 9 % 3) if k != 1 else (ci % 3 - cj % 3)
     return k, ci // 27, cj // 27, shared, int(np.sign(other)) + 1, min(max(di - dj, -2), 2) + 2
