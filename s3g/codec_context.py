@@ -14,9 +14,10 @@ sides know from what was coded before:
   see :func:`s3g.codec_models.implied_edge_bits`): context (bit, category of i,
   category of j, the shared range / row / column).
 
-The initial counts are fitted tables (:mod:`s3g.codec_priors`, written by
-``benchmarks/fit_codec_priors.py``), smoothed towards a coarser context
-(:func:`prior_counts`), so a context never seen in fitting still has a sane
+Frozen: version 2 is no longer written (see :mod:`s3g.codec_context_v4`), but its
+streams still decode, so nothing here may change. The initial counts are fitted
+tables (:mod:`s3g.codec_priors`, written by an earlier ``benchmarks/fit_codec_priors.py``),
+smoothed towards a coarser context (:func:`prior_counts`), so a context never seen in fitting still has a sane
 distribution. :class:`Recorder` runs the same walk without coding, to collect
 (table, context, symbol) events for fitting.
 """

@@ -1,4 +1,4 @@
-"""Fitted count tables of the version-2 codec (generated: do not edit).
+"""Fitted count tables of the version-2 codec (generated, frozen: version-2 streams decode with them).
 
 Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of 1700 frames: renders of
 campus-small worlds with seeds 101, 202, 303 (all sessions, every 10 m, 404x308) and

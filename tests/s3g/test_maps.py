@@ -162,7 +162,7 @@ def test_no_edges_codes_no_topology_and_old_maps_decode() -> None:
     poses = np.array([it.pose for it in items])
     graphs, utimes = [it.graph for it in items], [it.utime for it in items]
     bare = [_drop_edges(g) for g in graphs]
-    for d in bare:  # lossless round trip; never larger than the version-2 coding of "no edge" pairs
+    for d in bare:  # lossless round trip; never larger than the default coding of "no edge" pairs
         blob = encode(d, NODES_ONLY)
         assert decode(blob) == d and blob[1] >> 1 == NODES_ONLY and len(blob) <= len(encode(d))
     with pytest.raises(CodecError, match="no edges"):
