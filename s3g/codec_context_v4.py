@@ -219,10 +219,15 @@ def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = Tr
     ``coder``); ``tally`` (a ``defaultdict(float)``) collects ideal bits by part:
     count, category, bearing, range, topology, edges. Returns (codes, edges, attrs).
 
+    In strict mode a descriptor has at most ``3N`` edges (region adjacency graphs
+    are planar), which bounds the work of :class:`_Order` on a corrupt stream.
+
     Raises:
         NotStrict: encoding in strict mode a descriptor whose open edge bits
-            contradict each other (the encoder then codes it non-strict).
-        CodecError: decoding a node count above ``MAX_NODES``.
+            contradict each other, or with more than ``3N`` edges (the encoder then
+            codes it non-strict).
+        CodecError: decoding a node count above ``MAX_NODES`` or, in strict mode,
+            more than ``3N`` edges.
     ``topology=False`` codes node count and codes only (no adjacency, no edges).
     """
 
@@ -267,6 +272,10 @@ def walk(coder, models, strict: bool, d, tally: dict | None, topology: bool = Tr
                 edges.append((i, j))
                 nbrs[i].add(j)
                 nbrs[j].add(i)
+                if strict and len(edges) > 3 * k:  # region adjacency graphs are planar: E <= 3N - 6
+                    if d is None:
+                        raise CodecError(f"corrupt descriptor: more than {3 * k} edges among {k} regions")
+                    raise NotStrict(f"{d.num_edges} edges among {k} nodes: not a region adjacency graph")
     edges.sort()
     attr_of = {} if d is None else dict(zip(map(tuple, d.edge_index.T.tolist()), d.edge_attr.tolist(), strict=True))
     attrs = []

@@ -111,3 +111,19 @@ def test_built_graphs_are_strict_and_round_trip_in_every_version(img) -> None:
     assert data[1] & 1 and decode(data) == want  # consistent geometry: never needs the fallback
     for version in (1, 2):
         assert decode(encode(g, version)) == want
+
+
+def test_more_edges_than_a_planar_graph_is_coded_non_strict() -> None:
+    # 9 nodes in one grid cell, categories 0..6, 0, 1: every pair of different categories is an edge
+    # (34 > 3 * 9), with bits consistent with one order (v = node index), so only the edge count rules
+    # out strict mode.
+    cats = [0, 1, 2, 3, 4, 5, 6, 0, 1]
+    code = np.array([27 * c + 2 for c in cats])
+    pairs = [(i, j) for i in range(9) for j in range(i + 1, 9) if cats[i] != cats[j]]
+    d = GraphDescriptor(50, 50, code, np.array(pairs).T.copy(), np.full(len(pairs), 7))
+    assert len(pairs) == 34
+    data = encode(d)
+    assert data[1] == VERSION << 1 and decode(data) == d
+    with pytest.raises(codec_context_v4.NotStrict, match="34 edges among 9 nodes"):
+        walk(Recorder(), Recorder(), True, d, None)
+    assert encode(_triangle([7, 7, 7]))[1] & 1  # 3 edges among 3 nodes: within the bound
