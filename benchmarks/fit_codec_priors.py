@@ -1,4 +1,4 @@
-"""Fit the version-2 codec's prior count tables and write ``s3g/codec_priors.py``.
+"""Fit the version-4 codec's prior count tables and write ``s3g/codec_priors_v4.py``.
 
 Fitting data: merged S2Gs (``build_scene_graph(labels, merge=True)``) of every
 rendered frame of ``campus-small`` worlds with seeds ``FIT_SEEDS`` (never used
@@ -30,7 +30,7 @@ STREET_SEED = 4242
 STREET_IMAGES = 300
 SIZE = "404x308"
 STEP = "10"
-OUT = Path(__file__).resolve().parents[1] / "s3g" / "codec_priors.py"
+OUT = Path(__file__).resolve().parents[1] / "s3g" / "codec_priors_v4.py"
 
 
 def render_world(seed: int, work: Path) -> Path:
@@ -70,7 +70,7 @@ def street_graphs(n: int = STREET_IMAGES) -> list:
 
 def fit(graphs: list) -> dict[str, np.ndarray]:
     """Raw count tables of the codec's events over ``graphs``."""
-    from s3g import codec_context
+    from s3g import codec_context_v4 as codec_context
     from s3g.codec import GraphDescriptor, _is_strict
 
     rec = codec_context.Recorder()
@@ -80,11 +80,27 @@ def fit(graphs: list) -> dict[str, np.ndarray]:
     return rec.counts()
 
 
+def _sparse_words(values: list[int]) -> list[str]:
+    """Counts as words, a run of k zeros written ``+k`` (most contexts are never seen)."""
+    words, zeros = [], 0
+    for v in values:
+        if v == 0:
+            zeros += 1
+            continue
+        if zeros:
+            words.append(f"+{zeros}")
+            zeros = 0
+        words.append(str(v))
+    if zeros:
+        words.append(f"+{zeros}")
+    return words
+
+
 def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT) -> None:
     """Write the tables as ``name: v v v ...`` lines of a text block that the module parses."""
     body = []
     for name, table in counts.items():
-        words = [f"{name}:"] + [str(v) for v in table.reshape(-1).tolist()]
+        words = [f"{name}:"] + _sparse_words(table.reshape(-1).tolist())
         line = ""
         for w in words:
             if len(line) + len(w) > 100:
@@ -92,13 +108,16 @@ def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT)
                 line = "  "
             line += w + " "
         body.append(line.rstrip())
-    text = f'''"""Fitted count tables of the version-2 codec (generated: do not edit).
+    text = f'''"""Fitted count tables of the version-4 codec (generated: do not edit).
 
 Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of {n_graphs} frames: renders of
 campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {STEP} m, {SIZE}) and
 {STREET_IMAGES} procedural street scenes (``bench_graph.street_labels``, seed {STREET_SEED}).
-Each table is flat, C order, shaped ``s3g.codec_context.TABLES[name]`` (context..., symbol).
-Changing any number changes the byte format of codec version 2.
+Each table is flat, C order, shaped ``s3g.codec_context_v4.TABLES[name]`` (context..., symbol);
+a word ``+k`` stands for k zero counts.
+Changing any number changes the byte format of codec version 4. The evaluation data of
+``benchmarks/bench_graph.py`` (world seed ``HELD_OUT_SEED``, the real Cityscapes frame, street seed 0)
+is not among them.
 """
 
 __all__ = ["COUNTS"]
@@ -115,6 +134,8 @@ def _parse(text: str) -> dict[str, list[int]]:
         if word.endswith(":"):
             name = word[:-1]
             out[name] = []
+        elif word.startswith("+"):
+            out[name].extend([0] * int(word[1:]))
         else:
             out[name].append(int(word))
     return out
