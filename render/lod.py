@@ -14,9 +14,19 @@ Two things decide what a frame draws beyond the view frustum:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = ["LOD_TOLERANCE_PX", "SUBPIXEL_PX", "lod_levels", "facing_groups", "face_planes", "back_facing"]
+__all__ = [
+    "LOD_TOLERANCE_PX",
+    "SUBPIXEL_PX",
+    "lod_levels",
+    "facing_groups",
+    "face_planes",
+    "back_facing",
+    "outside_view",
+]
 
 #: A part's coarser mesh is drawn where its error spans at most this many pixels.
 LOD_TOLERANCE_PX = 1.0
@@ -85,3 +95,29 @@ def back_facing(planes: np.ndarray, eyes: np.ndarray, margin: float = 1e-3) -> b
     """
     eyes = np.asarray(eyes, np.float64).reshape(-1, 3)
     return bool(np.all(eyes @ planes[:, :3].T - planes[:, 3] < -margin))
+
+
+def outside_view(centres: np.ndarray, radii: np.ndarray, camera, pose) -> np.ndarray:
+    """(B,) bool: bounding spheres wholly outside the view frustum of ``camera`` at ``pose``.
+
+    Args:
+        centres: (B, 3) float64 sphere centres, metres.
+        radii: (B,) float64 sphere radii, metres.
+        camera: the :class:`render.camera.CameraSpec` (side planes get a pixel of margin).
+        pose: the :class:`render.camera.CameraPose`.
+    """
+    forward, right, down = pose.axes()
+    rel = centres - np.array([pose.x, pose.y, pose.height])
+    z, x, y = rel @ forward, rel @ right, rel @ down
+    r = radii
+    # Side planes through the eye, |x| <= z * hx etc. (a pixel of margin), as signed distances.
+    hx, hy = (camera.width / 2 + 1) / camera.focal_px, (camera.height / 2 + 1) / camera.focal_px
+    nx, ny = 1 / math.hypot(1, hx), 1 / math.hypot(1, hy)
+    return (
+        (z + r < camera.near)
+        | (z - r > camera.far)
+        | ((x - hx * z) * nx > r)
+        | ((-x - hx * z) * nx > r)
+        | ((y - hy * z) * ny > r)
+        | ((-y - hy * z) * ny > r)
+    )

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import math
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,8 +32,9 @@ import numpy as np
 from render.bullet import pb
 from render.camera import CameraPose, CameraSpec
 from render.ground import GroundCaster
-from render.lod import LOD_TOLERANCE_PX, SUBPIXEL_PX, back_facing, face_planes, facing_groups, lod_levels
+from render.lod import LOD_TOLERANCE_PX, SUBPIXEL_PX, back_facing, face_planes, facing_groups, lod_levels, outside_view
 from render.meshes import shape_arrays, write_obj
+from render.raster import Rasterizer, build_mesh_table
 from render.sky import SKY_TRAIN_ID, Sky
 from worlds.scene import Scene
 
@@ -116,7 +116,8 @@ class SceneRenderer:
             part spans fewer than :data:`SUBPIXEL_PX`; off draws every part at full detail.
             Also skips the back faces of closed parts (``MeshPart.closed``: buildings), which
             changes no pixel. Levels follow each frame's pose, or :meth:`select_lod`'s poses once
-            it is called (:mod:`render.lod`).
+            it is called (:mod:`render.lod`). :meth:`render` then draws with :mod:`render.raster`
+            (TinyRenderer's conventions, far cheaper); :meth:`camera_image` stays pybullet's.
 
     Raises:
         RenderError: ``egl`` asked for but the plugin is missing or fails to load, or the
@@ -168,6 +169,13 @@ class SceneRenderer:
         self._tone = None if tone is None else np.ascontiguousarray(np.hstack([tone, tone[:, :1]])[None])
         self._ground = GroundCaster(self.camera, scene.ground, scene.light_dir, self._ambient, self._diffuse, tone=tone)
         self._light = [float(v) for v in np.asarray(scene.light_dir, dtype=np.float64)]
+        # Level-of-detail frames come from the numba rasterizer (TinyRenderer's conventions, far
+        # cheaper); camera_image() stays pybullet's. The tone LUT's alpha column is the identity.
+        self._raster = None
+        if self.lod:
+            table = build_mesh_table(self._meshes, scene.light_dir)
+            self._raster = Rasterizer(table, self.camera, self._ambient, self._diffuse, tone)
+        self._meshes = []
 
     # -- scene loading -------------------------------------------------------------
     def _texture_id(self, texture: np.ndarray, cache: dict[str, int]) -> int:
@@ -225,6 +233,7 @@ class SceneRenderer:
         textures: dict[str, int] = {}
         lut, centres, radii, self._bodies, self._rgba, self._planes = [], [], [], [], [], []
         body_part, body_level, errors, p_centres, p_radii = [], [], [], [], []
+        self._meshes = []  # (arrays, mesh part) of each body, for the rasterizer
         for k, part in enumerate(scene.parts):
             rgba = [float(c) for c in np.asarray(part.rgba, dtype=np.float64)]
             whole = shape_arrays(part)
@@ -243,6 +252,7 @@ class SceneRenderer:
                 self._bodies.append(uid)
                 self._rgba.append(rgba)
                 self._planes.append(planes)
+                self._meshes.append((arr, mesh))
                 body_part.append(len(errors))
                 body_level.append(level)
             errors.append([0.0] + [m.error_m for m in part.lods] if self.lod else [0.0])
@@ -295,29 +305,19 @@ class SceneRenderer:
         # a shape moved out of view would still cost its vertex processing.
         if self.egl or not self._bodies or not (self.cull or self.lod):
             return
-        fixed = self._fixed_hidden
-        hidden = fixed.copy() if fixed is not None else self._lod_hidden([pose])
-        if self.cull:
-            cam = self.camera
-            forward, right, down = pose.axes()
-            rel = self._centres - np.array([pose.x, pose.y, pose.height])
-            z, x, y = rel @ forward, rel @ right, rel @ down
-            r = self._radii
-            # Side planes through the eye, |x| <= z * hx etc. (a pixel of margin), as signed distances.
-            hx, hy = (cam.width / 2 + 1) / cam.focal_px, (cam.height / 2 + 1) / cam.focal_px
-            nx, ny = 1 / math.hypot(1, hx), 1 / math.hypot(1, hy)
-            hidden |= (
-                (z + r < cam.near)
-                | (z - r > cam.far)
-                | ((x - hx * z) * nx > r)
-                | ((-x - hx * z) * nx > r)
-                | ((y - hy * z) * ny > r)
-                | ((-y - hy * z) * ny > r)
-            )
+        hidden = self._frame_hidden(pose)
         for i in np.flatnonzero(hidden != self._hidden):
             rgba = self._rgba[i][:3] + [0.0] if hidden[i] else self._rgba[i]
             pb.changeVisualShape(self._bodies[i], -1, rgbaColor=rgba, physicsClientId=self._cid)
         self._hidden = hidden
+
+    def _frame_hidden(self, pose: CameraPose) -> np.ndarray:
+        """(B,) bool: bodies left out of the frame at ``pose`` (level of detail, back faces, culling)."""
+        fixed = self._fixed_hidden
+        hidden = fixed.copy() if fixed is not None else self._lod_hidden([pose])
+        if self.cull:
+            hidden |= outside_view(self._centres, self._radii, self.camera, pose)
+        return hidden
 
     def camera_image(self, pose: CameraPose, *, flags: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The raw ``getCameraImage`` call: (rgba (H,W,4) uint8, zbuf (H,W) float32, seg (H,W) int32)."""
@@ -346,6 +346,11 @@ class SceneRenderer:
 
     def render(self, pose: CameraPose, *, want_depth: bool = True) -> RenderedFrame:
         """Render one frame at ``pose`` (camera height above the ground plane)."""
+        if self._raster is not None:
+            self._hidden = self._frame_hidden(pose) if len(self._bodies) else self._hidden
+            band = self._ground.cast(pose)
+            sky = self._sky.pixels(pose, band.row0)
+            return RenderedFrame(*self._raster.frame(pose, ~self._hidden, sky, band, want_depth))
         self._apply_culling(pose)
         rgba, zbuf, seg = self.camera_image(pose)
         cam = self.camera

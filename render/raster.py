@@ -1,0 +1,343 @@
+"""A z-buffered software rasterizer with TinyRenderer's conventions, compiled by numba.
+
+:class:`render.renderer.SceneRenderer` draws its level-of-detail frames (``lod=True``, the
+dataset writer's path) with it instead of pybullet's ``getCameraImage``: an empty TinyRenderer
+frame already costs a buffer clear and readback, and every covered pixel a bounding-box loop
+and a virtual shader call (``benchmarks/bench_render.py`` prints both).
+
+It follows TinyRenderer (pybullet's ``our_gl.cpp`` and its shader) so that labels agree with
+full-detail TinyRenderer frames pixel for pixel almost everywhere:
+
+* projection: :meth:`render.camera.CameraSpec.projection_matrix` (``tiny_renderer=True``),
+  viewport ``x = W/2 (ndc_x + 1)``, ``y = H/2 (ndc_y + 1)`` into a bottom-up buffer that is
+  flipped into image rows; pixels are sampled at integer buffer coordinates;
+* a triangle with a vertex behind the eye (clip ``w < 0``) is dropped whole, as are triangles
+  of under 0.005 square pixels; a pixel is inside where all screen barycentrics are >= 0
+  (ties drawn, the later triangle wins equal depth);
+* depth test on clip-space z interpolated with perspective-correct barycentrics;
+* colour: nearest texel of the wrapped, perspective-correct uv, times ``rgbaColor`` (truncated
+  to 8 bits), Lambert ``ambient * c + diffuse * max(0, n.l) * c`` truncated and clamped at 255.
+
+The ground and sky are not rasterized: the caller pre-fills the frame with them and passes
+the ground's hiding depth as the initial z-buffer, so a part fragment is drawn only where it
+lies in front of the ground (:mod:`render.ground`) and the sky stays where nothing is drawn.
+Single-threaded by design: the dataset's worker processes are the parallelism, and each
+frame's bytes depend on its inputs only.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+__all__ = ["MeshTable", "Rasterizer", "build_mesh_table", "draw_meshes", "view_projection"]
+
+
+@dataclass(frozen=True, eq=False)
+class MeshTable:
+    """Every drawable body's triangles as flat arrays, built once when a scene loads.
+
+    Body ``b`` owns triangles ``start[b]:start[b + 1]``.
+
+    Attributes:
+        tris: (T, 3, 3) float64 corners, world metres.
+        uvs: (T, 3, 2) float32 texture coordinates (tiles, wrapped).
+        normals: (T, 3) float64 unit face normals (counter-clockwise corners seen from the front).
+        lambert: (T,) float32 ``max(0, n . l)`` for the scene's light.
+        start: (B + 1,) int64 first triangle of each body.
+        train_id: (B,) uint8 trainId of each body.
+        rgb: (B, 3) float32 ``rgbaColor`` R, G, B in 0..1.
+        tex_offset: (B,) int64 first texel of the body's texture in ``atlas``.
+        tex_size: (B, 2) int64 texture width, height (0, 0 = untextured: white).
+        atlas: (N, 3) uint8 every texture's texels, row-major, rows top-down (v = 0 at the bottom).
+    """
+
+    tris: np.ndarray
+    uvs: np.ndarray
+    normals: np.ndarray
+    lambert: np.ndarray
+    start: np.ndarray
+    train_id: np.ndarray
+    rgb: np.ndarray
+    tex_offset: np.ndarray
+    tex_size: np.ndarray
+    atlas: np.ndarray
+
+
+def build_mesh_table(bodies, light_dir: np.ndarray) -> MeshTable:
+    """Pack bodies into a :class:`MeshTable`.
+
+    Args:
+        bodies: sequence of ``(arrays, part)``: a :class:`render.meshes.ShapeArrays` and the
+            :class:`worlds.scene.MeshPart` it was made from (train_id, rgba, texture).
+        light_dir: (3,) direction towards the light (normalized here).
+    """
+    light = np.asarray(light_dir, np.float64)
+    light = light / np.linalg.norm(light)
+    tris, uvs, normals, start = [], [], [], [0]
+    tids, rgbs, offsets, sizes, atlas, seen = [], [], [], [], [], {}
+    n_texels = 0
+    for arr, part in bodies:
+        idx = np.asarray(arr.indices, np.int64).reshape(-1, 3)
+        tris.append(np.asarray(arr.vertices, np.float64)[idx])
+        uvs.append(np.asarray(arr.uvs, np.float64)[idx].astype(np.float32))
+        normals.append(np.asarray(arr.normals, np.float64)[idx[:, 0]])
+        start.append(start[-1] + len(idx))
+        tids.append(int(part.train_id))
+        rgbs.append(np.asarray(part.rgba, np.float64)[:3])
+        if part.texture is None:
+            offsets.append(0)
+            sizes.append((0, 0))
+            continue
+        tex = np.ascontiguousarray(part.texture, dtype=np.uint8)
+        key = hashlib.sha1(tex.tobytes() + str(tex.shape).encode()).hexdigest()
+        if key not in seen:
+            seen[key] = n_texels
+            atlas.append(tex.reshape(-1, 3))
+            n_texels += tex.shape[0] * tex.shape[1]
+        offsets.append(seen[key])
+        sizes.append((tex.shape[1], tex.shape[0]))
+    nrm = np.concatenate(normals) if normals else np.zeros((0, 3))
+    return MeshTable(
+        tris=np.ascontiguousarray(np.concatenate(tris) if tris else np.zeros((0, 3, 3))),
+        uvs=np.ascontiguousarray(np.concatenate(uvs) if uvs else np.zeros((0, 3, 2), np.float32)),
+        normals=np.ascontiguousarray(nrm),
+        lambert=np.maximum(0.0, (nrm @ light).astype(np.float32)).astype(np.float32),
+        start=np.array(start, np.int64),
+        train_id=np.array(tids, np.uint8),
+        rgb=np.array(rgbs, np.float64).reshape(-1, 3).astype(np.float32),
+        tex_offset=np.array(offsets, np.int64),
+        tex_size=np.array(sizes, np.int64).reshape(-1, 2),
+        atlas=np.ascontiguousarray(np.concatenate(atlas) if atlas else np.zeros((1, 3), np.uint8)),
+    )
+
+
+def view_projection(projection: list[float], view: list[float]) -> np.ndarray:
+    """(4, 4) float64 ``P @ V`` from pybullet's column-major projection and view matrices."""
+    p = np.asarray(projection, np.float64).reshape(4, 4).T
+    v = np.asarray(view, np.float64).reshape(4, 4).T
+    return p @ v
+
+
+@njit(cache=True, nogil=True)
+def _draw(
+    tris,
+    uvs,
+    normals,
+    lambert,
+    start,
+    draw,
+    train_id,
+    rgb,
+    tex_offset,
+    tex_size,
+    atlas,
+    mvp,
+    eye,
+    near_z,
+    far_z,
+    ambient,
+    diffuse,
+    tone,
+    packed,
+    zbuf,
+    depth,
+):
+    h, w = zbuf.shape
+    hw, hh = np.float32(w / 2.0), np.float32(h / 2.0)
+    amb, dif = np.float32(ambient), np.float32(diffuse)
+    cx = np.empty(3, np.float32)
+    cy = np.empty(3, np.float32)
+    cz = np.empty(3, np.float64)
+    cw = np.empty(3, np.float64)
+    for b in range(len(draw)):
+        if not draw[b]:
+            continue
+        tw, th = tex_size[b, 0], tex_size[b, 1]
+        toff = tex_offset[b]
+        r0, g0, b0 = rgb[b, 0], rgb[b, 1], rgb[b, 2]
+        tid = train_id[b]
+        for t in range(start[b], start[b + 1]):
+            s = 0.0
+            for k in range(3):
+                s += normals[t, k] * (eye[k] - tris[t, 0, k])
+            if s < -1e-9:  # turns its back on the eye: culled below anyway, skip the transform
+                continue
+            behind = False
+            for j in range(3):
+                vx, vy, vz = tris[t, j, 0], tris[t, j, 1], tris[t, j, 2]
+                xw = mvp[0, 0] * vx + mvp[0, 1] * vy + mvp[0, 2] * vz + mvp[0, 3]
+                yw = mvp[1, 0] * vx + mvp[1, 1] * vy + mvp[1, 2] * vz + mvp[1, 3]
+                zw = mvp[2, 0] * vx + mvp[2, 1] * vy + mvp[2, 2] * vz + mvp[2, 3]
+                ww = mvp[3, 0] * vx + mvp[3, 1] * vy + mvp[3, 2] * vz + mvp[3, 3]
+                if ww < 0.0:
+                    behind = True
+                    break
+                cx[j] = np.float32(hw * np.float32(xw / ww + 1.0))
+                cy[j] = np.float32(hh * np.float32(yw / ww + 1.0))
+                cz[j] = zw
+                cw[j] = ww
+            if behind:  # TinyRenderer drops a triangle with a corner behind the eye
+                continue
+            ax, ay = cx[0], cy[0]
+            e1x, e1y = cx[2] - ax, cy[2] - ay  # C - A
+            e2x, e2y = cx[1] - ax, cy[1] - ay  # B - A
+            uz = e1x * e2y - e2x * e1y
+            if uz > np.float32(-1e-2):  # degenerate, or a back face (clockwise on screen): TinyRenderer culls
+                continue
+            xmin = max(np.float32(0.0), min(cx[0], min(cx[1], cx[2])))
+            xmax = min(np.float32(w - 1), max(cx[0], max(cx[1], cx[2])))
+            ymin = max(np.float32(0.0), min(cy[0], min(cy[1], cy[2])))
+            ymax = min(np.float32(h - 1), max(cy[0], max(cy[1], cy[2])))
+            if xmin > xmax or ymin > ymax:
+                continue
+            iw0, iw1, iw2 = 1.0 / cw[0], 1.0 / cw[1], 1.0 / cw[2]
+            for px in range(int(xmin), int(np.floor(xmax)) + 1):
+                dx = ax - np.float32(px)
+                for py in range(int(ymin), int(np.floor(ymax)) + 1):
+                    dy = ay - np.float32(py)
+                    ux = e2x * dy - dx * e2y
+                    uy = dx * e1y - e1x * dy
+                    bb = uy / uz
+                    bc = ux / uz
+                    ba = np.float32(1.0) - (ux + uy) / uz
+                    if ba < 0 or bb < 0 or bc < 0:
+                        continue
+                    qa, qb, qc = ba * iw0, bb * iw1, bc * iw2
+                    qs = qa + qb + qc
+                    qa, qb, qc = qa / qs, qb / qs, qc / qs
+                    z = qa * cz[0] + qb * cz[1] + qc * cz[2]
+                    row = h - 1 - py
+                    if z > zbuf[row, px] or z > far_z or z <= near_z:
+                        continue
+                    zbuf[row, px] = z
+                    depth[row, px] = 1.0 / qs
+                    if tw > 0:
+                        u = qa * uvs[t, 0, 0] + qb * uvs[t, 1, 0] + qc * uvs[t, 2, 0]
+                        v = qa * uvs[t, 0, 1] + qb * uvs[t, 1, 1] + qc * uvs[t, 2, 1]
+                        ix = min(int((u - np.floor(u)) * tw), tw - 1)
+                        iy = min(int((v - np.floor(v)) * th), th - 1)
+                        k = toff + (th - 1 - iy) * tw + ix  # v runs up the texture
+                        ta, tb, tc = np.float32(atlas[k, 0]), np.float32(atlas[k, 1]), np.float32(atlas[k, 2])
+                    else:
+                        ta, tb, tc = np.float32(255.0), np.float32(255.0), np.float32(255.0)
+                    lam = dif * lambert[t]
+                    ca = np.float32(int(ta * r0))
+                    cb = np.float32(int(tb * g0))
+                    cc = np.float32(int(tc * b0))
+                    packed[row, px, 0] = tone[min(int(amb * ca + lam * ca), 255), 0]
+                    packed[row, px, 1] = tone[min(int(amb * cb + lam * cb), 255), 1]
+                    packed[row, px, 2] = tone[min(int(amb * cc + lam * cc), 255), 2]
+                    packed[row, px, 3] = tid
+
+
+def draw_meshes(
+    table: MeshTable,
+    draw: np.ndarray,
+    mvp: np.ndarray,
+    eye: np.ndarray,
+    near: float,
+    far: float,
+    ambient: float,
+    diffuse: float,
+    tone: np.ndarray,
+    packed: np.ndarray,
+    zbuf: np.ndarray,
+    depth: np.ndarray,
+) -> None:
+    """Draw the bodies with ``draw`` set into pre-filled buffers, in place.
+
+    Args:
+        table: the scene's meshes.
+        draw: (B,) bool, which bodies to draw.
+        mvp: (4, 4) float64 projection times view (:func:`view_projection`).
+        eye: (3,) float64 camera position, world metres (back faces are skipped early).
+        near: near clip plane, metres.
+        far: far clip plane, metres.
+        ambient: Lambert ambient coefficient.
+        diffuse: Lambert diffuse coefficient.
+        tone: (256, 3) uint8 tone curve per channel (identity for none).
+        packed: (H, W, 4) uint8 R, G, B, trainId; drawn pixels are overwritten.
+        zbuf: (H, W) float64 clip-space z of the nearest fragment so far (the ground's hiding
+            depth, or inf); updated.
+        depth: (H, W) float32 z-depth, metres; drawn pixels are overwritten.
+    """
+    # Clip z of a fragment at eye depth d is ((f + n) d - 2 f n) / (f - n): -n at the near plane,
+    # f at the far one. TinyRenderer drops fragments outside (n, f] (tests/render/test_raster.py).
+    _draw(
+        table.tris,
+        table.uvs,
+        table.normals,
+        table.lambert,
+        table.start,
+        np.asarray(draw, np.bool_),
+        table.train_id,
+        table.rgb,
+        table.tex_offset,
+        table.tex_size,
+        table.atlas,
+        np.ascontiguousarray(mvp, np.float64),
+        np.asarray(eye, np.float64),
+        -float(near),
+        float(far),
+        float(ambient),
+        float(diffuse),
+        tone,
+        packed,
+        zbuf,
+        depth,
+    )
+
+
+class Rasterizer:
+    """Frames of one scene's meshes through one camera: sky, ray-cast ground, then the meshes.
+
+    Args:
+        table: the scene's meshes (:func:`build_mesh_table`).
+        camera: the camera.
+        ambient: Lambert ambient coefficient.
+        diffuse: Lambert diffuse coefficient.
+        tone: optional (256, 3) uint8 tone curve applied to the meshes' colours (the sky and the
+            ground come toned already), or None.
+    """
+
+    def __init__(self, table: MeshTable, camera, ambient: float, diffuse: float, tone: np.ndarray | None) -> None:
+        self.table = table
+        self.camera = camera
+        self._proj = camera.projection_matrix(tiny_renderer=True)
+        self._ambient, self._diffuse = float(ambient), float(diffuse)
+        ident = np.repeat(np.arange(256, dtype=np.uint8)[:, None], 3, axis=1)
+        self._tone = np.ascontiguousarray(ident if tone is None else np.asarray(tone, np.uint8))
+
+    def frame(self, pose, draw: np.ndarray, sky, band, want_depth: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """One frame: ``(packed (H, W, 4) uint8, depth (H, W) float32 or (0, 0))``.
+
+        Args:
+            pose: the :class:`render.camera.CameraPose`.
+            draw: (B,) bool, the bodies to draw.
+            sky: packed sky of rows ``:band.row0`` (uint32 scalar or (row0, W), :class:`render.sky.Sky`).
+            band: the ground of rows ``band.row0:`` (:class:`render.ground.GroundBand`).
+            want_depth: also return the z-depth (0 for sky).
+        """
+        cam = self.camera
+        h, w, r0 = cam.height, cam.width, band.row0
+        packed = np.empty((h, w, 4), np.uint8)
+        px = packed.view(np.uint32).reshape(h, w)
+        px[:r0] = sky
+        px[r0:] = band.packed.view(np.uint32).reshape(h - r0, w)
+        n, f = cam.near, cam.far
+        # The ground hides a fragment behind it (a part below z = 0), with a small tolerance so
+        # that a wall's foot stays the wall: the ground's depth is the z-buffer's start value.
+        hide = band.depth * (1 + 1e-4) + 1e-3
+        zbuf = np.empty((h, w), np.float64)
+        zbuf[:r0] = np.inf
+        zbuf[r0:] = (((f + n) * hide - 2 * f * n) / (f - n))[:, None]
+        depth = np.zeros((h, w), np.float32)
+        depth[r0:] = band.depth.astype(np.float32)[:, None]
+        mvp = view_projection(self._proj, pose.view_matrix())
+        eye = np.array([pose.x, pose.y, pose.height], np.float64)
+        draw_meshes(self.table, draw, mvp, eye, n, f, self._ambient, self._diffuse, self._tone, packed, zbuf, depth)
+        return packed, depth if want_depth else np.zeros((0, 0), np.float32)
