@@ -123,6 +123,67 @@ def view_projection(projection: list[float], view: list[float]) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
+def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, tone, packed, zbuf, depth):
+    """Rasterize one triangle of clip-space corners ``c`` (3, 4) with texture coordinates ``uv`` (3, 2)."""
+    h, w = zbuf.shape
+    hw, hh = np.float32(w / 2.0), np.float32(h / 2.0)
+    ax = np.float32(hw * np.float32(c[0, 0] / c[0, 3] + 1.0))
+    ay = np.float32(hh * np.float32(c[0, 1] / c[0, 3] + 1.0))
+    bx = np.float32(hw * np.float32(c[1, 0] / c[1, 3] + 1.0))
+    by = np.float32(hh * np.float32(c[1, 1] / c[1, 3] + 1.0))
+    cx = np.float32(hw * np.float32(c[2, 0] / c[2, 3] + 1.0))
+    cy = np.float32(hh * np.float32(c[2, 1] / c[2, 3] + 1.0))
+    e1x, e1y = cx - ax, cy - ay  # C - A
+    e2x, e2y = bx - ax, by - ay  # B - A
+    uz = e1x * e2y - e2x * e1y
+    if uz > np.float32(-1e-2):  # degenerate, or a back face (clockwise on screen): TinyRenderer culls
+        return
+    xmin = max(np.float32(0.0), min(ax, min(bx, cx)))
+    xmax = min(np.float32(w - 1), max(ax, max(bx, cx)))
+    ymin = max(np.float32(0.0), min(ay, min(by, cy)))
+    ymax = min(np.float32(h - 1), max(ay, max(by, cy)))
+    if xmin > xmax or ymin > ymax:
+        return
+    iw0, iw1, iw2 = 1.0 / c[0, 3], 1.0 / c[1, 3], 1.0 / c[2, 3]
+    for px in range(int(xmin), int(np.floor(xmax)) + 1):
+        dx = ax - np.float32(px)
+        for py in range(int(ymin), int(np.floor(ymax)) + 1):
+            dy = ay - np.float32(py)
+            ux = e2x * dy - dx * e2y
+            uy = dx * e1y - e1x * dy
+            bb = uy / uz
+            bc = ux / uz
+            ba = np.float32(1.0) - (ux + uy) / uz
+            if ba < 0 or bb < 0 or bc < 0:
+                continue
+            qa, qb, qc = ba * iw0, bb * iw1, bc * iw2
+            qs = qa + qb + qc
+            qa, qb, qc = qa / qs, qb / qs, qc / qs
+            z = qa * c[0, 2] + qb * c[1, 2] + qc * c[2, 2]
+            row = h - 1 - py
+            if z > zbuf[row, px] or z > far_z or z <= near_z:
+                continue
+            zbuf[row, px] = z
+            depth[row, px] = 1.0 / qs
+            if tw > 0:
+                u = qa * uv[0, 0] + qb * uv[1, 0] + qc * uv[2, 0]
+                v = qa * uv[0, 1] + qb * uv[1, 1] + qc * uv[2, 1]
+                ix = min(int((u - np.floor(u)) * tw), tw - 1)
+                iy = min(int((v - np.floor(v)) * th), th - 1)
+                k = toff + (th - 1 - iy) * tw + ix  # v runs up the texture
+                ta, tb, tc = np.float32(atlas[k, 0]), np.float32(atlas[k, 1]), np.float32(atlas[k, 2])
+            else:
+                ta, tb, tc = np.float32(255.0), np.float32(255.0), np.float32(255.0)
+            ca = np.float32(int(ta * r0))
+            cb = np.float32(int(tb * g0))
+            cc = np.float32(int(tc * b0))
+            packed[row, px, 0] = tone[min(int(amb * ca + lam * ca), 255), 0]
+            packed[row, px, 1] = tone[min(int(amb * cb + lam * cb), 255), 1]
+            packed[row, px, 2] = tone[min(int(amb * cc + lam * cc), 255), 2]
+            packed[row, px, 3] = tid
+
+
+@njit(cache=True, nogil=True)
 def _draw(
     tris,
     uvs,
@@ -137,7 +198,7 @@ def _draw(
     atlas,
     mvp,
     eye,
-    near_z,
+    near,
     far_z,
     ambient,
     diffuse,
@@ -146,13 +207,13 @@ def _draw(
     zbuf,
     depth,
 ):
-    h, w = zbuf.shape
-    hw, hh = np.float32(w / 2.0), np.float32(h / 2.0)
     amb, dif = np.float32(ambient), np.float32(diffuse)
-    cx = np.empty(3, np.float32)
-    cy = np.empty(3, np.float32)
-    cz = np.empty(3, np.float64)
-    cw = np.empty(3, np.float64)
+    clip = np.empty((3, 4), np.float64)  # the triangle's corners in clip space
+    tuv = np.empty((3, 2), np.float64)
+    poly = np.empty((4, 4), np.float64)  # the part of it beyond the near plane: at most 4 corners
+    puv = np.empty((4, 2), np.float64)
+    tri = np.empty((3, 4), np.float64)
+    tri_uv = np.empty((3, 2), np.float64)
     for b in range(len(draw)):
         if not draw[b]:
             continue
@@ -164,74 +225,44 @@ def _draw(
             s = 0.0
             for k in range(3):
                 s += normals[t, k] * (eye[k] - tris[t, 0, k])
-            if s < -1e-9:  # turns its back on the eye: culled below anyway, skip the transform
+            if s < -1e-9:  # turns its back on the eye: culled on screen anyway, skip the transform
                 continue
-            behind = False
+            lam = dif * lambert[t]
+            n_in = 0
             for j in range(3):
-                vx, vy, vz = tris[t, j, 0], tris[t, j, 1], tris[t, j, 2]
-                xw = mvp[0, 0] * vx + mvp[0, 1] * vy + mvp[0, 2] * vz + mvp[0, 3]
-                yw = mvp[1, 0] * vx + mvp[1, 1] * vy + mvp[1, 2] * vz + mvp[1, 3]
-                zw = mvp[2, 0] * vx + mvp[2, 1] * vy + mvp[2, 2] * vz + mvp[2, 3]
-                ww = mvp[3, 0] * vx + mvp[3, 1] * vy + mvp[3, 2] * vz + mvp[3, 3]
-                if ww < 0.0:
-                    behind = True
-                    break
-                cx[j] = np.float32(hw * np.float32(xw / ww + 1.0))
-                cy[j] = np.float32(hh * np.float32(yw / ww + 1.0))
-                cz[j] = zw
-                cw[j] = ww
-            if behind:  # TinyRenderer drops a triangle with a corner behind the eye
+                for r in range(4):
+                    clip[j, r] = mvp[r, 0] * tris[t, j, 0] + mvp[r, 1] * tris[t, j, 1] + mvp[r, 2] * tris[t, j, 2]
+                    clip[j, r] += mvp[r, 3]
+                tuv[j, 0], tuv[j, 1] = uvs[t, j, 0], uvs[t, j, 1]
+                n_in += clip[j, 3] >= near
+            if n_in == 3:
+                _fill(
+                    clip, tuv, -near, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, tone, packed, zbuf, depth
+                )
                 continue
-            ax, ay = cx[0], cy[0]
-            e1x, e1y = cx[2] - ax, cy[2] - ay  # C - A
-            e2x, e2y = cx[1] - ax, cy[1] - ay  # B - A
-            uz = e1x * e2y - e2x * e1y
-            if uz > np.float32(-1e-2):  # degenerate, or a back face (clockwise on screen): TinyRenderer culls
+            if n_in == 0:
                 continue
-            xmin = max(np.float32(0.0), min(cx[0], min(cx[1], cx[2])))
-            xmax = min(np.float32(w - 1), max(cx[0], max(cx[1], cx[2])))
-            ymin = max(np.float32(0.0), min(cy[0], min(cy[1], cy[2])))
-            ymax = min(np.float32(h - 1), max(cy[0], max(cy[1], cy[2])))
-            if xmin > xmax or ymin > ymax:
-                continue
-            iw0, iw1, iw2 = 1.0 / cw[0], 1.0 / cw[1], 1.0 / cw[2]
-            for px in range(int(xmin), int(np.floor(xmax)) + 1):
-                dx = ax - np.float32(px)
-                for py in range(int(ymin), int(np.floor(ymax)) + 1):
-                    dy = ay - np.float32(py)
-                    ux = e2x * dy - dx * e2y
-                    uy = dx * e1y - e1x * dy
-                    bb = uy / uz
-                    bc = ux / uz
-                    ba = np.float32(1.0) - (ux + uy) / uz
-                    if ba < 0 or bb < 0 or bc < 0:
-                        continue
-                    qa, qb, qc = ba * iw0, bb * iw1, bc * iw2
-                    qs = qa + qb + qc
-                    qa, qb, qc = qa / qs, qb / qs, qc / qs
-                    z = qa * cz[0] + qb * cz[1] + qc * cz[2]
-                    row = h - 1 - py
-                    if z > zbuf[row, px] or z > far_z or z <= near_z:
-                        continue
-                    zbuf[row, px] = z
-                    depth[row, px] = 1.0 / qs
-                    if tw > 0:
-                        u = qa * uvs[t, 0, 0] + qb * uvs[t, 1, 0] + qc * uvs[t, 2, 0]
-                        v = qa * uvs[t, 0, 1] + qb * uvs[t, 1, 1] + qc * uvs[t, 2, 1]
-                        ix = min(int((u - np.floor(u)) * tw), tw - 1)
-                        iy = min(int((v - np.floor(v)) * th), th - 1)
-                        k = toff + (th - 1 - iy) * tw + ix  # v runs up the texture
-                        ta, tb, tc = np.float32(atlas[k, 0]), np.float32(atlas[k, 1]), np.float32(atlas[k, 2])
-                    else:
-                        ta, tb, tc = np.float32(255.0), np.float32(255.0), np.float32(255.0)
-                    lam = dif * lambert[t]
-                    ca = np.float32(int(ta * r0))
-                    cb = np.float32(int(tb * g0))
-                    cc = np.float32(int(tc * b0))
-                    packed[row, px, 0] = tone[min(int(amb * ca + lam * ca), 255), 0]
-                    packed[row, px, 1] = tone[min(int(amb * cb + lam * cb), 255), 1]
-                    packed[row, px, 2] = tone[min(int(amb * cc + lam * cc), 255), 2]
-                    packed[row, px, 3] = tid
+            # Cut off what lies in front of the near plane (its fragments would be dropped anyway):
+            # the rest keeps its pixels, depths and texture coordinates.
+            m = 0
+            for j in range(3):
+                k = (j + 1) % 3
+                dj, dk = clip[j, 3] - near, clip[k, 3] - near
+                if dj >= 0:
+                    poly[m, :] = clip[j, :]
+                    puv[m, :] = tuv[j, :]
+                    m += 1
+                if (dj >= 0) != (dk >= 0):
+                    a = dj / (dj - dk)
+                    poly[m, :] = clip[j, :] + a * (clip[k, :] - clip[j, :])
+                    puv[m, :] = tuv[j, :] + a * (tuv[k, :] - tuv[j, :])
+                    m += 1
+            for f in range(1, m - 1):
+                tri[0, :], tri[1, :], tri[2, :] = poly[0, :], poly[f, :], poly[f + 1, :]
+                tri_uv[0, :], tri_uv[1, :], tri_uv[2, :] = puv[0, :], puv[f, :], puv[f + 1, :]
+                _fill(
+                    tri, tri_uv, -near, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, tone, packed, zbuf, depth
+                )
 
 
 def draw_meshes(
@@ -281,7 +312,7 @@ def draw_meshes(
         table.atlas,
         np.ascontiguousarray(mvp, np.float64),
         np.asarray(eye, np.float64),
-        -float(near),
+        float(near),
         float(far),
         float(ambient),
         float(diffuse),
