@@ -145,10 +145,13 @@ def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, 
     if xmin > xmax or ymin > ymax:
         return
     iw0, iw1, iw2 = 1.0 / c[0, 3], 1.0 / c[1, 3], 1.0 / c[2, 3]
-    for px in range(int(xmin), int(np.floor(xmax)) + 1):
-        dx = ax - np.float32(px)
-        for py in range(int(ymin), int(np.floor(ymax)) + 1):
-            dy = ay - np.float32(py)
+    # TinyRenderer walks columns, then rows; each pixel's outcome is the same either way, and
+    # rows first walks memory in order.
+    for py in range(int(ymin), int(np.floor(ymax)) + 1):
+        dy = ay - np.float32(py)
+        row = h - 1 - py
+        for px in range(int(xmin), int(np.floor(xmax)) + 1):
+            dx = ax - np.float32(px)
             ux = e2x * dy - dx * e2y
             uy = dx * e1y - e1x * dy
             bb = uy / uz
@@ -160,7 +163,6 @@ def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, 
             qs = qa + qb + qc
             qa, qb, qc = qa / qs, qb / qs, qc / qs
             z = qa * c[0, 2] + qb * c[1, 2] + qc * c[2, 2]
-            row = h - 1 - py
             if z > zbuf[row, px] or z > far_z or z <= near_z:
                 continue
             zbuf[row, px] = z
