@@ -12,12 +12,13 @@ Prints, for 616x808 (and 308x404 unless ``--quick``) on the preset's SU session:
 * ``bare``: a loop of bare ``getCameraImage`` calls on the full-detail scene (every part loaded,
   no culling, no level of detail): today's baseline;
 * ``render``: :meth:`SceneRenderer.render` with level of detail (culling, ray-cast ground,
-  compositing), no files;
+  the numba rasterizer of :mod:`render.raster` instead of TinyRenderer), no files;
 * ``writer``: that render + PNG encoding + atomic writes of RGB and labels, as ``render_chunk``
   does (levels picked once per block, timed with it);
 * label fidelity of the level-of-detail frames against full-detail renders (``--lod off``) of
   the same poses: the share of label pixels that differ, and the share of frames whose merged
-  S2G (``s3g.graph.build_scene_graph``) is identical (same node codes, edges and edge codes);
+  S2G (``s3g.graph.build_scene_graph``) is identical (same node codes, edges and edge codes), and
+  the mean absolute RGB difference per channel (not a target: a check that colours look the same);
 * the speed-up of 2 worker processes over 1 on the same chunks (steady state: frames finished
   after every worker's first chunk, so the one-off scene load per worker is excluded);
 * where the time goes (not with ``--quick``): bare frame time with only one class visible.
@@ -83,21 +84,23 @@ def _same_graph(a: np.ndarray, b: np.ndarray) -> bool:
     )
 
 
-def fidelity(scene, poses: dict[int, object], all_poses, camera: CameraSpec) -> tuple[float, float]:
-    """(% of label pixels that differ, % of frames with an identical merged S2G): level of detail
-    (levels per block, as the writer picks them) against full detail, same poses."""
+def fidelity(scene, poses: dict[int, object], all_poses, camera: CameraSpec) -> tuple[float, float, float]:
+    """(% of label pixels that differ, % of frames with an identical merged S2G, mean absolute RGB
+    difference per channel): level of detail (levels per block, as the writer picks them, drawn by
+    the rasterizer) against full-detail TinyRenderer frames, same poses."""
     with SceneRenderer(scene, camera) as full, SceneRenderer(scene, camera, lod=True) as r:
-        block, diff, same = None, 0, 0
+        block, diff, same, rgb = None, 0, 0, 0.0
         for i, pose in poses.items():
             if lod_block(i) != block:
                 block = lod_block(i)
                 r.select_lod(all_poses[block])
-            a = full.render(pose, want_depth=False).train_id
-            b = r.render(pose, want_depth=False).train_id
+            fa, fb = full.render(pose, want_depth=False), r.render(pose, want_depth=False)
+            a, b = fa.train_id, fb.train_id
             diff += int(np.count_nonzero(a != b))
             same += _same_graph(a, b)
+            rgb += float(np.abs(fa.rgb.astype(np.int16) - fb.rgb.astype(np.int16)).mean())
     n = len(poses)
-    return 100.0 * diff / (n * camera.width * camera.height), 100.0 * same / n
+    return 100.0 * diff / (n * camera.width * camera.height), 100.0 * same / n, rgb / n
 
 
 def bench_size(scene, poses: dict[int, object], all_poses, camera: CameraSpec, out: Path) -> dict[str, float]:
@@ -243,11 +246,12 @@ def main() -> None:
         if not args.quick:
             half = CameraSpec(308, 404, full.focal_px / 2)
             bench_size(scene, poses, session_frames(world, "SU", 1.0, half).poses, half, Path(tmp) / "308")
-        pixel_diff, graph_same = fidelity(scene, poses, frames.poses, full)
+        pixel_diff, graph_same, rgb_diff = fidelity(scene, poses, frames.poses, full)
         print(
             f"label fidelity vs full detail (616x808, {len(poses)} frames): {pixel_diff:.3f} % of pixels differ, "
             f"{graph_same:.1f} % of merged S2Gs identical"
         )
+        print(f"RGB vs full-detail TinyRenderer: mean abs difference {rgb_diff:.3f} (0..255, per channel)")
         if not args.quick:
             print("where the bare frame time goes (616x808, full detail):")
             class_breakdown(scene, list(poses.values())[::4], full)

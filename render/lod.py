@@ -5,11 +5,11 @@ Two things decide what a frame draws beyond the view frustum:
 * each part's level of detail (:func:`lod_levels`): its coarsest mesh whose error
   (``MeshLod.error_m``) spans at most :data:`LOD_TOLERANCE_PX` pixels at the part's nearest
   point, and nothing when the whole part spans under :data:`SUBPIXEL_PX` pixels;
-* back faces (:func:`facing_groups`, :func:`back_facing`): TinyRenderer does not cull them,
-  and a closed solid's back faces are always behind its front faces. A building part is
-  split into groups of faces by the axis its normals point along; a group whose every face
-  turns its back on every pose of a block is left out (a roof seen from below, the far
-  walls), which changes no pixel but halves the fill of the buildings.
+* back faces (:func:`facing_groups`, :func:`back_facing`): TinyRenderer draws no back face
+  (``tests/render/test_raster.py``) but still spends time on each, and a closed solid's back
+  faces are always behind its front faces. A building part is split into groups of faces by
+  the axis its normals point along; a group whose every face turns its back on every pose of
+  a block is left out (a roof seen from below, the far walls), which changes no pixel.
 """
 
 from __future__ import annotations

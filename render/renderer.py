@@ -1,9 +1,9 @@
 """A pybullet renderer of one :class:`Scene`: RGB, trainId labels and depth per pose.
 
-pybullet rasterizes only what stands on the ground; the ground itself comes from
-:class:`render.ground.GroundCaster` and is composited where pybullet's
-segmentation mask is empty (or where a part lies below the ground plane, by the
-depth buffer). Objects stand on z = 0, so the ground never hides an object
+pybullet (or, with level of detail, :mod:`render.raster`) rasterizes only what stands on
+the ground; the ground itself comes from :class:`render.ground.GroundCaster` and is
+composited where the segmentation mask is empty (or where a part lies below the ground
+plane, by the depth buffer). Objects stand on z = 0, so the ground never hides an object
 above it, and a background pixel is ground if its ray points below the horizon
 and sky otherwise.
 
