@@ -154,6 +154,8 @@ def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, 
             dx = ax - np.float32(px)
             ux = e2x * dy - dx * e2y
             uy = dx * e1y - e1x * dy
+            if ux > 0 or uy > 0:  # uz < 0: a negative barycentric, without the divisions
+                continue
             bb = uy / uz
             bc = ux / uz
             ba = np.float32(1.0) - (ux + uy) / uz
