@@ -46,7 +46,7 @@ class MeshTable:
         tris: (T, 3, 3) float64 corners, world metres.
         uvs: (T, 3, 2) float32 texture coordinates (tiles, wrapped).
         normals: (T, 3) float64 unit face normals (counter-clockwise corners seen from the front).
-        lambert: (T,) float32 ``max(0, n . l)`` for the scene's light.
+        light: (3,) float32 unit vector towards the scene's light.
         start: (B + 1,) int64 first triangle of each body.
         train_id: (B,) uint8 trainId of each body.
         rgb: (B, 3) float32 ``rgbaColor`` R, G, B in 0..1.
@@ -58,7 +58,7 @@ class MeshTable:
     tris: np.ndarray
     uvs: np.ndarray
     normals: np.ndarray
-    lambert: np.ndarray
+    light: np.ndarray
     start: np.ndarray
     train_id: np.ndarray
     rgb: np.ndarray
@@ -105,7 +105,7 @@ def build_mesh_table(bodies, light_dir: np.ndarray) -> MeshTable:
         tris=np.ascontiguousarray(np.concatenate(tris) if tris else np.zeros((0, 3, 3))),
         uvs=np.ascontiguousarray(np.concatenate(uvs) if uvs else np.zeros((0, 3, 2), np.float32)),
         normals=np.ascontiguousarray(nrm),
-        lambert=np.maximum(0.0, (nrm @ light).astype(np.float32)).astype(np.float32),
+        light=light.astype(np.float32),
         start=np.array(start, np.int64),
         train_id=np.array(tids, np.uint8),
         rgb=np.array(rgbs, np.float64).reshape(-1, 3).astype(np.float32),
@@ -117,67 +117,81 @@ def build_mesh_table(bodies, light_dir: np.ndarray) -> MeshTable:
 
 def view_projection(projection: list[float], view: list[float]) -> np.ndarray:
     """(4, 4) float64 ``P @ V`` from pybullet's column-major projection and view matrices."""
-    p = np.asarray(projection, np.float64).reshape(4, 4).T
-    v = np.asarray(view, np.float64).reshape(4, 4).T
-    return p @ v
+    # pybullet hands TinyRenderer float32 matrices; its arithmetic behaves closer to float64
+    # than to float32 on edges (checked against it), so the products are float64.
+    p = np.asarray(projection, np.float32).astype(np.float64).reshape(4, 4).T
+    v = np.asarray(view, np.float32).astype(np.float64).reshape(4, 4).T
+    m = p[:, 3:] * v[3:, :]
+    for k in (2, 1, 0):  # TinyRenderer's dot products run from the last term
+        m = m + p[:, k : k + 1] * v[k : k + 1, :]
+    return m
 
 
 @njit(cache=True, nogil=True)
-def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, tone, packed, zbuf, depth):
-    """Rasterize one triangle of clip-space corners ``c`` (3, 4) with texture coordinates ``uv`` (3, 2)."""
+def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, dif, nrm, light, tid, tone, packed, zbuf, depth):
+    """Rasterize one triangle of clip-space corners ``c`` (3, 4) with texture coordinates ``uv`` (3, 2).
+
+    Sums run from the last term, as TinyRenderer's; ``nrm`` (3,) and ``light`` (3,) float32.
+    """
     h, w = zbuf.shape
-    hw, hh = np.float32(w / 2.0), np.float32(h / 2.0)
-    ax = np.float32(hw * np.float32(c[0, 0] / c[0, 3] + 1.0))
-    ay = np.float32(hh * np.float32(c[0, 1] / c[0, 3] + 1.0))
-    bx = np.float32(hw * np.float32(c[1, 0] / c[1, 3] + 1.0))
-    by = np.float32(hh * np.float32(c[1, 1] / c[1, 3] + 1.0))
-    cx = np.float32(hw * np.float32(c[2, 0] / c[2, 3] + 1.0))
-    cy = np.float32(hh * np.float32(c[2, 1] / c[2, 3] + 1.0))
+    hw, hh = w / 2.0, h / 2.0
+    # The viewport transform as TinyRenderer writes it: (W/2 x + W/2 w) / w.
+    ax, ay = (hw * c[0, 0] + hw * c[0, 3]) / c[0, 3], (hh * c[0, 1] + hh * c[0, 3]) / c[0, 3]
+    bx, by = (hw * c[1, 0] + hw * c[1, 3]) / c[1, 3], (hh * c[1, 1] + hh * c[1, 3]) / c[1, 3]
+    cx, cy = (hw * c[2, 0] + hw * c[2, 3]) / c[2, 3], (hh * c[2, 1] + hh * c[2, 3]) / c[2, 3]
     e1x, e1y = cx - ax, cy - ay  # C - A
     e2x, e2y = bx - ax, by - ay  # B - A
     uz = e1x * e2y - e2x * e1y
-    if uz > np.float32(-1e-2):  # degenerate, or a back face (clockwise on screen): TinyRenderer culls
+    if abs(uz) <= 1e-2:  # degenerate (TinyRenderer's threshold)
         return
-    xmin = max(np.float32(0.0), min(ax, min(bx, cx)))
-    xmax = min(np.float32(w - 1), max(ax, max(bx, cx)))
-    ymin = max(np.float32(0.0), min(ay, min(by, cy)))
-    ymax = min(np.float32(h - 1), max(ay, max(by, cy)))
+    ccw = uz < 0  # the usual winding of a front face on screen
+    xmin = max(0.0, min(ax, min(bx, cx)))
+    xmax = min(w - 1.0, max(ax, max(bx, cx)))
+    ymin = max(0.0, min(ay, min(by, cy)))
+    ymax = min(h - 1.0, max(ay, max(by, cy)))
     if xmin > xmax or ymin > ymax:
         return
-    iw0, iw1, iw2 = 1.0 / c[0, 3], 1.0 / c[1, 3], 1.0 / c[2, 3]
     # TinyRenderer walks columns, then rows; each pixel's outcome is the same either way, and
     # rows first walks memory in order.
     for py in range(int(ymin), int(np.floor(ymax)) + 1):
-        dy = ay - np.float32(py)
+        dy = ay - py
         row = h - 1 - py
         for px in range(int(xmin), int(np.floor(xmax)) + 1):
-            dx = ax - np.float32(px)
+            dx = ax - px
             ux = e2x * dy - dx * e2y
             uy = dx * e1y - e1x * dy
-            if ux > 0 or uy > 0:  # uz < 0: a negative barycentric, without the divisions
+            if ccw and (ux > 0 or uy > 0):  # a negative barycentric, known without the divisions
                 continue
             bb = uy / uz
             bc = ux / uz
-            ba = np.float32(1.0) - (ux + uy) / uz
+            ba = 1.0 - (ux + uy) / uz
             if ba < 0 or bb < 0 or bc < 0:
                 continue
-            qa, qb, qc = ba * iw0, bb * iw1, bc * iw2
+            qa, qb, qc = ba / c[0, 3], bb / c[1, 3], bc / c[2, 3]
             qs = qa + qb + qc
             qa, qb, qc = qa / qs, qb / qs, qc / qs
-            z = qa * c[0, 2] + qb * c[1, 2] + qc * c[2, 2]
-            if z > zbuf[row, px] or z > far_z or z <= near_z:
+            z = c[2, 2] * qc + c[1, 2] * qb + c[0, 2] * qa
+            z = np.float32(z)  # TinyRenderer's fragment depth and z-buffer are floats
+            if z > zbuf[row, px] or z > far_z or z < near_z:
                 continue
             zbuf[row, px] = z
             depth[row, px] = 1.0 / qs
             if tw > 0:
-                u = qa * uv[0, 0] + qb * uv[1, 0] + qc * uv[2, 0]
-                v = qa * uv[0, 1] + qb * uv[1, 1] + qc * uv[2, 1]
+                u = uv[2, 0] * qc + uv[1, 0] * qb + uv[0, 0] * qa
+                v = uv[2, 1] * qc + uv[1, 1] * qb + uv[0, 1] * qa
                 ix = min(int((u - np.floor(u)) * tw), tw - 1)
                 iy = min(int((v - np.floor(v)) * th), th - 1)
                 k = toff + (th - 1 - iy) * tw + ix  # v runs up the texture
                 ta, tb, tc = np.float32(atlas[k, 0]), np.float32(atlas[k, 1]), np.float32(atlas[k, 2])
             else:
                 ta, tb, tc = np.float32(255.0), np.float32(255.0), np.float32(255.0)
+            # The face normal interpolated and normalized per pixel, as TinyRenderer does.
+            nx = nrm[0] * qc + nrm[0] * qb + nrm[0] * qa
+            ny = nrm[1] * qc + nrm[1] * qb + nrm[1] * qa
+            nz = nrm[2] * qc + nrm[2] * qb + nrm[2] * qa
+            inv = 1.0 / np.sqrt(nx * nx + ny * ny + nz * nz)
+            nx, ny, nz = nx * inv, ny * inv, nz * inv
+            lam = dif * np.float32(max(0.0, nz * light[2] + ny * light[1] + nx * light[0]))
             ca = np.float32(int(ta * r0))
             cb = np.float32(int(tb * g0))
             cc = np.float32(int(tc * b0))
@@ -192,7 +206,7 @@ def _draw(
     tris,
     uvs,
     normals,
-    lambert,
+    light,
     start,
     draw,
     train_id,
@@ -202,7 +216,7 @@ def _draw(
     atlas,
     mvp,
     eye,
-    near,
+    near_z,
     far_z,
     ambient,
     diffuse,
@@ -212,10 +226,11 @@ def _draw(
     depth,
 ):
     amb, dif = np.float32(ambient), np.float32(diffuse)
+    nrm = np.empty(3, np.float32)
     clip = np.empty((3, 4), np.float64)  # the triangle's corners in clip space
     tuv = np.empty((3, 2), np.float64)
-    poly = np.empty((4, 4), np.float64)  # the part of it beyond the near plane: at most 4 corners
-    puv = np.empty((4, 2), np.float64)
+    poly = np.empty((6, 4), np.float64)  # the part of it beyond the near plane, 2 corners per edge
+    puv = np.empty((6, 2), np.float64)
     tri = np.empty((3, 4), np.float64)
     tri_uv = np.empty((3, 2), np.float64)
     for b in range(len(draw)):
@@ -229,43 +244,87 @@ def _draw(
             s = 0.0
             for k in range(3):
                 s += normals[t, k] * (eye[k] - tris[t, 0, k])
-            if s < -1e-9:  # turns its back on the eye: culled on screen anyway, skip the transform
+            if s <= 0.0:  # TinyRenderer's back-face test, in world space
                 continue
-            lam = dif * lambert[t]
-            n_in = 0
+            for k in range(3):
+                nrm[k] = normals[t, k]
+            n_front = 0
             for j in range(3):
+                vx, vy, vz = tris[t, j, 0], tris[t, j, 1], tris[t, j, 2]
                 for r in range(4):
-                    clip[j, r] = mvp[r, 0] * tris[t, j, 0] + mvp[r, 1] * tris[t, j, 1] + mvp[r, 2] * tris[t, j, 2]
-                    clip[j, r] += mvp[r, 3]
+                    clip[j, r] = mvp[r, 3] + mvp[r, 2] * vz + mvp[r, 1] * vy + mvp[r, 0] * vx
                 tuv[j, 0], tuv[j, 1] = uvs[t, j, 0], uvs[t, j, 1]
-                n_in += clip[j, 3] >= near
-            if n_in == 3:
+                n_front += clip[j, 3] >= 0
+            if n_front == 3:  # fragments nearer than the near plane (or beyond the far one) are dropped
                 _fill(
-                    clip, tuv, -near, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, tone, packed, zbuf, depth
+                    clip,
+                    tuv,
+                    near_z,
+                    far_z,
+                    tw,
+                    th,
+                    toff,
+                    atlas,
+                    r0,
+                    g0,
+                    b0,
+                    amb,
+                    dif,
+                    nrm,
+                    light,
+                    tid,
+                    tone,
+                    packed,
+                    zbuf,
+                    depth,
                 )
                 continue
-            if n_in == 0:
+            if n_front == 0:
                 continue
-            # Cut off what lies in front of the near plane (its fragments would be dropped anyway):
-            # the rest keeps its pixels, depths and texture coordinates.
+            # A corner behind the eye: TinyRenderer cuts the triangle at the near plane (clip z = -w)
+            # edge by edge, keeping duplicate corners, and draws the fan of what is left whole.
             m = 0
             for j in range(3):
                 k = (j + 1) % 3
-                dj, dk = clip[j, 3] - near, clip[k, 3] - near
-                if dj >= 0:
-                    poly[m, :] = clip[j, :]
-                    puv[m, :] = tuv[j, :]
-                    m += 1
-                if (dj >= 0) != (dk >= 0):
-                    a = dj / (dj - dk)
-                    poly[m, :] = clip[j, :] + a * (clip[k, :] - clip[j, :])
-                    puv[m, :] = tuv[j, :] + a * (tuv[k, :] - tuv[j, :])
-                    m += 1
+                in_j = clip[j, 3] > 0 and clip[j, 2] > -clip[j, 3]
+                in_k = clip[k, 3] > 0 and clip[k, 2] > -clip[k, 3]
+                if not (in_j or in_k):
+                    continue
+                poly[m, :], puv[m, :] = clip[j, :], tuv[j, :]
+                poly[m + 1, :], puv[m + 1, :] = clip[k, :], tuv[k, :]
+                if in_j != in_k:
+                    d0, d1 = clip[j, 2] + clip[j, 3], clip[k, 2] + clip[k, 3]
+                    factor = 1.0 / (d1 - d0)
+                    o = m + 1 if in_j else m
+                    for r in range(4):
+                        poly[o, r] = (clip[j, r] * d1 - clip[k, r] * d0) * factor
+                    for r in range(2):
+                        puv[o, r] = (tuv[j, r] * d1 - tuv[k, r] * d0) * factor
+                m += 2
             for f in range(1, m - 1):
                 tri[0, :], tri[1, :], tri[2, :] = poly[0, :], poly[f, :], poly[f + 1, :]
                 tri_uv[0, :], tri_uv[1, :], tri_uv[2, :] = puv[0, :], puv[f, :], puv[f + 1, :]
                 _fill(
-                    tri, tri_uv, -near, far_z, tw, th, toff, atlas, r0, g0, b0, amb, lam, tid, tone, packed, zbuf, depth
+                    tri,
+                    tri_uv,
+                    -np.inf,
+                    np.inf,
+                    tw,
+                    th,
+                    toff,
+                    atlas,
+                    r0,
+                    g0,
+                    b0,
+                    amb,
+                    dif,
+                    nrm,
+                    light,
+                    tid,
+                    tone,
+                    packed,
+                    zbuf,
+                    depth,
                 )
 
 
@@ -296,17 +355,21 @@ def draw_meshes(
         diffuse: Lambert diffuse coefficient.
         tone: (256, 3) uint8 tone curve per channel (identity for none).
         packed: (H, W, 4) uint8 R, G, B, trainId; drawn pixels are overwritten.
-        zbuf: (H, W) float64 clip-space z of the nearest fragment so far (the ground's hiding
+        zbuf: (H, W) float32 clip-space z of the nearest fragment so far (the ground's hiding
             depth, or inf); updated.
         depth: (H, W) float32 z-depth, metres; drawn pixels are overwritten.
     """
     # Clip z of a fragment at eye depth d is ((f + n) d - 2 f n) / (f - n): -n at the near plane,
-    # f at the far one. TinyRenderer drops fragments outside (n, f] (tests/render/test_raster.py).
+    # f at the far one. TinyRenderer drops fragments outside [-n, f], the planes recovered from
+    # its float32 projection matrix as it does.
+    m22 = np.float32(-(far + near) / (far - near))
+    m23 = np.float32(-2 * far * near / (far - near))
+    near_tr, far_tr = m23 / (m22 - np.float32(1)), m23 / (m22 + np.float32(1))
     _draw(
         table.tris,
         table.uvs,
         table.normals,
-        table.lambert,
+        table.light,
         table.start,
         np.asarray(draw, np.bool_),
         table.train_id,
@@ -316,8 +379,8 @@ def draw_meshes(
         table.atlas,
         np.ascontiguousarray(mvp, np.float64),
         np.asarray(eye, np.float64),
-        float(near),
-        float(far),
+        -float(near_tr),
+        float(far_tr),
         float(ambient),
         float(diffuse),
         tone,
@@ -367,7 +430,7 @@ class Rasterizer:
         # The ground hides a fragment behind it (a part below z = 0), with a small tolerance so
         # that a wall's foot stays the wall: the ground's depth is the z-buffer's start value.
         hide = band.depth * (1 + 1e-4) + 1e-3
-        zbuf = np.empty((h, w), np.float64)
+        zbuf = np.empty((h, w), np.float32)
         zbuf[:r0] = np.inf
         zbuf[r0:] = (((f + n) * hide - 2 * f * n) / (f - n))[:, None]
         depth = np.zeros((h, w), np.float32)

@@ -146,4 +146,4 @@ def test_mesh_table_packs_bodies_and_shares_textures():
     assert table.tex_size.tolist() == [[3, 2], [0, 0], [3, 2]] and table.tex_offset.tolist() == [0, 0, 0]
     assert len(table.atlas) == 6  # one copy of the shared texture
     np.testing.assert_allclose(table.normals, [[-1.0, 0.0, 0.0]] * 6)
-    assert np.all(table.lambert == 0.0)  # light straight above: the vertical quads get none
+    assert table.light.tolist() == [0.0, 0.0, 1.0]  # normalized
