@@ -115,12 +115,11 @@ def build_mesh_table(bodies, light_dir: np.ndarray) -> MeshTable:
     )
 
 
-def view_projection(projection: list[float], view: list[float]) -> np.ndarray:
-    """(4, 4) float64 ``P @ V`` from pybullet's column-major projection and view matrices."""
-    # pybullet hands TinyRenderer float32 matrices; its arithmetic behaves closer to float64
-    # than to float32 on edges (checked against it), so the products are float64.
-    p = np.asarray(projection, np.float32).astype(np.float64).reshape(4, 4).T
-    v = np.asarray(view, np.float32).astype(np.float64).reshape(4, 4).T
+def view_projection(projection: list[float], view: list[float], dtype=np.float64) -> np.ndarray:
+    """(4, 4) ``P @ V`` in ``dtype`` from pybullet's column-major projection and view matrices
+    (which it hands TinyRenderer as float32)."""
+    p = np.asarray(projection, np.float32).astype(dtype).reshape(4, 4).T
+    v = np.asarray(view, np.float32).astype(dtype).reshape(4, 4).T
     m = p[:, 3:] * v[3:, :]
     for k in (2, 1, 0):  # TinyRenderer's dot products run from the last term
         m = m + p[:, k : k + 1] * v[k : k + 1, :]
@@ -128,13 +127,18 @@ def view_projection(projection: list[float], view: list[float]) -> np.ndarray:
 
 
 @njit(cache=True, nogil=True)
-def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, dif, nrm, light, tid, tone, packed, zbuf, depth):
+def _fill(
+    c, uv, grid, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, dif, nrm, light, tid, tone, packed, zbuf, depth
+):
     """Rasterize one triangle of clip-space corners ``c`` (3, 4) with texture coordinates ``uv`` (3, 2).
 
-    Sums run from the last term, as TinyRenderer's; ``nrm`` (3,) and ``light`` (3,) float32.
+    The arithmetic is in the dtype of ``c``, ``uv`` and ``grid`` ((max(W, H) + 1,) the numbers
+    0, 1, ... and, last, W / 2, H / 2 and 1 in that dtype). Sums run from the last term, as
+    TinyRenderer's; ``nrm`` (3,) and ``light`` (3,) float32.
     """
     h, w = zbuf.shape
-    hw, hh = w / 2.0, h / 2.0
+    n = len(grid)
+    hw, hh, one = grid[n - 3], grid[n - 2], grid[n - 1]
     # The viewport transform as TinyRenderer writes it: (W/2 x + W/2 w) / w.
     ax, ay = (hw * c[0, 0] + hw * c[0, 3]) / c[0, 3], (hh * c[0, 1] + hh * c[0, 3]) / c[0, 3]
     bx, by = (hw * c[1, 0] + hw * c[1, 3]) / c[1, 3], (hh * c[1, 1] + hh * c[1, 3]) / c[1, 3]
@@ -154,17 +158,17 @@ def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, dif, nrm, 
     # TinyRenderer walks columns, then rows; each pixel's outcome is the same either way, and
     # rows first walks memory in order.
     for py in range(int(ymin), int(np.floor(ymax)) + 1):
-        dy = ay - py
+        dy = ay - grid[py]
         row = h - 1 - py
         for px in range(int(xmin), int(np.floor(xmax)) + 1):
-            dx = ax - px
+            dx = ax - grid[px]
             ux = e2x * dy - dx * e2y
             uy = dx * e1y - e1x * dy
             if ccw and (ux > 0 or uy > 0):  # a negative barycentric, known without the divisions
                 continue
             bb = uy / uz
             bc = ux / uz
-            ba = 1.0 - (ux + uy) / uz
+            ba = one - (ux + uy) / uz
             if ba < 0 or bb < 0 or bc < 0:
                 continue
             qa, qb, qc = ba / c[0, 3], bb / c[1, 3], bc / c[2, 3]
@@ -189,7 +193,7 @@ def _fill(c, uv, near_z, far_z, tw, th, toff, atlas, r0, g0, b0, amb, dif, nrm, 
             nx = nrm[0] * qc + nrm[0] * qb + nrm[0] * qa
             ny = nrm[1] * qc + nrm[1] * qb + nrm[1] * qa
             nz = nrm[2] * qc + nrm[2] * qb + nrm[2] * qa
-            inv = 1.0 / np.sqrt(nx * nx + ny * ny + nz * nz)
+            inv = one / np.sqrt(nx * nx + ny * ny + nz * nz)
             nx, ny, nz = nx * inv, ny * inv, nz * inv
             lam = dif * np.float32(max(0.0, nz * light[2] + ny * light[1] + nx * light[0]))
             ca = np.float32(int(ta * r0))
@@ -215,6 +219,9 @@ def _draw(
     tex_size,
     atlas,
     mvp,
+    mvp32,
+    grid,
+    grid32,
     eye,
     near_z,
     far_z,
@@ -233,6 +240,8 @@ def _draw(
     puv = np.empty((6, 2), np.float64)
     tri = np.empty((3, 4), np.float64)
     tri_uv = np.empty((3, 2), np.float64)
+    clip32 = np.empty((3, 4), np.float32)
+    tuv32 = np.empty((3, 2), np.float32)
     for b in range(len(draw)):
         if not draw[b]:
             continue
@@ -256,9 +265,17 @@ def _draw(
                 tuv[j, 0], tuv[j, 1] = uvs[t, j, 0], uvs[t, j, 1]
                 n_front += clip[j, 3] >= 0
             if n_front == 3:  # fragments nearer than the near plane (or beyond the far one) are dropped
+                # In float32 like TinyRenderer here (pixels on edges agree); float64 where it clips,
+                # which agrees better with it there (tests/render/test_raster.py).
+                for j in range(3):
+                    vx, vy, vz = np.float32(tris[t, j, 0]), np.float32(tris[t, j, 1]), np.float32(tris[t, j, 2])
+                    for r in range(4):
+                        clip32[j, r] = mvp32[r, 3] + mvp32[r, 2] * vz + mvp32[r, 1] * vy + mvp32[r, 0] * vx
+                    tuv32[j, 0], tuv32[j, 1] = uvs[t, j, 0], uvs[t, j, 1]
                 _fill(
-                    clip,
-                    tuv,
+                    clip32,
+                    tuv32,
+                    grid32,
                     near_z,
                     far_z,
                     tw,
@@ -307,6 +324,7 @@ def _draw(
                 _fill(
                     tri,
                     tri_uv,
+                    grid,
                     -np.inf,
                     np.inf,
                     tw,
@@ -332,6 +350,7 @@ def draw_meshes(
     table: MeshTable,
     draw: np.ndarray,
     mvp: np.ndarray,
+    mvp32: np.ndarray,
     eye: np.ndarray,
     near: float,
     far: float,
@@ -348,6 +367,7 @@ def draw_meshes(
         table: the scene's meshes.
         draw: (B,) bool, which bodies to draw.
         mvp: (4, 4) float64 projection times view (:func:`view_projection`).
+        mvp32: the same in float32.
         eye: (3,) float64 camera position, world metres (back faces are skipped early).
         near: near clip plane, metres.
         far: far clip plane, metres.
@@ -362,6 +382,8 @@ def draw_meshes(
     # Clip z of a fragment at eye depth d is ((f + n) d - 2 f n) / (f - n): -n at the near plane,
     # f at the far one. TinyRenderer drops fragments outside [-n, f], the planes recovered from
     # its float32 projection matrix as it does.
+    h, w = zbuf.shape
+    grid = np.concatenate([np.arange(max(w, h), dtype=np.float64), [w / 2, h / 2, 1.0]])
     m22 = np.float32(-(far + near) / (far - near))
     m23 = np.float32(-2 * far * near / (far - near))
     near_tr, far_tr = m23 / (m22 - np.float32(1)), m23 / (m22 + np.float32(1))
@@ -378,6 +400,9 @@ def draw_meshes(
         table.tex_size,
         table.atlas,
         np.ascontiguousarray(mvp, np.float64),
+        np.ascontiguousarray(mvp32, np.float32),
+        grid,
+        grid.astype(np.float32),
         np.asarray(eye, np.float64),
         -float(near_tr),
         float(far_tr),
@@ -436,6 +461,9 @@ class Rasterizer:
         depth = np.zeros((h, w), np.float32)
         depth[r0:] = band.depth.astype(np.float32)[:, None]
         mvp = view_projection(self._proj, pose.view_matrix())
+        mvp32 = view_projection(self._proj, pose.view_matrix(), np.float32)
         eye = np.array([pose.x, pose.y, pose.height], np.float64)
-        draw_meshes(self.table, draw, mvp, eye, n, f, self._ambient, self._diffuse, self._tone, packed, zbuf, depth)
+        draw_meshes(
+            self.table, draw, mvp, mvp32, eye, n, f, self._ambient, self._diffuse, self._tone, packed, zbuf, depth
+        )
         return packed, depth if want_depth else np.zeros((0, 0), np.float32)
