@@ -33,8 +33,9 @@ from render.bullet import pb
 from render.camera import CameraPose, CameraSpec
 from render.ground import GroundCaster
 from render.lod import LOD_TOLERANCE_PX, SUBPIXEL_PX, back_facing, face_planes, facing_groups, lod_levels, outside_view
+from render.mesh_table import build_mesh_table
 from render.meshes import shape_arrays, write_obj
-from render.raster import Rasterizer, build_mesh_table
+from render.raster import Rasterizer
 from render.sky import SKY_TRAIN_ID, Sky
 from worlds.scene import Scene
 

@@ -12,8 +12,8 @@ from render_scenes import box_part, ground_map, make_scene
 
 from render import CameraSpec, SceneRenderer
 from render.camera import CameraPose
+from render.mesh_table import build_mesh_table
 from render.meshes import shape_arrays
-from render.raster import build_mesh_table
 from worlds.scene import Lighting, MeshPart, Scene
 
 CAM = CameraSpec(64, 80, 40.0)
