@@ -108,7 +108,8 @@ def _settings(rig: Rig, step: float, depth: bool, egl: bool, lod: bool = True) -
             "robot_speed_mps": ROBOT_SPEED_MPS,
             "depth": bool(depth),
             "depth_unit": "mm, z-depth along the optical axis, 0 = sky",
-            "renderer": "egl" if egl else "tinyrenderer",
+            # Level-of-detail frames come from render.raster (TinyRenderer's conventions), the rest from pybullet.
+            "renderer": "egl" if egl else ("raster" if lod else "tinyrenderer"),
             "lod": "on" if lod and not egl else "off",
             "ground": "exact ray-plane intersection",
             "pose": "camera centre, NED (x north, y east, z down), yaw = -heading",

@@ -77,12 +77,18 @@ def render_robots(cfg, pipe, world_json: Path, executor=None, main_root: Path | 
     """
     import os
 
-    from render import CameraSpec, render_dataset
+    from render import CameraSpec, pixel_code_digest, render_dataset
     from render.camera import NCLT_CAM5_FOCAL_HALF
 
     rigs = [robot_rig(r, cfg.render_size) for r in cfg.robots]
     sizes = {r.name: [r.cameras[0].spec.width, r.cameras[0].spec.height] for r in rigs}
-    key = cfg.stage_key("render_size", "render_step_m", "sessions", extra=f"{world_json.parent.name}|{sizes}")
+    key = cfg.stage_key(
+        "render_size",
+        "render_step_m",
+        "render_lod",
+        "sessions",
+        extra=f"{world_json.parent.name}|{sizes}|{pixel_code_digest()}",
+    )
     pipe.header("render robots", f"{len(rigs)} rigs x {len(cfg.sessions)} sessions ({sizes})")
     w, h = cfg.render_size
     main_spec = CameraSpec(width=w, height=h, focal_px=NCLT_CAM5_FOCAL_HALF * w / 616)  # as render_world's
@@ -97,6 +103,7 @@ def render_robots(cfg, pipe, world_json: Path, executor=None, main_root: Path | 
                 out / "data",
                 rig=rig,
                 step=cfg.render_step_m,
+                lod=cfg.render_lod,
                 workers=cfg.workers or os.cpu_count() or 1,
                 progress=pipe.progress,
                 executor=executor,

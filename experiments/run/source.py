@@ -41,7 +41,7 @@ def render_world(cfg: ExperimentConfig, pipe: Pipeline, executor=None):
 
     ``executor`` (see :mod:`experiments.executors`) runs the render chunks; None: ``cfg.workers`` local processes.
     """
-    from render import CameraSpec, render_dataset
+    from render import CameraSpec, pixel_code_digest, render_dataset
     from render.camera import NCLT_CAM5_FOCAL_HALF
     from worlds import WorldConfig, generate_world, save_world
 
@@ -55,7 +55,7 @@ def render_world(cfg: ExperimentConfig, pipe: Pipeline, executor=None):
     w, h = cfg.render_size
     # Keep the field of view of NCLT Cam5 at any size: the focal length scales with the width.
     camera = CameraSpec(width=w, height=h, focal_px=NCLT_CAM5_FOCAL_HALF * w / 616)
-    rkey = cfg.stage_key("render_size", "render_step_m", "render_lod", "sessions", extra=wkey)
+    rkey = cfg.stage_key("render_size", "render_step_m", "render_lod", "sessions", extra=wkey + pixel_code_digest())
     pipe.header("render", f"{len(cfg.sessions)} sessions at {w}x{h}, every {cfg.render_step_m} m")
     workers = cfg.workers or os.cpu_count() or 1
 

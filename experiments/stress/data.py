@@ -141,6 +141,8 @@ class StressData:
 
     # --------------------------------------------------------------- variants
     def _key(self, payload: dict) -> str:
+        from render import pixel_code_digest  # the renderer's code: a change re-renders the variants
+
         cam = {"size": [self.camera.width, self.camera.height], "focal": self.camera.focal_px}
         return json.dumps(
             {
@@ -149,6 +151,7 @@ class StressData:
                 "step": self.step,
                 "max_frames": self.max_frames,
                 "lod": self.base.render_lod,
+                "pixels": pixel_code_digest(),
                 "seed": self.base.seed,
                 "world": self.base.world_preset,
             },

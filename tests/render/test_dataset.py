@@ -147,6 +147,35 @@ def test_refuses_other_world_and_other_settings(dataset, world_json, tmp_path):
         )
 
 
+def test_refuses_to_resume_with_the_other_renderer(dataset, world_json):
+    """Level of detail on (the numba rasterizer) and off (TinyRenderer) are different renderers:
+    a dataset of one is never resumed by the other, so no folder mixes their frames."""
+    root, _ = dataset
+    settings = json.loads((root / "manifest.json").read_text())["render"]
+    assert (settings["renderer"], settings["lod"]) == ("raster", "on")
+    with pytest.raises(DatasetError, match="other render settings"):
+        render_dataset(
+            world_json, SESSIONS, root, camera=CAM, step=STEP, depth=True, lod=False, workers=1, progress=False
+        )
+
+
+def test_pixel_code_digest_covers_the_rasterizer(monkeypatch):
+    """The render caches key on the source of worlds and render: editing the rasterizer changes the key."""
+    import inspect
+
+    import render
+    import render.raster
+
+    before = render.pixel_code_digest()
+    assert before == render.pixel_code_digest() and len(before) == 16
+    source = inspect.getsource(render.raster)
+    monkeypatch.setattr(
+        inspect, "getsource", lambda m, _g=inspect.getsource: _g(m) + ("#" if m is render.raster else "")
+    )
+    assert inspect.getsource(render.raster) == source + "#"
+    assert render.pixel_code_digest() != before
+
+
 def test_bad_inputs(world_json, tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text("{not json")
