@@ -54,10 +54,16 @@ def _fill(
     h, w = zbuf.shape
     n = len(grid)
     hw, hh, one = grid[n - 3], grid[n - 2], grid[n - 1]
+    if c[0, 3] == 0 or c[1, 3] == 0 or c[2, 3] == 0:
+        return  # a corner on the eye plane has no screen position (TinyRenderer divides by zero there)
     # The viewport transform as TinyRenderer writes it: (W/2 x + W/2 w) / w.
     ax, ay = (hw * c[0, 0] + hw * c[0, 3]) / c[0, 3], (hh * c[0, 1] + hh * c[0, 3]) / c[0, 3]
     bx, by = (hw * c[1, 0] + hw * c[1, 3]) / c[1, 3], (hh * c[1, 1] + hh * c[1, 3]) / c[1, 3]
     cx, cy = (hw * c[2, 0] + hw * c[2, 3]) / c[2, 3], (hh * c[2, 1] + hh * c[2, 3]) / c[2, 3]
+    if not (np.isfinite(ax) and np.isfinite(ay) and np.isfinite(bx) and np.isfinite(by)):
+        return
+    if not (np.isfinite(cx) and np.isfinite(cy)):
+        return
     e1x, e1y = cx - ax, cy - ay  # C - A
     e2x, e2y = bx - ax, by - ay  # B - A
     uz = e1x * e2y - e2x * e1y
@@ -88,6 +94,8 @@ def _fill(
                 continue
             qa, qb, qc = ba / c[0, 3], bb / c[1, 3], bc / c[2, 3]
             qs = qa + qb + qc
+            if qs == 0:
+                continue
             qa, qb, qc = qa / qs, qb / qs, qc / qs
             z = c[2, 2] * qc + c[1, 2] * qb + c[0, 2] * qa
             z = np.float32(z)  # TinyRenderer's fragment depth and z-buffer are floats
@@ -108,7 +116,8 @@ def _fill(
             nx = nrm[0] * qc + nrm[0] * qb + nrm[0] * qa
             ny = nrm[1] * qc + nrm[1] * qb + nrm[1] * qa
             nz = nrm[2] * qc + nrm[2] * qb + nrm[2] * qa
-            inv = one / np.sqrt(nx * nx + ny * ny + nz * nz)
+            nn = nx * nx + ny * ny + nz * nz
+            inv = one / np.sqrt(nn) if nn > 0 else nn  # a degenerate face: no diffuse term
             nx, ny, nz = nx * inv, ny * inv, nz * inv
             lam = dif * np.float32(max(0.0, nz * light[2] + ny * light[1] + nx * light[0]))
             ca = np.float32(int(ta * r0))
@@ -226,6 +235,9 @@ def _draw(
                 poly[m + 1, :], puv[m + 1, :] = clip[k, :], tuv[k, :]
                 if in_j != in_k:
                     d0, d1 = clip[j, 2] + clip[j, 3], clip[k, 2] + clip[k, 3]
+                    if d1 == d0:  # a corner behind the eye yet beyond the plane: no cut point
+                        m = 0
+                        break
                     factor = 1.0 / (d1 - d0)
                     o = m + 1 if in_j else m
                     for r in range(4):

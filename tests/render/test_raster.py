@@ -147,3 +147,16 @@ def test_mesh_table_packs_bodies_and_shares_textures():
     assert len(table.atlas) == 6  # one copy of the shared texture
     np.testing.assert_allclose(table.normals, [[-1.0, 0.0, 0.0]] * 6)
     assert table.light.tolist() == [0.0, 0.0, 1.0]  # normalized
+
+
+@pytest.mark.parametrize("x0", [0.0, 1e-7, -1e-7])
+def test_corner_on_the_eye_plane_does_not_break_the_frame(x0):
+    """A corner at the eye's depth (clip w = 0, as on campus SP frame 361) has no screen position:
+    the rasterizer must not divide by zero; the rest of the wall, and the frame, still draw."""
+    v = np.array([[x0, -1, 0], [30, -1, 0], [30, -1, 3], [x0, -1, 3]], np.float32)
+    wall = MeshPart("wall", 2, v, np.array([[0, 2, 1], [0, 3, 2]], np.int32), np.array([0.7, 0.6, 0.5, 1], np.float32))
+    box = box_part("box", 5, (6, -0.5, 1.0), (7, 0.5, 2.0), (0.5, 0.5, 0.5, 1))
+    tiny, ours = _both(_scene(wall, box), [CameraPose(0.0, 0.0, 1.5, 0.0)])[0]
+    assert ours.train_id[40, 32] == 5  # the box straight ahead
+    if x0 <= 0:  # TinyRenderer drops or cuts the triangle too; a corner 1e-7 m in front is float32 noise to it
+        assert _agree(tiny, ours) >= 0.995
