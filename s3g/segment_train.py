@@ -66,17 +66,19 @@ class SegTrainConfig:
     val_fraction: float = 0.15
     val_gap: int = 2
     crop_min: float = 0.6
+    patch: float = 1.0
     jitter: float = 0.3
     class_weights: str = "inverse-sqrt-freq"
     weight_clip: float = 10.0
+    hard_fraction: float = 1.0
 
     def __post_init__(self) -> None:
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
             raise ValueError(f"SegTrainConfig: need epochs >= 1, batch_size >= 1, val_gap >= 0; got {self}")
         if not (self.lr > 0 and self.weight_decay >= 0 and 0 <= self.val_fraction < 1):
             raise ValueError(f"SegTrainConfig: need lr > 0, weight_decay >= 0, 0 <= val_fraction < 1; got {self}")
-        if not (0 < self.crop_min <= 1 and 0 <= self.jitter < 1):
-            raise ValueError(f"SegTrainConfig: need 0 < crop_min <= 1, 0 <= jitter < 1; got {self}")
+        if not (0 < self.crop_min <= 1 and 0 < self.patch <= 1 and 0 <= self.jitter < 1):
+            raise ValueError(f"SegTrainConfig: need 0 < crop_min <= 1, 0 < patch <= 1, 0 <= jitter < 1; got {self}")
         if self.class_weights not in CLASS_WEIGHTS or not self.weight_clip >= 1:
             raise ValueError(
                 f"SegTrainConfig: class_weights must be one of {CLASS_WEIGHTS} and weight_clip >= 1; got {self}"
@@ -135,19 +137,25 @@ def augment(
 ) -> tuple[np.ndarray, np.ndarray]:
     """One random crop, flip and colour jitter of a frame; the labels follow the geometry exactly.
 
+    The output is a patch of ``patch`` times each side of the frame; it shows a random
+    window of ``s`` times the patch's sides, ``s`` uniform in ``crop_min``..1, resized
+    to the patch (a zoom of 1 to ``1 / crop_min``).
+
     Args:
         rgb: (H, W, 3) uint8.
         train_ids: (H, W) uint8.
         rng: the augmentation Generator.
-        config: ``crop_min`` and ``jitter``.
+        config: ``crop_min``, ``patch`` and ``jitter``.
 
     Returns:
-        ``(rgb, train_ids)`` of the same shapes and dtypes (new arrays).
+        ``(rgb, train_ids)``: (h, w, 3) and (h, w) uint8 (new arrays), ``h, w`` the patch size
+        (``H, W`` for ``patch`` 1).
     """
-    h, w = train_ids.shape
+    fh, fw = train_ids.shape
+    h, w = max(2, int(round(fh * config.patch))), max(2, int(round(fw * config.patch)))
     s = rng.uniform(config.crop_min, 1.0)
     ch, cw = max(2, int(round(h * s))), max(2, int(round(w * s)))
-    y0, x0 = int(rng.integers(0, h - ch + 1)), int(rng.integers(0, w - cw + 1))
+    y0, x0 = int(rng.integers(0, fh - ch + 1)), int(rng.integers(0, fw - cw + 1))
     img = cv2.resize(rgb[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_LINEAR)
     lab = cv2.resize(train_ids[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_NEAREST)
     if rng.random() < 0.5:
@@ -195,6 +203,16 @@ def _val_scores(model: SegNet, images: np.ndarray, labels: np.ndarray) -> dict:
         conf += confusion(predict_train_ids(model, img, lab.shape), lab)
     s = iou_scores(conf)
     return {"val_miou": s["miou"], "val_category_miou": s["category_miou"], "val_pixel_acc": s["pixel_acc"]}
+
+
+def _loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, hard_fraction: float) -> torch.Tensor:
+    """Class-weighted cross-entropy, void ignored; the mean over the hardest ``hard_fraction`` of the pixels."""
+    if hard_fraction >= 1.0:
+        return F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
+    per = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID, reduction="none").flatten()
+    per = per[y.flatten() != VOID]
+    k = max(1, int(round(hard_fraction * per.numel())))
+    return torch.topk(per, k, sorted=False).values.mean()
 
 
 def train_segnet(
@@ -248,7 +266,7 @@ def train_segnet(
                 y = torch.from_numpy(np.stack([p[1] for p in pairs]).astype(np.int64))
                 if bool((y == VOID).all()):
                     continue
-                loss = F.cross_entropy(model(x), y, weight=weight, ignore_index=VOID)
+                loss = _loss(model(x), y, weight, tc.hard_fraction)
                 opt.zero_grad()
                 loss.backward()
                 opt.step()

@@ -2,19 +2,22 @@
 
 :class:`SegNet` is a compact encoder-decoder for the CPU: a strided 3x3 stem, three
 stages of depthwise-separable convolutions (each halves the resolution), and a
-decoder that upsamples bilinearly and fuses the encoder's skip connections, ending
-in 19 trainId logits. Its input is RGB in [0, 1]; it normalises internally. It is
-fully convolutional but is trained and run at one input size
-(:attr:`SegmenterConfig.width` x :attr:`SegmenterConfig.height`): a frame is resized
-to it, and the logits are resized bilinearly to the label resolution before the
-argmax (:func:`predict_train_ids`). Training lives in :mod:`s3g.segment_train`;
+decoder that upsamples bilinearly and fuses the encoder's skip connections. A
+full-resolution detail branch (a stride-1 3x3 convolution of the input, fused with
+the upsampled decoder output) gives the logits the input's resolution, so that thin
+classes (poles, signs a few pixels wide) survive. Its input is RGB in [0, 1]; it
+normalises internally. It is fully convolutional but is trained and run at one
+input size (:attr:`SegmenterConfig.width` x :attr:`SegmenterConfig.height`, by
+default the demo's label size): a frame is resized to it, and the logits are
+resized bilinearly to the label resolution (when that differs) before the argmax
+(:func:`predict_train_ids`). Training lives in :mod:`s3g.segment_train`;
 speed is measured by ``benchmarks/bench_segment.py``.
 
 A model folder holds ``model.pt`` (``torch.save`` of the state dict, loaded with
 ``weights_only=True``, strict keys, NaN refused) and ``config.json`` (architecture,
 SHA-256 of ``model.pt``, versions, and the training record). Both are written
-atomically; :func:`load_segnet` refuses a corrupt or foreign folder with one
-:class:`~s3g.errors.ModelError` line.
+atomically; :func:`load_segnet` refuses a corrupt or foreign folder, or one of an
+older format (:data:`SEGMENTER_FORMAT`), with one :class:`~s3g.errors.ModelError` line.
 
 Example:
     >>> import numpy as np, torch
@@ -56,7 +59,8 @@ __all__ = [
 ]
 
 NUM_TRAIN_IDS = 19
-SEGMENTER_FORMAT = 1
+#: Format of a model folder: 2 added the full-resolution detail branch (format 1 folders are refused).
+SEGMENTER_FORMAT = 2
 WEIGHTS_NAME, CONFIG_NAME = "model.pt", "config.json"
 #: ImageNet statistics: a conventional normalisation, no pretrained weights behind it.
 _MEAN, _STD = (0.485, 0.456, 0.406), (0.229, 0.224, 0.225)
@@ -73,12 +77,15 @@ class SegmenterConfig:
     Attributes:
         width, height: model input size, pixels; frames are resized to it.
         channels: channels of the stem and the three encoder stages (each stage halves the resolution).
+        detail_channels: channels of the full-resolution branch (the stride-1 convolution of the input
+            and the fused features the head reads).
         num_classes: output logits (the 19 Cityscapes trainIds).
     """
 
-    width: int = 154
-    height: int = 202
+    width: int = 308
+    height: int = 404
     channels: tuple[int, ...] = (16, 32, 48, 64)
+    detail_channels: int = 8
     num_classes: int = NUM_TRAIN_IDS
 
     def __post_init__(self) -> None:
@@ -89,6 +96,10 @@ class SegmenterConfig:
             )
         if len(self.channels) != 4 or not all(1 <= c <= _MAX_CHANNELS for c in self.channels):
             raise ValueError(f"SegmenterConfig.channels: expected 4 values in 1..{_MAX_CHANNELS}, got {self.channels}")
+        if not 1 <= int(self.detail_channels) <= _MAX_CHANNELS:
+            raise ValueError(
+                f"SegmenterConfig.detail_channels: expected 1..{_MAX_CHANNELS}, got {self.detail_channels}"
+            )
         if int(self.num_classes) != NUM_TRAIN_IDS:
             raise ValueError(f"SegmenterConfig.num_classes: must be {NUM_TRAIN_IDS}, got {self.num_classes}")
 
@@ -111,6 +122,8 @@ def _sep(cin: int, cout: int, stride: int = 1) -> nn.Sequential:
 class SegNet(nn.Module):
     """The encoder-decoder. Call with ``(B, 3, H, W)`` float32 RGB in [0, 1]; returns ``(B, 19, H, W)`` logits.
 
+    The encoder runs at 1/2 .. 1/16 of the input; the detail branch and the head at the input's resolution.
+
     The weights are drawn from the global torch RNG: seed it (or fork it) first.
     """
 
@@ -125,7 +138,10 @@ class SegNet(nn.Module):
         self.dec2 = nn.Sequential(*_conv_bn(c3 + c2, c2, 1), _sep(c2, c2))
         self.dec1 = nn.Sequential(*_conv_bn(c2 + c1, c1, 1), _sep(c1, c1))
         self.dec0 = nn.Sequential(*_conv_bn(c1 + c0, c1, 1), _sep(c1, c1))
-        self.head = nn.Conv2d(c1, config.num_classes, 1)
+        cd = config.detail_channels
+        self.detail = nn.Sequential(*_conv_bn(3, cd, 3))  # full resolution, stride 1
+        self.fuse = nn.Sequential(*_conv_bn(c1 + cd, 2 * cd, 1), _sep(2 * cd, 2 * cd))
+        self.head = nn.Conv2d(2 * cd, config.num_classes, 1)
         self.register_buffer("mean", torch.tensor(_MEAN).view(1, 3, 1, 1), persistent=False)
         self.register_buffer("std", torch.tensor(_STD).view(1, 3, 1, 1), persistent=False)
 
@@ -133,8 +149,7 @@ class SegNet(nn.Module):
     def _up(x: torch.Tensor, like: torch.Tensor) -> torch.Tensor:
         return F.interpolate(x, size=like.shape[-2:], mode="bilinear", align_corners=False)
 
-    def forward_low(self, x: torch.Tensor) -> torch.Tensor:
-        """Logits at half the input resolution, ``(B, 19, ceil(H/2), ceil(W/2))``."""
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
         x = (x - self.mean) / self.std
         s0 = self.stem(x)
         s1 = self.enc1(s0)
@@ -143,10 +158,8 @@ class SegNet(nn.Module):
         y = self.dec2(torch.cat([self._up(y, s2), s2], 1))
         y = self.dec1(torch.cat([self._up(y, s1), s1], 1))
         y = self.dec0(torch.cat([self._up(y, s0), s0], 1))
+        y = self.fuse(torch.cat([self._up(y, x), self.detail(x)], 1))
         return self.head(y)
-
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return F.interpolate(self.forward_low(x), size=x.shape[-2:], mode="bilinear", align_corners=False)
 
 
 def to_input(rgb: np.ndarray, config: SegmenterConfig) -> np.ndarray:
@@ -159,7 +172,8 @@ def to_input(rgb: np.ndarray, config: SegmenterConfig) -> np.ndarray:
 def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | None = None) -> np.ndarray:
     """Segment one frame: ``(H, W, 3)`` uint8 RGB -> ``out_hw`` (default ``(H, W)``) uint8 trainIds 0..18.
 
-    The logits are resized bilinearly to ``out_hw`` before the argmax.
+    The logits (at the model's input size) are resized bilinearly to ``out_hw``, when that differs, before
+    the argmax.
     """
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
@@ -167,10 +181,11 @@ def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | 
     out_hw = tuple(rgb.shape[:2]) if out_hw is None else tuple(int(v) for v in out_hw)
     x = torch.from_numpy(to_input(rgb, model.config))[None]
     with torch.inference_mode():
-        low = model.forward_low(x)[0].permute(1, 2, 0).contiguous().numpy()
+        logits = model(x)[0].permute(1, 2, 0).contiguous().numpy()
     # cv2's bilinear resize of channels-last logits is torch's (align_corners=False), several times faster,
     # and the argmax over the contiguous last axis avoids torch's strided channel reduction.
-    logits = cv2.resize(low, (out_hw[1], out_hw[0]), interpolation=cv2.INTER_LINEAR)
+    if logits.shape[:2] != out_hw:
+        logits = cv2.resize(logits, (out_hw[1], out_hw[0]), interpolation=cv2.INTER_LINEAR)
     return logits.reshape(*out_hw, -1).argmax(-1).astype(np.uint8)
 
 
@@ -225,7 +240,8 @@ def load_segnet(model_dir: str | Path) -> tuple[SegNet, dict]:
     if cfg.get("format") != SEGMENTER_FORMAT or cfg.get("method") != "segnet":
         raise ModelError(
             f"{cfg_path}: format {cfg.get('format')!r} method {cfg.get('method')!r}; "
-            f"expected {SEGMENTER_FORMAT}, segnet (is this a place-classifier model?)"
+            f"expected {SEGMENTER_FORMAT}, segnet (an older segmenter format, train it again; "
+            "or a place-classifier model?)"
         )
     try:
         mc = SegmenterConfig(**cfg["model"])

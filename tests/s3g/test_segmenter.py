@@ -199,7 +199,7 @@ def test_prediction_is_bilinear_logits_then_argmax(out_hw):
     rgb = np.random.default_rng(1).integers(0, 256, (40, 32, 3), dtype=np.uint8)  # at the input size
     x = torch.from_numpy(np.ascontiguousarray(rgb.transpose(2, 0, 1))).float()[None] / 255
     with torch.inference_mode():  # the reference: torch's bilinear resize of the logits
-        ref = torch.nn.functional.interpolate(model.forward_low(x), size=out_hw, mode="bilinear").argmax(1)[0]
+        ref = torch.nn.functional.interpolate(model(x), size=out_hw, mode="bilinear").argmax(1)[0]
     pred = predict_train_ids(model, rgb, out_hw)
     assert pred.dtype == np.uint8 and pred.shape == out_hw
     assert (pred == ref.numpy()).mean() > 0.999  # float rounding may flip a near-tie
