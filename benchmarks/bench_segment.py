@@ -1,71 +1,185 @@
-"""Speed of the learned segmenter on CPU: inference frames/s and training time.
+"""The learned segmenter on CPU: held-out accuracy, training time and inference frames/s.
 
-Run: ``.venv/bin/python benchmarks/bench_segment.py [--threads 1 2] [--data DATA --session EX]``
+Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]``
 
-Inference is the whole per-frame path of ``s3g segment apply``: a 308x404 (WxH) RGB
-frame resized to the model's input size, the forward pass, logits resized to
-308x404, argmax. It is timed for the default input size (154x202) and for full
-resolution. Training is timed on a session of a render when ``--data`` is given
-(e.g. ``s3g render --world W --sessions EX --out DATA --size 154x202 --step 4``),
-otherwise on random frames of the same shape; the figures do not depend on content.
+Accuracy: the demo's learned-labels settings (:func:`experiments.run.labels.segmenter_configs`
+of the default ``ExperimentConfig``: model input at the render size, its ``segment`` training
+config and ``segment_frames``) trained on the EX session's training split, on 2 threads, as
+the demo trains. The split is :func:`s3g.segment_train.split_frames`: the middle
+``val_fraction`` of EX's frames in time order is held out, with ``val_gap`` frames on each
+side used for neither part (a gap along the route); the training frames are
+``segment_frames`` evenly spaced frames of the rest. Printed: the training wall time (and
+its CPU time), the held-out EX 7-category and 19-trainId mIoU, per-class and per-category
+IoU, and the mIoU of every other session (all their frames: the per-season drop).
+
+``--data`` is a campus-small render at the demo's size, e.g.::
+
+    s3g world --preset campus-small --seed 0 --out W
+    s3g render --world W/world.json --sessions EX,WI,SP,SU,AU --out DATA --size 308x404 --step 4
+
+Without ``--data`` the script runs those two commands itself into a temporary folder, so
+one command reproduces the figures. Inference is the whole per-frame path of
+``s3g segment apply``: a 308x404 (WxH) RGB frame resized to the model's input size, the
+forward pass, logits at 308x404, argmax. The last line is machine-readable::
+
+    RESULT heldout_ex_miou7=<f> heldout_ex_miou19=<f> train_s=<f> train_cpu_s=<f> infer_fps_2threads=<f> ...
+
 Prints figures, asserts nothing.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import os
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import torch
 
-from s3g.segment_train import SegTrainConfig, load_training_frames, train_segnet
+from experiments.run.config import ExperimentConfig
+from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs, training_frames
+from s3g.segment_eval import confusion, evaluate_session, iou_scores
+from s3g.segment_train import load_training_frames, split_frames, train_segnet
 from s3g.segmenter import SegmenterConfig, SegNet, predict_train_ids
 
+SESSIONS = ("EX", "WI", "SP", "SU", "AU")
+_FRAME_HW = (404, 308)
 
-def bench_inference(size: tuple[int, int], threads: int, frames: int = 40) -> float:
+
+def bench_inference(model: SegNet, threads: int, frames: int = 40) -> float:
+    """Frames/s of :func:`predict_train_ids` on a 308x404 frame with ``threads`` torch threads."""
+    before = torch.get_num_threads()
     torch.set_num_threads(threads)
-    torch.manual_seed(0)
-    model = SegNet(SegmenterConfig(width=size[0], height=size[1])).eval()
-    rgb = np.random.default_rng(0).integers(0, 256, (404, 308, 3), dtype=np.uint8)
-    for _ in range(3):
-        predict_train_ids(model, rgb)
-    t = time.perf_counter()
-    for _ in range(frames):
-        predict_train_ids(model, rgb)
-    return frames / (time.perf_counter() - t)
+    try:
+        rgb = np.random.default_rng(0).integers(0, 256, (*_FRAME_HW, 3), dtype=np.uint8)
+        for _ in range(3):
+            predict_train_ids(model, rgb, _FRAME_HW)
+        t = time.perf_counter()
+        for _ in range(frames):
+            predict_train_ids(model, rgb, _FRAME_HW)
+        return frames / (time.perf_counter() - t)
+    finally:
+        torch.set_num_threads(before)
+
+
+def render_dataset(out: Path, size: tuple[int, int], step: float) -> Path:
+    """A campus-small world (seed 0) and its five sessions rendered into ``out/DATA``; returns that folder."""
+    cli = [sys.executable, "-m", "experiments.cli"]
+    env = dict(os.environ)
+    subprocess.run(
+        [*cli, "world", "--preset", "campus-small", "--seed", "0", "--out", str(out / "W"), "--no-glb"],
+        check=True,
+        env=env,
+        stdout=subprocess.DEVNULL,
+    )
+    data = out / "DATA"
+    render = ["render", "--world", str(out / "W" / "world.json"), "--sessions", ",".join(SESSIONS)]
+    render += ["--out", str(data), "--size", f"{size[0]}x{size[1]}", "--step", f"{step:g}", "--no-progress"]
+    subprocess.run([*cli, *render], check=True, env=env, stdout=subprocess.DEVNULL)
+    return data
+
+
+def _fmt(scores: dict) -> str:
+    return " ".join(f"{k}={'-' if v is None else f'{v:.3f}'}" for k, v in scores.items())
+
+
+def bench_accuracy(data: Path, session: str, threads: int) -> dict:
+    """Train the demo's segmenter on ``session``'s training split, score its held-out block and the other sessions."""
+    cfg = ExperimentConfig()
+    mc, tc = segmenter_configs(cfg)
+    images, labels = load_training_frames(data, session, mc, progress=False)
+    if images.shape[1:3] != _FRAME_HW:
+        print(f"note: {data} frames are {images.shape[2]}x{images.shape[1]}, not the demo's 308x404")
+    tr, va = split_frames(len(images), tc.val_fraction, tc.val_gap)
+    if va.size == 0:
+        raise SystemExit(f"{data}: session {session} has too few frames ({len(images)}) for a held-out block")
+    sel = tr[training_frames(tr.size, cfg.segment_frames)]
+    print(
+        f"{data} {session}: {len(images)} frames; training on {sel.size} of the {tr.size} outside the held-out "
+        f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), model input {mc.width}x{mc.height}, {tc.epochs} epochs"
+    )
+    before = torch.get_num_threads()
+    torch.set_num_threads(threads)
+    try:
+        t, c = time.perf_counter(), time.process_time()
+        model, _ = train_segnet(
+            images[sel], labels[sel], mc, dataclasses.replace(tc, val_fraction=0.0), seed=0, progress=False
+        )
+        train_s, train_cpu = time.perf_counter() - t, time.process_time() - c
+        # Held-out frames scored at the label resolution, as ``s3g segment eval`` scores them.
+        full = SegmenterConfig(width=_FRAME_HW[1], height=_FRAME_HW[0])
+        hi, hl = (
+            (images, labels)
+            if (mc.height, mc.width) == _FRAME_HW
+            else load_training_frames(data, session, full, progress=False)
+        )
+        conf = sum(confusion(predict_train_ids(model, hi[i], hl[i].shape), hl[i]) for i in va)
+        held = iou_scores(conf)
+        others = {}
+        for s in SESSIONS:
+            if s != session and (data / "images" / s).is_dir():
+                others[s] = iou_scores(evaluate_session(model, data, s, progress=False))
+    finally:
+        torch.set_num_threads(before)
+    print(f"training: {train_s:.1f} s wall, {train_cpu:.1f} s CPU on {threads} threads")
+    print(
+        f"held-out {session} ({va.size} frames): mIoU 7 categories {held['category_miou']:.3f}, "
+        f"19 trainIds {held['miou']:.3f}, pixel accuracy {held['pixel_acc']:.3f}"
+    )
+    print(f"  per category: {_fmt(held['per_category'])}")
+    print(f"  per class: {_fmt({k: v for k, v in held['per_class'].items() if v is not None})}")
+    for s, sc in others.items():
+        print(
+            f"{s} (all frames): mIoU 7 categories {sc['category_miou']:.3f}, 19 trainIds {sc['miou']:.3f}; "
+            f"{_fmt(sc['per_category'])}"
+        )
+    return {"model": model, "held": held, "others": others, "train_s": train_s, "train_cpu_s": train_cpu}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--data", default=None, help="a rendered dataset root to train on")
-    ap.add_argument("--session", default="EX")
-    ap.add_argument("--frames", type=int, default=120, help="random training frames when --data is not given")
-    ap.add_argument("--epochs", type=int, default=2)
+    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="inference thread counts")
+    ap.add_argument("--data", type=Path, default=None, help="a campus-small render (default: render one)")
+    ap.add_argument("--session", default="EX", help="training session")
+    ap.add_argument("--step", type=float, default=4.0, help="frame spacing of the render made without --data, m")
+    ap.add_argument("--speed-only", action="store_true", help="inference frames/s of an untrained net only")
     args = ap.parse_args()
-    for size in ((154, 202), (308, 404)):
-        for th in args.threads:
-            fps = bench_inference(size, th)
-            print(f"inference 308x404 frames, model input {size[0]}x{size[1]}, {th} thread(s): {fps:6.1f} frames/s")
-    mc = SegmenterConfig()
-    if args.data:
-        images, labels = load_training_frames(args.data, args.session, mc, progress=False)
-        what = f"{args.data} {args.session}"
+    result: dict[str, float] = {}
+    if args.speed_only:
+        with torch.random.fork_rng():
+            torch.manual_seed(0)
+            model = SegNet(segmenter_configs(ExperimentConfig())[0]).eval()
     else:
-        rng = np.random.default_rng(0)
-        images = rng.integers(0, 256, (args.frames, mc.height, mc.width, 3), dtype=np.uint8)
-        labels = rng.integers(0, 19, (args.frames, mc.height, mc.width), dtype=np.uint8)
-        what = "random frames"
+        with tempfile.TemporaryDirectory(prefix="bench-segment-") as tmp:
+            data = args.data
+            if data is None:
+                t = time.perf_counter()
+                data = render_dataset(Path(tmp), (_FRAME_HW[1], _FRAME_HW[0]), args.step)
+                print(
+                    f"rendered campus-small (seed 0, step {args.step:g} m) into {data} in "
+                    f"{time.perf_counter() - t:.0f} s"
+                )
+            acc = bench_accuracy(data, args.session, SEGMENTER_THREADS)
+        model = acc["model"]
+        result["heldout_ex_miou7"] = acc["held"]["category_miou"]
+        result["heldout_ex_miou19"] = acc["held"]["miou"]
+        result["train_s"], result["train_cpu_s"] = acc["train_s"], acc["train_cpu_s"]
+        for cat in ("pole", "traffic sign"):
+            result[f"heldout_ex_{cat.replace(' ', '_')}"] = acc["held"]["per_category"][cat] or 0.0
+        for s, sc in acc["others"].items():
+            result[f"{s.lower()}_miou7"] = sc["category_miou"]
+    mc = model.config
     for th in args.threads:
-        torch.set_num_threads(th)
-        t = time.perf_counter()
-        train_segnet(images, labels, mc, SegTrainConfig(epochs=args.epochs), seed=0, progress=False)
-        dt = (time.perf_counter() - t) / args.epochs
-        print(
-            f"training on {len(images)} {what} at {mc.width}x{mc.height}, {th} thread(s): {dt:5.1f} s/epoch "
-            f"({dt * SegTrainConfig().epochs / 60:.1f} min for the default {SegTrainConfig().epochs} epochs)"
-        )
+        fps = bench_inference(model, th)
+        result[f"infer_fps_{th}threads"] = fps
+        print(f"inference 308x404 frames, model input {mc.width}x{mc.height}, {th} thread(s): {fps:6.1f} frames/s")
+    print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    print("RESULT " + " ".join(f"{k}={v:.4f}" for k, v in result.items()))
 
 
 if __name__ == "__main__":

@@ -7,9 +7,11 @@ scene, so an interleaved split would leak near-duplicates), with ``val_gap`` fra
 each side used for neither part.
 
 Augmentation, drawn from a numpy Generator keyed ``("segment", "augment")`` under the
-seed: a random crop (a share ``crop_min``..1 of each side, resized back), a horizontal
-flip, and colour jitter (brightness, contrast, saturation, and per-channel gains that
-shift hue and white balance). Weights are initialised from the torch RNG seeded with
+seed: a random patch (``patch`` times each side of the frame, showing a window of a share
+``crop_min``..1 of the patch's sides resized to it: a zoom; patches make an epoch cheaper
+while the logits stay at full resolution), a horizontal flip, and colour jitter
+(brightness, contrast, saturation, and per-channel gains that shift hue and white
+balance). Weights are initialised from the torch RNG seeded with
 the seed inside a forked RNG state, so the caller's RNG is untouched; batches are
 shuffled by the same numpy Generator. On CPU with deterministic algorithms the same
 seed and thread count give identical weights.
@@ -18,9 +20,12 @@ Loss: cross-entropy over the 19 trainIds, void (255) ignored, class-weighted by 
 (``class_weights``, see :func:`class_weights`: ``"inverse-sqrt-freq"`` gives class
 ``c`` of pixel share ``f_c`` among the training frames' non-void pixels the weight
 ``f_c ** -0.5 / sum_k sqrt(f_k)``, clipped to ``weight_clip``, so the pixel-weighted
-mean weight is 1 before clipping; absent classes weigh 1). Adam, cosine learning-rate
-decay; the weights of the last epoch are kept (the record holds every epoch's loss and
-held-out mIoU).
+mean weight is 1 before clipping; absent classes weigh 1); with ``hard_fraction`` < 1,
+plus the same loss averaged over the hardest ``hard_fraction`` of the pixels (hard-pixel
+mining: thin classes and boundaries, which the easy sky and road pixels would otherwise
+drown). Adam, one-cycle learning-rate
+schedule; the weights of the last epoch are kept (the record holds every epoch's loss
+and held-out mIoU).
 """
 
 from __future__ import annotations
@@ -61,24 +66,28 @@ class SegTrainConfig:
 
     epochs: int = 30
     batch_size: int = 8
-    lr: float = 5e-3
+    lr: float = 1e-2
     weight_decay: float = 1e-4
     val_fraction: float = 0.15
     val_gap: int = 2
     crop_min: float = 0.6
-    patch: float = 1.0
+    patch: float = 0.5
     jitter: float = 0.3
     class_weights: str = "inverse-sqrt-freq"
     weight_clip: float = 10.0
-    hard_fraction: float = 1.0
+    hard_fraction: float = 0.15
 
     def __post_init__(self) -> None:
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
             raise ValueError(f"SegTrainConfig: need epochs >= 1, batch_size >= 1, val_gap >= 0; got {self}")
         if not (self.lr > 0 and self.weight_decay >= 0 and 0 <= self.val_fraction < 1):
             raise ValueError(f"SegTrainConfig: need lr > 0, weight_decay >= 0, 0 <= val_fraction < 1; got {self}")
-        if not (0 < self.crop_min <= 1 and 0 < self.patch <= 1 and 0 <= self.jitter < 1):
-            raise ValueError(f"SegTrainConfig: need 0 < crop_min <= 1, 0 < patch <= 1, 0 <= jitter < 1; got {self}")
+        if not (
+            0 < self.crop_min <= 1 and 0 < self.patch <= 1 and 0 <= self.jitter < 1 and 0 < self.hard_fraction <= 1
+        ):
+            raise ValueError(
+                f"SegTrainConfig: need 0 < crop_min, patch, hard_fraction <= 1 and 0 <= jitter < 1; got {self}"
+            )
         if self.class_weights not in CLASS_WEIGHTS or not self.weight_clip >= 1:
             raise ValueError(
                 f"SegTrainConfig: class_weights must be one of {CLASS_WEIGHTS} and weight_clip >= 1; got {self}"
@@ -206,13 +215,22 @@ def _val_scores(model: SegNet, images: np.ndarray, labels: np.ndarray) -> dict:
 
 
 def _loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, hard_fraction: float) -> torch.Tensor:
-    """Class-weighted cross-entropy, void ignored; the mean over the hardest ``hard_fraction`` of the pixels."""
+    """Class-weighted cross-entropy, void ignored, plus (``hard_fraction`` < 1) its mean over the hardest pixels.
+
+    The hardest pixels are the ``hard_fraction`` of the scored pixels with the largest weighted
+    loss; both means are weighted as ``F.cross_entropy``'s (divided by the sum of the pixels'
+    class weights). The plain mean over every pixel keeps the class prior in place, so that
+    the hard term (thin classes, boundaries) cannot buy recall with false positives.
+    """
+    full = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
     if hard_fraction >= 1.0:
-        return F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
+        return full
     per = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID, reduction="none").flatten()
-    per = per[y.flatten() != VOID]
+    keep = y.flatten() != VOID
+    per, cls = per[keep], y.flatten()[keep]
     k = max(1, int(round(hard_fraction * per.numel())))
-    return torch.topk(per, k, sorted=False).values.mean()
+    values, idx = torch.topk(per, k, sorted=False)
+    return full + values.sum() / (k if weight is None else weight[cls[idx]].sum())
 
 
 def train_segnet(

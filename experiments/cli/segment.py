@@ -2,7 +2,7 @@
 
 Example::
 
-    s3g segment train --data DATA --session EX --out models/seg --size 154x202 --epochs 30
+    s3g segment train --data DATA --session EX --out models/seg --size 308x404 --epochs 30
     s3g segment apply --model models/seg --data DATA --session WI --out LABELS
     s3g segment eval --model models/seg --data DATA --sessions EX,WI,SP,SU,AU --out reports/seg
 
@@ -42,13 +42,22 @@ def add_parser(subparsers) -> None:
     t.add_argument("--session", required=True, help="training session name")
     t.add_argument("--out", required=True, help="model folder to write (model.pt + config.json)")
     t.add_argument(
-        "--size", type=parse_size, default=(_MC.width, _MC.height), help="model input WIDTHxHEIGHT (default 154x202)"
+        "--size",
+        type=parse_size,
+        default=(_MC.width, _MC.height),
+        help=f"model input WIDTHxHEIGHT (default {_MC.width}x{_MC.height})",
     )
     t.add_argument("--epochs", type=int, default=_TC.epochs, help="training epochs")
     t.add_argument("--seed", type=int, default=0, help="seed of weights, shuffling and augmentation")
     t.add_argument("--batch", type=int, default=_TC.batch_size, help="frames per batch")
     t.add_argument("--lr", type=float, default=_TC.lr, help="peak Adam learning rate (one-cycle schedule)")
     t.add_argument("--class-weights", choices=CLASS_WEIGHTS, default=_TC.class_weights, help="per-class loss weights")
+    t.add_argument(
+        "--patch", type=float, default=_TC.patch, help="training patch side as a share of the input's (0, 1]"
+    )
+    t.add_argument(
+        "--hard-fraction", type=float, default=_TC.hard_fraction, help="share of the hardest pixels the loss keeps"
+    )
     t.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
     t.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
@@ -92,12 +101,22 @@ def run_train(args: argparse.Namespace) -> int:
             raise ValueError(f"--{name}: must be in 1..{MAX_EPOCHS}, got {getattr(args, name)}")
     if not (args.lr > 0 and args.lr < 10):
         raise ValueError(f"--lr: expected a number in (0, 10), got {args.lr}")
+    for name in ("patch", "hard_fraction"):
+        if not 0 < getattr(args, name) <= 1:
+            raise ValueError(f"--{name.replace('_', '-')}: expected a number in (0, 1], got {getattr(args, name)}")
     if args.seed < 0:
         raise ValueError(f"--seed: expected a non-negative integer, got {args.seed}")
     _threads(args.threads)
     torch.manual_seed(args.seed)  # the one global seed; training also forks its own
     mc = SegmenterConfig(width=args.size[0], height=args.size[1])
-    tc = SegTrainConfig(epochs=args.epochs, batch_size=args.batch, lr=args.lr, class_weights=args.class_weights)
+    tc = SegTrainConfig(
+        epochs=args.epochs,
+        batch_size=args.batch,
+        lr=args.lr,
+        class_weights=args.class_weights,
+        patch=args.patch,
+        hard_fraction=args.hard_fraction,
+    )
     images, labels = load_training_frames(
         args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress
     )

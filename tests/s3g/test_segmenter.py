@@ -13,16 +13,20 @@ import torch
 from common.trainids import CITYSCAPES_PALETTE
 from s3g.errors import ModelError
 from s3g.segment_eval import category_confusion, confusion, iou_scores
-from s3g.segment_train import SegTrainConfig, augment, class_weights, split_frames, train_segnet
+from s3g.segment_train import SegTrainConfig, _loss, augment, class_weights, split_frames, train_segnet
 from s3g.segmenter import SegmenterConfig, SegNet, load_segnet, predict_train_ids, save_segnet
 
 torch.set_num_threads(1)
 
-CLASSES = (0, 2, 8, 10, 13)  # road, building, vegetation, sky, car
+CLASSES = (0, 2, 5, 8, 10, 13)  # road, building, pole, vegetation, sky, car
+POLE = 5
 
 
 def _synthetic(n: int = 8, h: int = 40, w: int = 32, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """Frames where each pixel's colour (its class's Cityscapes colour, plus noise) determines its class."""
+    """Frames where each pixel's colour (its class's Cityscapes colour, plus noise) determines its class.
+
+    Each frame has a pole: a 1-pixel-wide vertical line over the sky (a thin class, 2-3 % of the pixels).
+    """
     rng = np.random.default_rng(seed)
     labels = np.empty((n, h, w), dtype=np.uint8)
     for k in range(n):
@@ -31,6 +35,7 @@ def _synthetic(n: int = 8, h: int = 40, w: int = 32, seed: int = 0) -> tuple[np.
         for c in (2, 8, 13):
             y, x = rng.integers(0, h - 10), rng.integers(0, w - 10)
             lab[y : y + rng.integers(6, 14), x : x + rng.integers(6, 14)] = c
+        lab[2 : h // 2 + 4, rng.integers(2, w - 2)] = POLE
         lab[0, :3] = 255  # void pixels are ignored
         labels[k] = lab
     rgb = CITYSCAPES_PALETTE[labels].astype(np.int16) + rng.integers(-12, 13, size=(*labels.shape, 3))
@@ -70,25 +75,26 @@ def test_split_and_augment_keep_labels_aligned():
     tr, va = split_frames(20, 0.2, 2)
     assert va.tolist() == [8, 9, 10, 11] and not set(tr) & set(range(6, 14))
     rgb, lab = _synthetic(1)
-    a, b = augment(rgb[0], lab[0], np.random.default_rng(3), SegTrainConfig(jitter=0.0))
+    a, b = augment(rgb[0], lab[0], np.random.default_rng(3), SegTrainConfig(jitter=0.0, patch=1.0))
     assert a.shape == rgb[0].shape and b.shape == lab[0].shape and a.dtype == np.uint8
     # No colour jitter: each augmented pixel's colour still names its (augmented) label.
     nearest = np.argmin(
         ((a[..., None, :].astype(int) - CITYSCAPES_PALETTE[list(CLASSES)].astype(int)) ** 2).sum(-1), -1
     )
-    keep = b != 255
+    keep = (b != 255) & (b != POLE)  # the 1-px pole's colour blurs into its neighbours' under the zoom
     assert (np.array(CLASSES)[nearest][keep] == b[keep]).mean() > 0.97
 
 
 def test_overfits_a_tiny_set():
     images, labels = _synthetic(8)
     cfg = SegmenterConfig(width=32, height=40)
-    tc = SegTrainConfig(epochs=60, batch_size=4, lr=2e-2, val_fraction=0.0, jitter=0.1, crop_min=0.8)
+    tc = SegTrainConfig(epochs=60, batch_size=4, lr=2e-2, val_fraction=0.0, jitter=0.1, crop_min=0.8, patch=1.0)
     model, history = train_segnet(images, labels, cfg, tc, seed=0, progress=False)
     assert history[-1]["train_loss"] < history[0]["train_loss"] / 4
     conf = sum(confusion(predict_train_ids(model, im), lab) for im, lab in zip(images, labels, strict=True))
     s = iou_scores(conf)
     assert s["miou"] > 0.9 and s["pixel_acc"] > 0.97, s  # what errs are boundary pixels of small boxes
+    assert s["per_class"]["pole"] > 0.8, s  # 1 px wide: lost at half-resolution logits, kept at full resolution
     assert set(np.unique(predict_train_ids(model, images[0]))) <= set(CLASSES)
 
 
@@ -199,7 +205,51 @@ def test_prediction_is_bilinear_logits_then_argmax(out_hw):
     rgb = np.random.default_rng(1).integers(0, 256, (40, 32, 3), dtype=np.uint8)  # at the input size
     x = torch.from_numpy(np.ascontiguousarray(rgb.transpose(2, 0, 1))).float()[None] / 255
     with torch.inference_mode():  # the reference: torch's bilinear resize of the logits
-        ref = torch.nn.functional.interpolate(model(x), size=out_hw, mode="bilinear").argmax(1)[0]
+        logits = model(x)
+        ref = torch.nn.functional.interpolate(logits, size=out_hw, mode="bilinear").argmax(1)[0]
     pred = predict_train_ids(model, rgb, out_hw)
     assert pred.dtype == np.uint8 and pred.shape == out_hw
     assert (pred == ref.numpy()).mean() > 0.999  # float rounding may flip a near-tie
+
+
+@pytest.mark.parametrize("wh", [(17, 23), (9, 8), (31, 45)])
+def test_logits_at_the_input_size_for_odd_sizes(wh):
+    w, h = wh
+    with torch.random.fork_rng():
+        torch.manual_seed(0)
+        model = SegNet(SegmenterConfig(width=w, height=h, detail_channels=4)).eval()
+    with torch.inference_mode():
+        assert model(torch.rand(2, 3, h, w)).shape == (2, 19, h, w)
+    rgb = np.random.default_rng(0).integers(0, 256, (h + 3, w + 5, 3), dtype=np.uint8)  # resized to the input
+    assert predict_train_ids(model, rgb).shape == (h + 3, w + 5)
+    assert predict_train_ids(model, rgb, (h, w)).shape == (h, w)
+
+
+def test_older_format_and_bad_detail_channels_are_refused(tmp_path):
+    d = _trained(0, tmp_path, "m")
+    c = json.loads((d / "config.json").read_text())
+    (d / "config.json").write_text(json.dumps(dict(c, format=1)))
+    with pytest.raises(ModelError, match="format 1 .*older segmenter format, train it again") as exc:
+        load_segnet(d)
+    assert "\n" not in str(exc.value)
+    c["model"]["detail_channels"] = 0
+    (d / "config.json").write_text(json.dumps(c))
+    with pytest.raises(ModelError, match="detail_channels"):
+        load_segnet(d)
+
+
+def test_augment_patch_shapes_and_hard_pixel_loss_hand_computed():
+    rgb, lab = _synthetic(1, 40, 32)
+    a, b = augment(rgb[0], lab[0], np.random.default_rng(0), SegTrainConfig(patch=0.5))
+    assert a.shape == (20, 16, 3) and b.shape == (20, 16) and a.dtype == b.dtype == np.uint8
+    # Two scored pixels: cross-entropy log 19 (uniform logits) and ~0 (a confident right one); void left out.
+    logits = torch.zeros(1, 19, 1, 3)
+    logits[0, 4, 0, 1] = 50.0
+    y = torch.tensor([[[0, 4, 255]]])
+    assert _loss(logits, y, None, 1.0).item() == pytest.approx(np.log(19) / 2, rel=1e-5)
+    # plus the mean over the harder half: the uniform pixel alone
+    assert _loss(logits, y, None, 0.5).item() == pytest.approx(np.log(19) / 2 + np.log(19), rel=1e-5)
+    w = torch.ones(19)
+    w[0], w[4] = 3.0, 2.0  # weighted means, as F.cross_entropy's: sum w_i l_i / sum w_i
+    assert _loss(logits, y, w, 1.0).item() == pytest.approx(3 * np.log(19) / 5, rel=1e-4)
+    assert _loss(logits, y, w, 0.5).item() == pytest.approx(3 * np.log(19) / 5 + np.log(19), rel=1e-4)
