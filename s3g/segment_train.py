@@ -7,9 +7,11 @@ scene, so an interleaved split would leak near-duplicates), with ``val_gap`` fra
 each side used for neither part.
 
 Augmentation, drawn from a numpy Generator keyed ``("segment", "augment")`` under the
-seed: a random crop (a share ``crop_min``..1 of each side, resized back), a horizontal
-flip, and colour jitter (brightness, contrast, saturation, and per-channel gains that
-shift hue and white balance). Weights are initialised from the torch RNG seeded with
+seed: a random patch (``patch`` times each side of the frame, showing a window of a share
+``crop_min``..1 of the patch's sides resized to it: a zoom; patches make an epoch cheaper
+while the logits stay at full resolution), a horizontal flip, and colour jitter
+(brightness, contrast, saturation, and per-channel gains that shift hue and white
+balance). Weights are initialised from the torch RNG seeded with
 the seed inside a forked RNG state, so the caller's RNG is untouched; batches are
 shuffled by the same numpy Generator. On CPU with deterministic algorithms the same
 seed and thread count give identical weights.
@@ -18,9 +20,12 @@ Loss: cross-entropy over the 19 trainIds, void (255) ignored, class-weighted by 
 (``class_weights``, see :func:`class_weights`: ``"inverse-sqrt-freq"`` gives class
 ``c`` of pixel share ``f_c`` among the training frames' non-void pixels the weight
 ``f_c ** -0.5 / sum_k sqrt(f_k)``, clipped to ``weight_clip``, so the pixel-weighted
-mean weight is 1 before clipping; absent classes weigh 1). Adam, cosine learning-rate
-decay; the weights of the last epoch are kept (the record holds every epoch's loss and
-held-out mIoU).
+mean weight is 1 before clipping; absent classes weigh 1); with ``hard_fraction`` < 1,
+plus the same loss averaged over the hardest ``hard_fraction`` of the pixels (hard-pixel
+mining: thin classes and boundaries, which the easy sky and road pixels would otherwise
+drown). Adam, one-cycle learning-rate
+schedule; the weights of the last epoch are kept (the record holds every epoch's loss
+and held-out mIoU).
 """
 
 from __future__ import annotations
@@ -61,22 +66,28 @@ class SegTrainConfig:
 
     epochs: int = 30
     batch_size: int = 8
-    lr: float = 5e-3
+    lr: float = 1e-2
     weight_decay: float = 1e-4
     val_fraction: float = 0.15
     val_gap: int = 2
     crop_min: float = 0.6
+    patch: float = 0.5
     jitter: float = 0.3
     class_weights: str = "inverse-sqrt-freq"
     weight_clip: float = 10.0
+    hard_fraction: float = 0.15
 
     def __post_init__(self) -> None:
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
             raise ValueError(f"SegTrainConfig: need epochs >= 1, batch_size >= 1, val_gap >= 0; got {self}")
         if not (self.lr > 0 and self.weight_decay >= 0 and 0 <= self.val_fraction < 1):
             raise ValueError(f"SegTrainConfig: need lr > 0, weight_decay >= 0, 0 <= val_fraction < 1; got {self}")
-        if not (0 < self.crop_min <= 1 and 0 <= self.jitter < 1):
-            raise ValueError(f"SegTrainConfig: need 0 < crop_min <= 1, 0 <= jitter < 1; got {self}")
+        if not (
+            0 < self.crop_min <= 1 and 0 < self.patch <= 1 and 0 <= self.jitter < 1 and 0 < self.hard_fraction <= 1
+        ):
+            raise ValueError(
+                f"SegTrainConfig: need 0 < crop_min, patch, hard_fraction <= 1 and 0 <= jitter < 1; got {self}"
+            )
         if self.class_weights not in CLASS_WEIGHTS or not self.weight_clip >= 1:
             raise ValueError(
                 f"SegTrainConfig: class_weights must be one of {CLASS_WEIGHTS} and weight_clip >= 1; got {self}"
@@ -135,19 +146,25 @@ def augment(
 ) -> tuple[np.ndarray, np.ndarray]:
     """One random crop, flip and colour jitter of a frame; the labels follow the geometry exactly.
 
+    The output is a patch of ``patch`` times each side of the frame; it shows a random
+    window of ``s`` times the patch's sides, ``s`` uniform in ``crop_min``..1, resized
+    to the patch (a zoom of 1 to ``1 / crop_min``).
+
     Args:
         rgb: (H, W, 3) uint8.
         train_ids: (H, W) uint8.
         rng: the augmentation Generator.
-        config: ``crop_min`` and ``jitter``.
+        config: ``crop_min``, ``patch`` and ``jitter``.
 
     Returns:
-        ``(rgb, train_ids)`` of the same shapes and dtypes (new arrays).
+        ``(rgb, train_ids)``: (h, w, 3) and (h, w) uint8 (new arrays), ``h, w`` the patch size
+        (``H, W`` for ``patch`` 1).
     """
-    h, w = train_ids.shape
+    fh, fw = train_ids.shape
+    h, w = max(2, int(round(fh * config.patch))), max(2, int(round(fw * config.patch)))
     s = rng.uniform(config.crop_min, 1.0)
     ch, cw = max(2, int(round(h * s))), max(2, int(round(w * s)))
-    y0, x0 = int(rng.integers(0, h - ch + 1)), int(rng.integers(0, w - cw + 1))
+    y0, x0 = int(rng.integers(0, fh - ch + 1)), int(rng.integers(0, fw - cw + 1))
     img = cv2.resize(rgb[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_LINEAR)
     lab = cv2.resize(train_ids[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_NEAREST)
     if rng.random() < 0.5:
@@ -195,6 +212,25 @@ def _val_scores(model: SegNet, images: np.ndarray, labels: np.ndarray) -> dict:
         conf += confusion(predict_train_ids(model, img, lab.shape), lab)
     s = iou_scores(conf)
     return {"val_miou": s["miou"], "val_category_miou": s["category_miou"], "val_pixel_acc": s["pixel_acc"]}
+
+
+def _loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, hard_fraction: float) -> torch.Tensor:
+    """Class-weighted cross-entropy, void ignored, plus (``hard_fraction`` < 1) its mean over the hardest pixels.
+
+    The hardest pixels are the ``hard_fraction`` of the scored pixels with the largest weighted
+    loss; both means are weighted as ``F.cross_entropy``'s (divided by the sum of the pixels'
+    class weights). The plain mean over every pixel keeps the class prior in place, so that
+    the hard term (thin classes, boundaries) cannot buy recall with false positives.
+    """
+    full = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
+    if hard_fraction >= 1.0:
+        return full
+    per = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID, reduction="none").flatten()
+    keep = y.flatten() != VOID
+    per, cls = per[keep], y.flatten()[keep]
+    k = max(1, int(round(hard_fraction * per.numel())))
+    values, idx = torch.topk(per, k, sorted=False)
+    return full + values.sum() / (k if weight is None else weight[cls[idx]].sum())
 
 
 def train_segnet(
@@ -248,7 +284,7 @@ def train_segnet(
                 y = torch.from_numpy(np.stack([p[1] for p in pairs]).astype(np.int64))
                 if bool((y == VOID).all()):
                     continue
-                loss = F.cross_entropy(model(x), y, weight=weight, ignore_index=VOID)
+                loss = _loss(model(x), y, weight, tc.hard_fraction)
                 opt.zero_grad()
                 loss.backward()
                 opt.step()
