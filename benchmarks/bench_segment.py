@@ -1,9 +1,10 @@
 """The learned segmenter on CPU: held-out accuracy, training time and inference frames/s.
 
-Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]``
+Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only] [--full-size]``
 
 Accuracy: the demo's learned-labels settings (:func:`experiments.run.labels.segmenter_configs`
-of the default ``ExperimentConfig``: model input at the render size, its ``segment`` training
+of the default ``ExperimentConfig``: model input at half the render size (``--full-size``: at
+the render size), its ``segment`` training
 config and ``segment_frames``) trained on the EX session's training split, on 2 threads, as
 the demo trains. The split is :func:`s3g.segment_train.split_frames`: the middle
 ``val_fraction`` of EX's frames in time order is held out, with ``val_gap`` frames on each
@@ -88,10 +89,18 @@ def _fmt(scores: dict) -> str:
     return " ".join(f"{k}={'-' if v is None else f'{v:.3f}'}" for k, v in scores.items())
 
 
-def bench_accuracy(data: Path, session: str, threads: int) -> dict:
+def _model_config(cfg: ExperimentConfig, full_size: bool):
+    """The demo's segmenter settings, or with the model input at the label size (``--full-size``)."""
+    mc, tc = segmenter_configs(cfg)
+    if full_size:
+        mc = dataclasses.replace(mc, width=_FRAME_HW[1], height=_FRAME_HW[0])
+    return mc, tc
+
+
+def bench_accuracy(data: Path, session: str, threads: int, full_size: bool = False) -> dict:
     """Train the demo's segmenter on ``session``'s training split, score its held-out block and the other sessions."""
     cfg = ExperimentConfig()
-    mc, tc = segmenter_configs(cfg)
+    mc, tc = _model_config(cfg, full_size)
     images, labels = load_training_frames(data, session, mc, progress=False)
     if images.shape[1:3] != _FRAME_HW:
         print(f"note: {data} frames are {images.shape[2]}x{images.shape[1]}, not the demo's 308x404")
@@ -148,12 +157,13 @@ def main() -> None:
     ap.add_argument("--session", default="EX", help="training session")
     ap.add_argument("--step", type=float, default=4.0, help="frame spacing of the render made without --data, m")
     ap.add_argument("--speed-only", action="store_true", help="inference frames/s of an untrained net only")
+    ap.add_argument("--full-size", action="store_true", help="model input at the label size, not the demo's half")
     args = ap.parse_args()
     result: dict[str, float] = {}
     if args.speed_only:
         with torch.random.fork_rng():
             torch.manual_seed(0)
-            model = SegNet(segmenter_configs(ExperimentConfig())[0]).eval()
+            model = SegNet(_model_config(ExperimentConfig(), args.full_size)[0]).eval()
     else:
         with tempfile.TemporaryDirectory(prefix="bench-segment-") as tmp:
             data = args.data
@@ -164,7 +174,7 @@ def main() -> None:
                     f"rendered campus-small (seed 0, step {args.step:g} m) into {data} in "
                     f"{time.perf_counter() - t:.0f} s"
                 )
-            acc = bench_accuracy(data, args.session, SEGMENTER_THREADS)
+            acc = bench_accuracy(data, args.session, SEGMENTER_THREADS, args.full_size)
         model = acc["model"]
         result["heldout_ex_miou7"] = acc["held"]["category_miou"]
         result["heldout_ex_miou19"] = acc["held"]["miou"]

@@ -64,15 +64,17 @@ SEGMENTER_THREADS = 2
 
 
 def segmenter_configs(cfg: ExperimentConfig):
-    """``(SegmenterConfig, SegTrainConfig)`` of the learned source: input at the render size (the labels' size).
+    """``(SegmenterConfig, SegTrainConfig)`` of the learned source: input at half the render size.
 
-    The model's logits come out at its input size, so thin classes (poles, signs) are predicted
-    at the labels' own resolution; training runs on patches of the frames (``SegTrainConfig.patch``).
+    The model's logits come out at its input size and are resized to the labels'; training runs on
+    patches of the frames (``SegTrainConfig.patch``). Half size, not full: at the budget of
+    ``make demo`` the full-size input gave no better held-out mIoU and cost four times the
+    inference time (``benchmarks/bench_segment.py --full-size``).
     """
     from s3g.segmenter import SegmenterConfig
 
     w, h = cfg.render_size
-    return SegmenterConfig(width=max(16, w), height=max(16, h)), cfg.segment
+    return SegmenterConfig(width=max(16, w // 2), height=max(16, h // 2)), cfg.segment
 
 
 @contextlib.contextmanager
