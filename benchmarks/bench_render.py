@@ -168,10 +168,14 @@ def class_breakdown(scene, poses, camera: CameraSpec) -> None:
         print("    " + ", ".join(parts))
 
 
-def _warm_worker(task: ChunkTask, barrier) -> None:
-    """Pool initializer: load the scene (by rendering the warm-up task), then wait for all."""
+def _warm_worker(warm: list[ChunkTask], counter, barrier) -> None:
+    """Pool initializer: load the scene by rendering this worker's own warm-up chunk (taken in
+    turn from ``warm``, so that no worker finds its chunk already written), then wait for all."""
     cv2.setNumThreads(1)
-    render_chunk(task)
+    with counter.get_lock():
+        k = counter.value
+        counter.value += 1
+    render_chunk(warm[k])
     barrier.wait()
 
 
@@ -197,17 +201,13 @@ def bench_workers(world, n_frames: int, camera: CameraSpec, tmp: Path) -> float:
         warm = [task(len(frames.utimes) - 4 * (k + 1)) for k in range(workers)]
         tasks = [task(int(i)) for i in idx]
         barrier = ctx.Barrier(workers + 1)
-        pools = []
-        for k in range(workers):  # one single-process pool per worker: each gets its own warm-up
-            pools.append(ctx.Pool(1, initializer=_warm_worker, initargs=(warm[k], barrier)))
-        barrier.wait()
-        t = time.perf_counter()
-        pending = [pools[k % workers].apply_async(render_chunk, (tk,)) for k, tk in enumerate(tasks)]
-        n = sum(p.get().rendered for p in pending)
-        rates[workers] = n / (time.perf_counter() - t)
-        for pool in pools:
-            pool.close()
-            pool.join()
+        # One pool handing out chunks as workers free up (as render_dataset does), not a fixed
+        # round-robin share: chunks differ in cost along the route.
+        with ctx.Pool(workers, initializer=_warm_worker, initargs=(warm, ctx.Value("i", 0), barrier)) as pool:
+            barrier.wait()
+            t = time.perf_counter()
+            n = sum(r.rendered for r in pool.imap_unordered(render_chunk, tasks))
+            rates[workers] = n / (time.perf_counter() - t)
         print(f"  {workers} worker(s): {rates[workers]:.1f} frames/s ({n} frames)")
     print(f"  speed-up with 2 workers: {rates[2] / rates[1]:.2f}x (machine has {os.cpu_count()} cores, shared)")
     return rates[2] / rates[1]
@@ -218,11 +218,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--preset", default="campus")
     ap.add_argument("--frames", type=int, default=48, help="poses per timing loop (blocks of 16)")
-    ap.add_argument("--workers-frames", type=int, default=96, help="frames for the worker speed-up")
+    ap.add_argument("--workers-frames", type=int, default=192, help="frames for the worker speed-up")
     ap.add_argument("--quick", action="store_true", help="16 frames, 616x808 only, no class breakdown")
     args = ap.parse_args()
     if args.quick:
-        args.frames, args.workers_frames = 16, 24
+        args.frames, args.workers_frames = 16, 48
     cv2.setNumThreads(1)
     world, preset = _world(args.preset)
     t = time.perf_counter()
