@@ -44,6 +44,7 @@ import torch
 
 from experiments.run.config import ExperimentConfig
 from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs, training_frames
+from s3g.label_io import read_label_png
 from s3g.segment_eval import confusion, evaluate_session, iou_scores
 from s3g.segment_train import load_training_frames, split_frames, train_segnet
 from s3g.segmenter import SegmenterConfig, SegNet, predict_train_ids
@@ -101,9 +102,11 @@ def bench_accuracy(data: Path, session: str, threads: int, full_size: bool = Fal
     """Train the demo's segmenter on ``session``'s training split, score its held-out block and the other sessions."""
     cfg = ExperimentConfig()
     mc, tc = _model_config(cfg, full_size)
-    images, labels = load_training_frames(data, session, mc, progress=False)
-    if images.shape[1:3] != _FRAME_HW:
-        print(f"note: {data} frames are {images.shape[2]}x{images.shape[1]}, not the demo's 308x404")
+    images, labels = load_training_frames(data, session, mc, progress=False)  # resized to the model input
+    first = next(iter(sorted((data / "labels" / session).rglob("*.png"))), None)
+    hw = None if first is None else read_label_png(first).shape
+    if hw != _FRAME_HW:
+        print(f"note: {data} {session} labels are {hw} (H, W), not the demo's {_FRAME_HW}")
     tr, va = split_frames(len(images), tc.val_fraction, tc.val_gap)
     if va.size == 0:
         raise SystemExit(f"{data}: session {session} has too few frames ({len(images)}) for a held-out block")
