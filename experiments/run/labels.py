@@ -67,7 +67,7 @@ def segmenter_configs(cfg: ExperimentConfig):
     """``(SegmenterConfig, SegTrainConfig)`` of the learned source: input at half the render size.
 
     The model's logits come out at its input size and are resized to the labels'; training runs on
-    patches of the frames (``SegTrainConfig.patch``). Half size, not full: at the budget of
+    whole frames or patches (``SegTrainConfig.patch``; whole in the demo). Half size, not full: at the budget of
     ``make demo`` the full-size input gave no better held-out mIoU and cost four times the
     inference time (``benchmarks/bench_segment.py --full-size``).
     """
