@@ -36,6 +36,7 @@ __all__ = [
     "ContextModels",
     "Recorder",
     "prior_counts",
+    "smoothed_counts",
     "node_contexts",
     "pair_context",
     "edge_context",
@@ -60,18 +61,15 @@ _FLOOR = 0.03  # share of a uniform distribution mixed in: no symbol costs more 
 _INCREMENT = 256  # adaptation per coded symbol, in prior units (_TOTAL / _CAP * 4)
 
 
-def prior_counts(name: str, counts: np.ndarray | None = None) -> np.ndarray:
-    """(*context, K) int initial counts of table ``name`` from raw fitted counts.
+def smoothed_counts(counts, shape: tuple[int, ...], k: int, backoff: tuple[int, ...]) -> np.ndarray:
+    """(*shape, K) int initial counts from raw fitted counts (any codec version's tables).
 
     A context's fitted counts ``n`` (``N`` in all) are scaled down to at most
     ``_CAP`` observations, smoothed with ``_BACKOFF`` pseudo-observations of ``q``,
     the add-one-smoothed distribution of the coarser context (``counts`` summed
-    over the backoff axes), mixed with ``_FLOOR`` of a uniform distribution and
+    over the ``backoff`` axes), mixed with ``_FLOOR`` of a uniform distribution and
     scaled to a total of about ``_TOTAL`` (each count at least 1).
     """
-    shape, k, backoff = TABLES[name]
-    if counts is None:
-        counts = codec_priors.COUNTS.get(name, np.zeros(int(np.prod(shape)) * k, dtype=np.int64))
     c = np.asarray(counts, dtype=np.float64).reshape(*shape, k)
     coarse = c.sum(axis=backoff, keepdims=True) if backoff else c
     q = (coarse + 1.0) / (coarse + 1.0).sum(axis=-1, keepdims=True)
@@ -82,29 +80,45 @@ def prior_counts(name: str, counts: np.ndarray | None = None) -> np.ndarray:
     return np.maximum(1, np.rint(p * _TOTAL)).astype(np.int64)
 
 
+def prior_counts(name: str, counts: np.ndarray | None = None) -> np.ndarray:
+    """(*context, K) int initial counts of table ``name`` (:func:`smoothed_counts` of the fitted tables)."""
+    shape, k, backoff = TABLES[name]
+    if counts is None:
+        counts = codec_priors.COUNTS.get(name, np.zeros(int(np.prod(shape)) * k, dtype=np.int64))
+    return smoothed_counts(counts, shape, k, backoff)
+
+
 _PRIORS = {name: prior_counts(name) for name in TABLES}
 
 
 class ContextModels:
-    """Fresh adaptive models for one descriptor, created lazily per context."""
+    """Fresh adaptive models for one descriptor, created lazily per context.
 
-    def __init__(self) -> None:
+    ``priors``: table name -> initial counts (*context, K); this version's by default.
+    """
+
+    def __init__(self, priors=None) -> None:
         self._models: dict[tuple, Model] = {}
+        self._priors = _PRIORS if priors is None else priors
 
     def get(self, name: str, ctx: tuple[int, ...]) -> Model:
         key = (name, *ctx)
         m = self._models.get(key)
         if m is None:
             inc = 0 if name in ("count", "raw") else _INCREMENT
-            m = self._models[key] = Model(_PRIORS[name][ctx].tolist(), increment=inc)
+            m = self._models[key] = Model(self._priors[name][ctx].tolist(), increment=inc)
         return m
 
 
 class Recorder:
-    """A coder stand-in that records (table, context, symbol) and codes nothing."""
+    """A coder stand-in that records (table, context, symbol) and codes nothing.
 
-    def __init__(self) -> None:
+    ``tables``: the table set whose shapes :meth:`counts` fills; this version's by default.
+    """
+
+    def __init__(self, tables=None) -> None:
         self.events: list[tuple[str, tuple[int, ...], int]] = []
+        self._tables = TABLES if tables is None else tables
 
     def get(self, name: str, ctx: tuple[int, ...]) -> tuple:
         return (name, ctx)
@@ -115,7 +129,7 @@ class Recorder:
 
     def counts(self) -> dict[str, np.ndarray]:
         """Raw count tables (*context, K) int64 of the recorded events."""
-        out = {name: np.zeros((*shape, k), dtype=np.int64) for name, (shape, k, _) in TABLES.items()}
+        out = {name: np.zeros((*shape, k), dtype=np.int64) for name, (shape, k, _) in self._tables.items()}
         for name, ctx, sym in self.events:
             out[name][(*ctx, sym)] += 1
         return out

@@ -37,8 +37,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from s3g import codec_context as _v2
 from s3g import codec_priors_v4 as codec_priors
-from s3g.arith import Model
+from s3g.codec_context import smoothed_counts
 from s3g.codec_models import MAX_NODES, implied_edge_bits
 from s3g.errors import CodecError
 
@@ -65,74 +66,40 @@ TABLES: dict[str, tuple[tuple[int, ...], int, tuple[int, ...]]] = {
     "implied": ((3, 2), 2, ()),
     "raw": ((1,), 2, ()),
 }
-_TOTAL = 4096  # initial total of a fitted model
-_CAP = 64.0  # a context's fitted counts weigh at most this many observations
-_BACKOFF = 8.0  # pseudo-observations of the coarser context's distribution
-_FLOOR = 0.03  # share of a uniform distribution mixed in: no symbol costs more than log2(K / _FLOOR)
-_INCREMENT = 256  # adaptation per coded symbol, in prior units (_TOTAL / _CAP * 4)
 
 
 def prior_counts(name: str, counts: np.ndarray | None = None) -> np.ndarray:
-    """(*context, K) int initial counts of table ``name`` from raw fitted counts.
-
-    A context's fitted counts ``n`` (``N`` in all) are scaled down to at most
-    ``_CAP`` observations, smoothed with ``_BACKOFF`` pseudo-observations of ``q``,
-    the add-one-smoothed distribution of the coarser context (``counts`` summed
-    over the backoff axes), mixed with ``_FLOOR`` of a uniform distribution and
-    scaled to a total of about ``_TOTAL`` (each count at least 1).
-    """
+    """(*context, K) int initial counts of table ``name``: the version-2 smoothing
+    (:func:`s3g.codec_context.smoothed_counts`) of this version's fitted tables."""
     shape, k, backoff = TABLES[name]
     if counts is None:
         counts = codec_priors.COUNTS.get(name, np.zeros(int(np.prod(shape)) * k, dtype=np.int64))
-    c = np.asarray(counts, dtype=np.float64).reshape(*shape, k)
-    coarse = c.sum(axis=backoff, keepdims=True) if backoff else c
-    q = (coarse + 1.0) / (coarse + 1.0).sum(axis=-1, keepdims=True)
-    total = c.sum(axis=-1, keepdims=True)
-    c = c * np.minimum(1.0, _CAP / np.maximum(total, 1.0))
-    p = (c + _BACKOFF * q) / (c.sum(axis=-1, keepdims=True) + _BACKOFF)
-    p = (1.0 - _FLOOR) * p + _FLOOR / k
-    return np.maximum(1, np.rint(p * _TOTAL)).astype(np.int64)
+    return smoothed_counts(counts, shape, k, backoff)
 
 
-_PRIORS: dict[str, np.ndarray] = {}  # filled on first use, from codec_priors
+class _LazyPriors(dict):
+    """Table name -> :func:`prior_counts`, computed on first use."""
+
+    def __missing__(self, name: str) -> np.ndarray:
+        self[name] = prior_counts(name)
+        return self[name]
 
 
-class ContextModels:
-    """Fresh adaptive models for one descriptor, created lazily per context."""
-
-    def __init__(self) -> None:
-        self._models: dict[tuple, Model] = {}
-
-    def get(self, name: str, ctx: tuple[int, ...]) -> Model:
-        key = (name, *ctx)
-        m = self._models.get(key)
-        if m is None:
-            inc = 0 if name in ("count", "raw") else _INCREMENT
-            if name not in _PRIORS:
-                _PRIORS[name] = prior_counts(name)
-            m = self._models[key] = Model(_PRIORS[name][ctx].tolist(), increment=inc)
-        return m
+_PRIORS = _LazyPriors()
 
 
-class Recorder:
-    """A coder stand-in that records (table, context, symbol) and codes nothing."""
+class ContextModels(_v2.ContextModels):
+    """Fresh adaptive models for one descriptor, created lazily per context (version-4 priors)."""
 
     def __init__(self) -> None:
-        self.events: list[tuple[str, tuple[int, ...], int]] = []
+        super().__init__(_PRIORS)
 
-    def get(self, name: str, ctx: tuple[int, ...]) -> tuple:
-        return (name, ctx)
 
-    def code(self, model: tuple, sym: int) -> int:
-        self.events.append((model[0], model[1], int(sym)))
-        return sym
+class Recorder(_v2.Recorder):
+    """A coder stand-in that records (table, context, symbol) of the version-4 tables and codes nothing."""
 
-    def counts(self) -> dict[str, np.ndarray]:
-        """Raw count tables (*context, K) int64 of the recorded events."""
-        out = {name: np.zeros((*shape, k), dtype=np.int64) for name, (shape, k, _) in TABLES.items()}
-        for name, ctx, sym in self.events:
-            out[name][(*ctx, sym)] += 1
-        return out
+    def __init__(self) -> None:
+        super().__init__(TABLES)
 
 
 def node_contexts(prev: int | None) -> tuple[int, int]:
