@@ -174,17 +174,26 @@ class LocalProcessExecutor(_Base):
         queue = collections.deque(range(len(tasks)))
         running: dict[cf.Future, int] = {}
         restarts = 0
+        if self._pool is not None and getattr(self._pool, "_broken", False):
+            self._drop_pool()  # a worker died between calls (idle kill, OOM): start afresh
+            self.restarts += 1
         try:
             while queue or running:
                 pool = self._get_pool()
                 # A bounded window: tasks stay on this side until a slot frees up, and a
                 # broken pool loses at most the window.
+                broken = False
                 while queue and len(running) < 2 * self.workers:
                     i = queue.popleft()
-                    with _spawn_env(WORKER_ENV):  # submit() starts the pool's processes on demand
-                        running[pool.submit(_call, fn, self._init, tasks[i])] = i
-                done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
-                if any(isinstance(f.exception(), BrokenProcessPool) for f in done):
+                    try:
+                        with _spawn_env(WORKER_ENV):  # submit() starts the pool's processes on demand
+                            running[pool.submit(_call, fn, self._init, tasks[i])] = i
+                    except BrokenProcessPool:  # a worker died since the last wait
+                        queue.appendleft(i)
+                        broken = True
+                        break
+                done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED) if running else (set(), set())
+                if broken or any(isinstance(f.exception(), BrokenProcessPool) for f in done):
                     done, _ = cf.wait(running)  # the broken pool fails every future it holds
                     lost = []
                     for f in done:

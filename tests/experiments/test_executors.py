@@ -117,6 +117,32 @@ def test_a_killed_worker_is_replaced_and_its_task_rerun(backend, request, tmp_pa
         assert got[i][1] != int((tmp_path / f"killed-{i}").read_text())
 
 
+def _kill_a_worker_and_wait(ex: LocalProcessExecutor) -> None:
+    import signal
+    import time
+
+    os.kill(next(iter(ex.worker_pids().values())), signal.SIGKILL)
+    deadline = time.monotonic() + 30
+    while not ex._pool._broken:  # the pool's manager thread notices the death
+        assert time.monotonic() < deadline, "the pool never noticed its dead worker"
+        time.sleep(0.05)
+
+
+def test_a_worker_killed_between_calls_or_while_the_caller_holds_a_result():
+    with LocalProcessExecutor(2) as ex:
+        assert dict(ex.map_unordered(tasks.digest, range(4))) == {i: tasks.digest(i) for i in range(4)}
+        _kill_a_worker_and_wait(ex)  # idle pool, broken before the next call
+        assert dict(ex.map_unordered(tasks.digest, range(3))) == {i: tasks.digest(i) for i in range(3)}
+        assert ex.restarts == 1
+        # Broken while the generator is suspended at a yield, with tasks still to submit.
+        it = ex.map_unordered(tasks.digest, range(12))
+        got = dict([next(it)])
+        _kill_a_worker_and_wait(ex)
+        got.update(it)
+        assert got == {i: tasks.digest(i) for i in range(12)}
+        assert ex.restarts == 2
+
+
 def test_local_gives_up_after_max_restarts():
     with LocalProcessExecutor(1, max_restarts=1) as ex:
         with pytest.raises(WorkerLostError, match="died 2 times"):
