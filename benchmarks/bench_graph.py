@@ -43,7 +43,7 @@ from s3g.labels import to_categories
 
 H, W = 616, 808
 HELD_OUT_SEED = 0
-BENCH_VERSIONS = ("1", "2", "4")
+BENCH_VERSIONS = ("1", "2", "4", "6")
 PRIOR_DATA = "campus-small seeds 101, 202, 303 (all sessions) and street scenes of seed 4242"
 FRAME = Path(__file__).resolve().parents[1] / "tests/data/frankfurt_000000_000294_gtFine_labelTrainIds.png"
 SKY, BUILDING, ROAD, SIDEWALK, VEG, POLE, LIGHT, SIGN, CAR, PERSON, TERRAIN, FENCE = (

@@ -1,6 +1,7 @@
-"""Fit the version-4 codec's prior count tables and write ``s3g/codec_priors_v4.py``.
+"""Fit the codec's prior count tables: version 4's ``s3g/codec_priors_v4.py`` or version 6's street set.
 
-Fitting data: merged S2Gs (``build_scene_graph(labels, merge=True)``) of every
+Version 4 (``--version 4``, the default) and version 6's set 0 ("campus"). Fitting data:
+merged S2Gs (``build_scene_graph(labels, merge=True)``) of every
 rendered frame of ``campus-small`` worlds with seeds ``FIT_SEEDS`` (never used
 by the evaluation: ``benchmarks/bench_graph.py`` evaluates on another seed
 and on the real Cityscapes frame), all five sessions,
@@ -13,7 +14,13 @@ The tables count exactly the (table, context, symbol) triples the coder sees.
 Rendering is deterministic, so the tables are reproducible; ``--data`` reuses
 datasets already rendered with these settings.
 
-Usage: ``.venv/bin/python benchmarks/fit_codec_priors.py [--data D1 D2 D3] [--work DIR]``
+Version 6's set 1 ("street", ``--version 6``, ``s3g/codec_priors_v6.py``): merged S2Gs of
+every frame of the same three worlds (``FIT_SEEDS``), all five sessions, rendered with the
+``car-forward`` rig at the Cityscapes aspect and field of view (``CAR_ARGS``: 256x128, focal
+283 px, i.e. Cityscapes' 2262 px at 2048 px width), a frame every ``CAR_STEP`` m. No street
+scenes, no Cityscapes image. The codec's own walk (version 4's) collects the events.
+
+Usage: ``.venv/bin/python benchmarks/fit_codec_priors.py [--version 4|6] [--data D1 D2 D3] [--work DIR]``
 """
 
 from __future__ import annotations
@@ -30,11 +37,17 @@ STREET_SEED = 4242
 STREET_IMAGES = 300
 SIZE = "404x308"
 STEP = "10"
+CAR_ARGS = ("--rig", "car-forward", "--size", "256x128", "--focal", "283")
+CAR_STEP = "5"
 OUT = Path(__file__).resolve().parents[1] / "s3g" / "codec_priors_v4.py"
+OUT_V6 = OUT.with_name("codec_priors_v6.py")
 
 
-def render_world(seed: int, work: Path) -> Path:
-    """Generate the campus-small world ``seed`` and render all its sessions under ``work``."""
+def render_world(seed: int, work: Path, car: bool = False) -> Path:
+    """Generate the campus-small world ``seed`` and render all its sessions under ``work``.
+
+    ``car``: with the car-forward rig (``CAR_ARGS``, every ``CAR_STEP`` m), else the default camera.
+    """
     import worlds
     from experiments.cli import main
 
@@ -43,18 +56,20 @@ def render_world(seed: int, work: Path) -> Path:
     (base / "world.json").write_text(
         worlds.generate_world(worlds.WorldConfig.preset("campus-small"), seed=seed).to_json()
     )
-    argv = ["render", "--world", str(base / "world.json"), "--out", str(base / "DATA"), "--size", SIZE]
-    if main(argv + ["--step", STEP, "--workers", "1", "--no-progress"]) != 0:
+    argv = ["render", "--world", str(base / "world.json"), "--out", str(base / "DATA")]
+    argv += [*CAR_ARGS, "--step", CAR_STEP] if car else ["--size", SIZE, "--step", STEP]
+    if main(argv + ["--workers", "1", "--no-progress"]) != 0:
         raise SystemExit(f"rendering world {seed} failed")
     return base / "DATA"
 
 
-def session_graphs(root: Path) -> list:
-    """Merged S2Gs of every frame of every session under ``root`` (sessions sorted)."""
+def session_graphs(root: Path, car: bool = False) -> list:
+    """Merged S2Gs of every frame of every session under ``root`` (sessions sorted; ``car``: the car-forward rig)."""
     from s3g.graph_dataset import build_graph_dataset
 
+    rig = {"rig": "car-forward", "camera": "Cam0"} if car else {}
     sessions = sorted(p.name for p in (root / "images").iterdir() if p.is_dir())
-    return [it.graph for s in sessions for it in build_graph_dataset(root, s, use_cache=False, progress=False)]
+    return [it.graph for s in sessions for it in build_graph_dataset(root, s, use_cache=False, progress=False, **rig)]
 
 
 def street_graphs(n: int = STREET_IMAGES) -> list:
@@ -96,7 +111,34 @@ def _sparse_words(values: list[int]) -> list[str]:
     return words
 
 
-def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT) -> None:
+def _header(version: int, n_graphs: int) -> str:
+    """The generated module's docstring: which data fitted it."""
+    if version == 6:
+        return f"""Fitted count tables of the version-6 codec's prior set 1, "street" (generated: do not edit).
+
+Written by ``benchmarks/fit_codec_priors.py --version 6`` from merged S2Gs of {n_graphs} frames: renders of
+campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {CAR_STEP} m) with the
+car-forward rig at the Cityscapes aspect and field of view ({" ".join(CAR_ARGS)}).
+No street scene and no Cityscapes image is among them.
+Set 0 ("campus") is version 4's tables (:mod:`s3g.codec_priors_v4`).
+Each table is flat, C order, shaped ``s3g.codec_context_v4.TABLES[name]`` (context..., symbol);
+a word ``+k`` stands for k zero counts.
+Changing any number changes the byte format of codec version 6. The evaluation data of
+``benchmarks/bench_graph.py`` (world seed ``HELD_OUT_SEED``, the real Cityscapes frame, street seed 0)
+is not among them, nor is the validation data (world seeds 777 and 888)."""
+    return f"""Fitted count tables of the version-4 codec (generated: do not edit).
+
+Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of {n_graphs} frames: renders of
+campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {STEP} m, {SIZE}) and
+{STREET_IMAGES} procedural street scenes (``bench_graph.street_labels``, seed {STREET_SEED}).
+Each table is flat, C order, shaped ``s3g.codec_context_v4.TABLES[name]`` (context..., symbol);
+a word ``+k`` stands for k zero counts.
+Changing any number changes the byte format of codec version 4. The evaluation data of
+``benchmarks/bench_graph.py`` (world seed ``HELD_OUT_SEED``, the real Cityscapes frame, street seed 0)
+is not among them."""
+
+
+def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT, version: int = 4) -> None:
     """Write the tables as ``name: v v v ...`` lines of a text block that the module parses."""
     body = []
     for name, table in counts.items():
@@ -108,16 +150,7 @@ def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT)
                 line = "  "
             line += w + " "
         body.append(line.rstrip())
-    text = f'''"""Fitted count tables of the version-4 codec (generated: do not edit).
-
-Written by ``benchmarks/fit_codec_priors.py`` from merged S2Gs of {n_graphs} frames: renders of
-campus-small worlds with seeds {", ".join(map(str, FIT_SEEDS))} (all sessions, every {STEP} m, {SIZE}) and
-{STREET_IMAGES} procedural street scenes (``bench_graph.street_labels``, seed {STREET_SEED}).
-Each table is flat, C order, shaped ``s3g.codec_context_v4.TABLES[name]`` (context..., symbol);
-a word ``+k`` stands for k zero counts.
-Changing any number changes the byte format of codec version 4. The evaluation data of
-``benchmarks/bench_graph.py`` (world seed ``HELD_OUT_SEED``, the real Cityscapes frame, street seed 0)
-is not among them.
+    text = f'''"""{_header(version, n_graphs)}
 """
 
 __all__ = ["COUNTS"]
@@ -148,14 +181,17 @@ COUNTS: dict[str, list[int]] = _parse(_TABLES)
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--version", type=int, choices=(4, 6), default=4, help="4: version 4; 6: version 6's street set")
     ap.add_argument("--data", type=Path, nargs="*", help=f"datasets already rendered for seeds {FIT_SEEDS}")
     ap.add_argument("--work", type=Path, default=None, help="folder to render into (default: a temp folder)")
     args = ap.parse_args()
+    car = args.version == 6
+    out = OUT_V6 if car else OUT
     with tempfile.TemporaryDirectory() as tmp:
-        roots = args.data or [render_world(s, args.work or Path(tmp)) for s in FIT_SEEDS]
-        graphs = [g for r in roots for g in session_graphs(r)] + street_graphs()
-    write_module(fit(graphs), len(graphs))
-    print(f"fitted on {len(graphs)} graphs from {len(roots)} datasets -> {OUT}", file=sys.stderr)
+        roots = args.data or [render_world(s, args.work or Path(tmp), car) for s in FIT_SEEDS]
+        graphs = [g for r in roots for g in session_graphs(r, car)] + ([] if car else street_graphs())
+    write_module(fit(graphs), len(graphs), out, args.version)
+    print(f"fitted on {len(graphs)} graphs from {len(roots)} datasets -> {out}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,10 @@ node count, then per node category, bearing and range, then one adjacency bit
 per candidate node pair, then the edge bits. Versions (the version byte says
 which; all of them decode):
 
-- 4 (written by default): context models with fitted priors,
+- 6 (written by default): version 4's walk with one of several fitted prior sets
+  (:mod:`s3g.codec_context_v6`), its index first in the payload; the encoder
+  keeps the set that codes the descriptor in the fewest bits;
+- 4: context models with fitted priors,
   :mod:`s3g.codec_context_v4` (what each symbol is conditioned on) and
   :mod:`s3g.codec_priors_v4` (the tables; ``benchmarks/fit_codec_priors.py``
   names the fitting data, ``benchmarks/bench_graph.py`` measures bits per node on
@@ -57,7 +60,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from s3g import arith, codec_context, codec_context_v4, codec_models
+from s3g import arith, codec_context, codec_context_v4, codec_context_v6, codec_models
 from s3g.codec_models import MAX_NODES, implied_edge_bits
 from s3g.errors import CodecError
 from s3g.graph import SceneGraph
@@ -66,8 +69,8 @@ __all__ = ["GraphDescriptor", "BitCosts", "encode", "decode", "bit_costs", "part
 
 MAGIC = 0xB3
 #: Container version written by :func:`encode`; 1 (hand-set) and 2 (first fitted coder) stay decodable.
-VERSION = 4
-VERSIONS = (1, 2, 4)
+VERSION = 6
+VERSIONS = (1, 2, 4, 6)
 #: Container version of a nodes-only descriptor (version 4's node models, no topology or edges coded).
 NODES_ONLY = 5
 #: The nodes-only version of version 2's node models: still decoded (older maps), no longer written.
@@ -245,14 +248,30 @@ def _check_version(version: int) -> int:
     return int(version)
 
 
-def _run_walk(version: int, coder, strict: bool, d: GraphDescriptor | None, tally: dict | None) -> tuple:
+def _run_walk(version: int, coder, strict: bool, d: GraphDescriptor | None, tally: dict | None, prior_set=0) -> tuple:
     if version == 1:
         return codec_models.walk(coder, strict, d, tally)
     if version in (2, NODES_ONLY_V2):
         ctx = codec_context
         return ctx.walk(coder, ctx.ContextModels(), strict, d, tally, topology=version != NODES_ONLY_V2)
+    if version == 6:
+        return codec_context_v6.walk(coder, strict, d, tally, prior_set)
     ctx = codec_context_v4
     return ctx.walk(coder, ctx.ContextModels(), strict, d, tally, topology=version != NODES_ONLY)
+
+
+def _payload(version: int, d: GraphDescriptor, prior_set: int) -> tuple[bool, dict, bytes]:
+    """(strict, ideal bits by part, payload) of ``d``; non-strict when its open edge bits contradict each other."""
+    strict = _is_strict(d)
+    parts = defaultdict(float)
+    try:
+        enc = arith.Encoder()
+        _run_walk(version, enc, strict, d, parts, prior_set)
+    except codec_context_v4.NotStrict:  # open edge bits contradict each other: code them all
+        strict, parts = False, defaultdict(float)
+        enc = arith.Encoder()
+        _run_walk(version, enc, strict, d, parts, prior_set)
+    return strict, parts, enc.finish()
 
 
 def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None, version: int = VERSION) -> bytes:
@@ -261,18 +280,11 @@ def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None, version: in
     _validate(d)
     if version in (NODES_ONLY, NODES_ONLY_V2) and d.num_edges:
         raise CodecError(f"codec_version {version} (nodes only) stores no edges; the graph has {d.num_edges}")
-    strict = _is_strict(d)
-    parts = defaultdict(float)
-    try:
-        enc = arith.Encoder()
-        _run_walk(version, enc, strict, d, parts)
-    except codec_context_v4.NotStrict:  # open edge bits contradict each other: code them all
-        strict, parts = False, defaultdict(float)
-        enc = arith.Encoder()
-        _run_walk(version, enc, strict, d, parts)
+    sets = range(len(codec_context_v6.SETS)) if version == 6 else (0,)
+    # the cheapest prior set by ideal bits (ties: the lower index)
+    strict, parts, payload = min((_payload(version, d, s) for s in sets), key=lambda r: sum(r[1].values()))
     if tally is not None:
         tally.update(parts)
-    payload = enc.finish()
     body = (
         bytes([MAGIC, (version << 1) | int(strict)])
         + _varint(d.width)
@@ -286,7 +298,8 @@ def _encode(graph: SceneGraph | GraphDescriptor, tally: dict | None, version: in
 def encode(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION) -> bytes:
     """Encode the descriptor of ``graph`` to bytes; :func:`decode` inverts it exactly.
 
-    ``codec_version`` 4 (default) is the current context-model coder, 2 the first
+    ``codec_version`` 6 (default) is the current context-model coder (version 4's
+    models with a choice of prior sets), 4 its single-set predecessor, 2 the first
     one, 1 the hand-set one; :data:`NODES_ONLY` codes node count and codes only
     (version 4's node models), for a graph without edges (0 bits of topology).
 
@@ -356,7 +369,7 @@ def bit_costs(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION)
 def part_bits(graph: SceneGraph | GraphDescriptor, codec_version: int = VERSION) -> dict[str, float]:
     """Ideal bits of ``graph``'s descriptor by part under ``codec_version``.
 
-    Version 4 (and its nodes-only form) reports count, category, bearing, range,
+    Versions 4 and 6 (and the nodes-only form) report count, category, bearing, range,
     topology and edges; versions 1 and 2 report nodes, topology (node count
     included) and edges. The values sum to :attr:`BitCosts.entropy_total`.
     """

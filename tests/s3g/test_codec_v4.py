@@ -65,13 +65,13 @@ def test_version_2_streams_still_decode(frame_train_ids) -> None:
     g = build_scene_graph(frame_train_ids)
     old = bytes.fromhex(FRAME_V2)
     assert decode(old) == GraphDescriptor.from_graph(g) == decode(encode(g))
-    assert encode(g, 2) == old and encode(g)[1] >> 1 == 4
+    assert encode(g, 2) == old and encode(g, 4)[1] >> 1 == 4
 
 
 def test_nodes_only_uses_version_4_node_models(frame_train_ids) -> None:
     g = build_scene_graph(frame_train_ids)
     bare = GraphDescriptor(g.width, g.height, g.code, np.zeros((2, 0), np.int64), np.zeros(0, np.int64))
-    parts, full = part_bits(bare, NODES_ONLY), part_bits(g)
+    parts, full = part_bits(bare, NODES_ONLY), part_bits(g, 4)
     assert decode(encode(bare, NODES_ONLY)) == bare and encode(bare, NODES_ONLY)[1] >> 1 == NODES_ONLY
     for key in ("count", "category", "bearing", "range"):
         assert parts[key] == pytest.approx(full[key])  # same walk over the nodes
