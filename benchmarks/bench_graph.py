@@ -8,13 +8,13 @@ Prints, single-threaded (``cv2.setNumThreads(1)``):
 - the ratio of each to the floor (target <= 5x, stretch 3x);
 - bits per S2G of the codec (fixed-width and entropy-coded, by part);
 - all-in bits per node (nodes + topology + edge codes, ideal code length) of merged
-  S2Gs, codec versions 1 -> 2 -> 4 and version 2's and 4's bits by part, on the
+  S2Gs, codec versions 1 -> 2 -> 4 -> 6 and versions 2, 4 and 6's bits by part, on the
   synthetic images, the real frame and a rendered campus-small world of seed
   ``HELD_OUT_SEED`` (sessions WI and SU, a frame every 10 m, 404x308), a seed the
   fitted priors never saw (``benchmarks/fit_codec_priors.py`` fits on world seeds
   101, 202, 303 and street seed 4242; neither the real frame nor street seed 0 is
   fitting data), then one line ``RESULT heldout_bits_per_node=<f> real_bits_per_node=<f>``
-  (version 4).
+  (the last version, 6).
 
 Images: ``--images`` synthetic street scenes (sky, skyline of buildings, trees,
 poles with signs and lights, road and sidewalks, cars, people, terrain, a void
@@ -44,7 +44,10 @@ from s3g.labels import to_categories
 H, W = 616, 808
 HELD_OUT_SEED = 0
 BENCH_VERSIONS = ("1", "2", "4", "6")
-PRIOR_DATA = "campus-small seeds 101, 202, 303 (all sessions) and street scenes of seed 4242"
+PRIOR_DATA = (
+    "campus-small seeds 101, 202, 303 (all sessions) and street scenes of seed 4242; version 6 adds "
+    "car-forward renders (256x128) of the same worlds"
+)
 FRAME = Path(__file__).resolve().parents[1] / "tests/data/frankfurt_000000_000294_gtFine_labelTrainIds.png"
 SKY, BUILDING, ROAD, SIDEWALK, VEG, POLE, LIGHT, SIGN, CAR, PERSON, TERRAIN, FENCE = (
     10,
@@ -174,7 +177,7 @@ def main() -> None:
     frame = build_scene_graph(read_label_png(FRAME))
     versions = " -> ".join(BENCH_VERSIONS)
     print(f"== codec all-in bits per node (nodes + topology + edge codes), merged S2Gs, version {versions}")
-    print(f"   (version 2 and 4 priors: {PRIOR_DATA}; none of the sets below)")
+    print(f"   (version 2, 4 and 6 priors: {PRIOR_DATA}; none of the sets below)")
     result = {}
     for key, name, graphs in (
         ("heldout", f"held-out world campus-small seed {HELD_OUT_SEED}", held),

@@ -39,7 +39,7 @@ def test_set_0_is_version_4_plus_one_bit(frame_train_ids) -> None:
     d = GraphDescriptor.from_graph(build_scene_graph(frame_train_ids))
     bits, parts = _set_bits(d, 0)
     v4 = part_bits(d, 4)
-    assert bits == pytest.approx(sum(v4.values()) + 1.0)  # uniform index over 2 sets: exactly 1 bit
+    assert bits == pytest.approx(sum(v4.values()) + 1.0)  # set 0 has half the index mass: exactly 1 bit
     assert parts["count"] == pytest.approx(v4["count"] + 1.0)
     assert codec_context_v6.prior_counts(0, "range").tolist() == codec_context_v4.prior_counts("range").tolist()
     assert codec_context_v6._COUNTS[0] is codec_priors_v4.COUNTS
@@ -50,12 +50,12 @@ def test_encoder_keeps_the_cheapest_set(frame_train_ids) -> None:
     for img in imgs:
         d = GraphDescriptor.from_graph(build_scene_graph(img))
         costs = [_set_bits(d, s)[0] for s in range(len(codec_context_v6.SETS))]
-        assert costs[0] != costs[1]  # the sets are different tables
+        assert len(set(costs)) == 3  # the sets are different tables
         assert sum(part_bits(d).values()) == pytest.approx(min(costs))
         assert decode(encode(d)) == d
 
 
-@pytest.mark.parametrize("prior_set", [0, 1])
+@pytest.mark.parametrize("prior_set", [0, 1, 2])
 def test_every_set_decodes_to_its_descriptor(frame_train_ids, prior_set) -> None:
     d = GraphDescriptor.from_graph(build_scene_graph(frame_train_ids, merge=False))
     enc = arith.Encoder()
@@ -79,3 +79,11 @@ def test_built_graphs_round_trip_in_version_6(img) -> None:
     g = build_scene_graph(img, merge=False)
     data = encode(g, 6)
     assert data[1] & 1 and decode(data) == GraphDescriptor.from_graph(g)
+
+
+def test_street_sets_pay_two_bits_for_their_index() -> None:
+    d = GraphDescriptor(64, 32, np.zeros(0, np.int64), np.zeros((2, 0), np.int64), np.zeros(0, np.int64))
+    for s, index_bits in ((0, 1.0), (1, 2.0), (2, 2.0)):
+        parts = _set_bits(d, s)[1]
+        count = codec_context_v6.prior_counts(s, "count")[0]  # 0 nodes: the index, then one count symbol
+        assert parts["count"] == pytest.approx(index_bits - np.log2(count[0] / count.sum()))
