@@ -1,6 +1,7 @@
 """The learned segmenter on CPU: held-out accuracy, training time and inference frames/s.
 
-Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only] [--full-size]``
+Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only] [--full-size]
+[--epochs N] [--jitter J]``
 
 Accuracy: the demo's learned-labels settings (:func:`experiments.run.labels.segmenter_configs`
 of the default ``ExperimentConfig``: model input at half the render size (``--full-size``: at
@@ -90,18 +91,24 @@ def _fmt(scores: dict) -> str:
     return " ".join(f"{k}={'-' if v is None else f'{v:.3f}'}" for k, v in scores.items())
 
 
-def _model_config(cfg: ExperimentConfig, full_size: bool):
-    """The demo's segmenter settings, or with the model input at the label size (``--full-size``)."""
+def _model_config(cfg: ExperimentConfig, full_size: bool, **train):
+    """The demo's segmenter settings, the model input at the label size with ``--full-size``.
+
+    ``train``: overrides of the training config; those that are ``None`` keep the demo's value.
+    """
     mc, tc = segmenter_configs(cfg)
     if full_size:
         mc = dataclasses.replace(mc, width=_FRAME_HW[1], height=_FRAME_HW[0])
-    return mc, tc
+    return mc, dataclasses.replace(tc, **{k: v for k, v in train.items() if v is not None})
 
 
-def bench_accuracy(data: Path, session: str, threads: int, full_size: bool = False) -> dict:
-    """Train the demo's segmenter on ``session``'s training split, score its held-out block and the other sessions."""
+def bench_accuracy(data: Path, session: str, threads: int, full_size: bool = False, **train) -> dict:
+    """Train the demo's segmenter on ``session``'s training split, score its held-out block and the other sessions.
+
+    ``train``: overrides of the demo's training config (``epochs``, ``jitter``; ``None`` keeps the demo's).
+    """
     cfg = ExperimentConfig()
-    mc, tc = _model_config(cfg, full_size)
+    mc, tc = _model_config(cfg, full_size, **train)
     images, labels = load_training_frames(data, session, mc, progress=False)  # resized to the model input
     first = next(iter(sorted((data / "labels" / session).rglob("*.png"))), None)
     hw = None if first is None else read_label_png(first).shape
@@ -161,6 +168,8 @@ def main() -> None:
     ap.add_argument("--step", type=float, default=4.0, help="frame spacing of the render made without --data, m")
     ap.add_argument("--speed-only", action="store_true", help="inference frames/s of an untrained net only")
     ap.add_argument("--full-size", action="store_true", help="model input at the label size, not the demo's half")
+    ap.add_argument("--epochs", type=int, default=None, help="training epochs (default: the demo's)")
+    ap.add_argument("--jitter", type=float, default=None, help="colour-jitter strength (default: the demo's)")
     args = ap.parse_args()
     result: dict[str, float] = {}
     if args.speed_only:
@@ -177,7 +186,9 @@ def main() -> None:
                     f"rendered campus-small (seed 0, step {args.step:g} m) into {data} in "
                     f"{time.perf_counter() - t:.0f} s"
                 )
-            acc = bench_accuracy(data, args.session, SEGMENTER_THREADS, args.full_size)
+            acc = bench_accuracy(
+                data, args.session, SEGMENTER_THREADS, args.full_size, epochs=args.epochs, jitter=args.jitter
+            )
         model = acc["model"]
         result["heldout_ex_miou7"] = acc["held"]["category_miou"]
         result["heldout_ex_miou19"] = acc["held"]["miou"]

@@ -1,15 +1,17 @@
 """Training the :class:`~s3g.segmenter.SegNet` on a session's RGB frames and ground-truth trainIds.
 
 Frames and labels are resized once to the model's input size (RGB with area
-averaging, labels nearest). Validation: the middle ``val_fraction`` of the session's
-frames, in time order, one contiguous block (neighbouring frames see nearly the same
-scene, so an interleaved split would leak near-duplicates), with ``val_gap`` frames on
-each side used for neither part.
+averaging, labels by an area-weighted vote, :func:`resize_labels`). Validation: the
+middle ``val_fraction`` of the session's frames, in time order, one contiguous block
+(neighbouring frames see nearly the same scene, so an interleaved split would leak
+near-duplicates), with ``val_gap`` frames on each side used for neither part.
 
 Augmentation, drawn from a numpy Generator keyed ``("segment", "augment")`` under the
 seed: a random patch (``patch`` times each side of the frame, showing a window of a share
 ``crop_min``..1 of the patch's sides resized to it: a zoom; patches make an epoch cheaper
-while the logits stay at full resolution), a horizontal flip, and colour jitter
+while the logits stay at full resolution; with probability ``class_uniform`` the window is
+centred on a pixel of a class drawn uniformly among the frame's classes, so that poles and
+signs are seen as often as sky: class-uniform sampling), a horizontal flip, and colour jitter
 (brightness, contrast, saturation, and per-channel gains that shift hue and white
 balance). Weights are initialised from the torch RNG seeded with
 the seed inside a forked RNG state, so the caller's RNG is untouched; batches are
@@ -54,6 +56,7 @@ __all__ = [
     "SegTrainConfig",
     "class_weights",
     "load_training_frames",
+    "resize_labels",
     "augment",
     "split_frames",
     "train_segnet",
@@ -70,12 +73,13 @@ class SegTrainConfig:
     weight_decay: float = 1e-4
     val_fraction: float = 0.15
     val_gap: int = 2
-    crop_min: float = 0.6
+    crop_min: float = 1.0
     patch: float = 0.5
     jitter: float = 0.3
     class_weights: str = "inverse-sqrt-freq"
     weight_clip: float = 10.0
-    hard_fraction: float = 0.15
+    hard_fraction: float = 1.0
+    class_uniform: float = 0.5
 
     def __post_init__(self) -> None:
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
@@ -88,6 +92,8 @@ class SegTrainConfig:
             raise ValueError(
                 f"SegTrainConfig: need 0 < crop_min, patch, hard_fraction <= 1 and 0 <= jitter < 1; got {self}"
             )
+        if not 0 <= self.class_uniform <= 1:
+            raise ValueError(f"SegTrainConfig: need 0 <= class_uniform <= 1; got {self}")
         if self.class_weights not in CLASS_WEIGHTS or not self.weight_clip >= 1:
             raise ValueError(
                 f"SegTrainConfig: class_weights must be one of {CLASS_WEIGHTS} and weight_clip >= 1; got {self}"
@@ -137,8 +143,30 @@ def load_training_frames(
     bar = progress_bar(data.frames, desc=f"load {session}", unit="frame", disable=not progress, leave=False)
     for i, f in enumerate(bar):
         images[i] = cv2.resize(read_rgb(f.image_path), size, interpolation=cv2.INTER_AREA)
-        labels[i] = cv2.resize(read_label_png(f.label_path), size, interpolation=cv2.INTER_NEAREST)
+        labels[i] = resize_labels(read_label_png(f.label_path), size)
     return images, labels
+
+
+def resize_labels(train_ids: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """(H, W) uint8 labels -> ``size`` (width, height): each output pixel takes the label covering most of its area.
+
+    The area-weighted vote keeps the labels on the grid of the RGB's area-averaged resize
+    (output pixel ``j`` centred on input ``(j + 0.5) * H / h - 0.5``); nearest-neighbour
+    sampling would pick input ``floor(j * H / h)``, half an input pixel off at scale 1/2.
+    Ties go to the lower label (void, 255, is one of the labels).
+
+    Example:
+        >>> resize_labels(np.array([[1, 1, 2, 2], [1, 3, 2, 2]], np.uint8), (2, 1)).tolist()
+        [[1, 2]]
+    """
+    w, h = size
+    if train_ids.shape == (h, w):
+        return train_ids.copy()
+    values = np.unique(train_ids)
+    votes = np.stack(
+        [cv2.resize((train_ids == v).astype(np.float32), size, interpolation=cv2.INTER_AREA) for v in values], -1
+    )
+    return values[votes.reshape(h, w, -1).argmax(-1)].astype(np.uint8)
 
 
 def augment(
@@ -165,8 +193,16 @@ def augment(
     s = rng.uniform(config.crop_min, 1.0)
     ch, cw = max(2, int(round(h * s))), max(2, int(round(w * s)))
     y0, x0 = int(rng.integers(0, fh - ch + 1)), int(rng.integers(0, fw - cw + 1))
+    if config.class_uniform > 0 and rng.random() < config.class_uniform:
+        present = np.flatnonzero(np.bincount(train_ids.ravel(), minlength=256)[:VOID])
+        if present.size:  # a class drawn uniformly among the frame's, the window centred on one of its pixels
+            ys, xs = np.nonzero(train_ids == present[int(rng.integers(present.size))])
+            k = int(rng.integers(ys.size))
+            y0 = int(np.clip(ys[k] - ch // 2, 0, fh - ch))
+            x0 = int(np.clip(xs[k] - cw // 2, 0, fw - cw))
     img = cv2.resize(rgb[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_LINEAR)
-    lab = cv2.resize(train_ids[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_NEAREST)
+    # NEAREST_EXACT samples at pixel centres, as the bilinear RGB resize does (INTER_NEAREST is up to half a pixel off)
+    lab = cv2.resize(train_ids[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_NEAREST_EXACT)
     if rng.random() < 0.5:
         img, lab = img[:, ::-1], lab[:, ::-1]
     j = config.jitter

@@ -58,6 +58,12 @@ def add_parser(subparsers) -> None:
     t.add_argument(
         "--hard-fraction", type=float, default=_TC.hard_fraction, help="share of the hardest pixels the loss keeps"
     )
+    t.add_argument(
+        "--class-uniform",
+        type=float,
+        default=_TC.class_uniform,
+        help="share of training patches centred on a pixel of a class drawn uniformly among the frame's [0, 1]",
+    )
     t.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
     t.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
@@ -104,6 +110,8 @@ def run_train(args: argparse.Namespace) -> int:
     for name in ("patch", "hard_fraction"):
         if not 0 < getattr(args, name) <= 1:
             raise ValueError(f"--{name.replace('_', '-')}: expected a number in (0, 1], got {getattr(args, name)}")
+    if not 0 <= args.class_uniform <= 1:
+        raise ValueError(f"--class-uniform: expected a number in [0, 1], got {args.class_uniform}")
     if args.seed < 0:
         raise ValueError(f"--seed: expected a non-negative integer, got {args.seed}")
     _threads(args.threads)
@@ -116,6 +124,7 @@ def run_train(args: argparse.Namespace) -> int:
         class_weights=args.class_weights,
         patch=args.patch,
         hard_fraction=args.hard_fraction,
+        class_uniform=args.class_uniform,
     )
     images, labels = load_training_frames(
         args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress

@@ -109,9 +109,9 @@ class ExperimentConfig:
         labels: label source of every session: ``gt``, ``learned``, ``segnoise:<severity>`` or
             ``user:<TorchScript file or module:function>`` (:mod:`experiments.run.labels`).
         segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`);
-            12 epochs on whole frames with the plain weighted loss by default (``s3g segment train``: 30),
-            so that ``make demo`` stays within its budget; at that budget patches and the hard-pixel term
-            scored lower on held-out EX (``benchmarks/bench_segment.py``).
+            48 epochs of half-frame patches (half of them centred on a pixel of a class drawn
+            uniformly, no zoom) by default (``s3g segment train``: 30), so that ``make demo`` stays
+            within its budget; ``benchmarks/bench_segment.py`` scores the choices on held-out EX.
         segment_frames: training frames of that segmenter, evenly spaced in time over the training
             session (0 = every frame).
         robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol
@@ -148,7 +148,7 @@ class ExperimentConfig:
     ci_level: float = 0.95
     speed_frames: int = 100
     labels: str = "gt"
-    segment: SegTrainConfig = SegTrainConfig(epochs=12, patch=1.0, hard_fraction=1.0)
+    segment: SegTrainConfig = SegTrainConfig(epochs=48)
     segment_frames: int = 120
     robots: tuple[str, ...] = ()
 

@@ -13,7 +13,14 @@ import torch
 from common.trainids import CITYSCAPES_PALETTE
 from s3g.errors import ModelError
 from s3g.segment_eval import category_confusion, confusion, iou_scores
-from s3g.segment_train import SegTrainConfig, _loss, augment, class_weights, split_frames, train_segnet
+from s3g.segment_train import (
+    SegTrainConfig,
+    _loss,
+    augment,
+    class_weights,
+    split_frames,
+    train_segnet,
+)
 from s3g.segmenter import SegmenterConfig, SegNet, load_segnet, predict_train_ids, save_segnet
 
 torch.set_num_threads(1)
@@ -253,3 +260,35 @@ def test_augment_patch_shapes_and_hard_pixel_loss_hand_computed():
     w[0], w[4] = 3.0, 2.0  # weighted means, as F.cross_entropy's: sum w_i l_i / sum w_i
     assert _loss(logits, y, w, 1.0).item() == pytest.approx(3 * np.log(19) / 5, rel=1e-4)
     assert _loss(logits, y, w, 0.5).item() == pytest.approx(3 * np.log(19) / 5 + np.log(19), rel=1e-4)
+
+
+def test_class_uniform_windows_find_a_rare_class():
+    rgb = np.zeros((40, 32, 3), np.uint8)
+    lab = np.zeros((40, 32), np.uint8)
+    lab[37, 3] = 5  # one pole pixel near a corner
+    lab[:2] = 255  # void is never the drawn class
+
+    def share(cfg: SegTrainConfig) -> float:
+        rng = np.random.default_rng(0)
+        return np.mean([(augment(rgb, lab, rng, cfg)[1] == 5).any() for _ in range(300)])
+
+    # Two classes present (0 and 5), drawn uniformly: about half the windows are centred on the pole pixel.
+    assert 0.4 < share(SegTrainConfig(patch=0.25, crop_min=1.0, class_uniform=1.0)) < 0.6
+    assert share(SegTrainConfig(patch=0.25, crop_min=1.0, class_uniform=0.0)) < 0.1  # uniform windows rarely do
+    # An all-void frame has no class to draw: the window stays a uniform one.
+    assert augment(rgb, np.full_like(lab, 255), np.random.default_rng(1), SegTrainConfig(class_uniform=1.0))[1].shape
+    with pytest.raises(ValueError, match="class_uniform"):
+        SegTrainConfig(class_uniform=1.5)
+
+
+def test_resize_labels_votes_by_area():
+    from s3g.segment_train import resize_labels
+
+    blocks = np.kron(np.array([[0, 5, 255], [10, 2, 5]], np.uint8), np.ones((2, 2), np.uint8))
+    assert np.array_equal(resize_labels(blocks, (3, 2)), [[0, 5, 255], [10, 2, 5]])
+    thin = np.zeros((4, 4), np.uint8)
+    thin[:, 1] = 5  # a one-pixel pole covers half of each left output pixel: a tie, the lower label wins
+    assert np.array_equal(resize_labels(thin, (2, 2)), [[0, 0], [0, 0]])
+    thin[:3, 0] = 5  # now all 4 input pixels of the top-left output pixel are pole, 3 of 4 of the bottom-left
+    assert np.array_equal(resize_labels(thin, (2, 2)), [[5, 0], [5, 0]])
+    assert np.array_equal(resize_labels(blocks, (6, 4)), blocks)
