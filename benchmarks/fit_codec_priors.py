@@ -163,6 +163,8 @@ def write_module(counts: dict[str, np.ndarray], n_graphs: int, path: Path = OUT,
     text = f'''"""{_header(version, n_graphs)}
 """
 
+from s3g.codec_tables import parse_counts
+
 __all__ = ["COUNTS"]
 
 _TABLES = """
@@ -170,82 +172,31 @@ _TABLES = """
 """
 
 
-def _parse(text: str) -> dict[str, list[int]]:
-    out: dict[str, list[int]] = {{}}
-    name = ""
-    for word in text.split():
-        if word.endswith(":"):
-            name = word[:-1]
-            out[name] = []
-        elif word.startswith("+"):
-            out[name].extend([0] * int(word[1:]))
-        else:
-            out[name].append(int(word))
-    return out
-
-
-COUNTS: dict[str, list[int]] = _parse(_TABLES)
+COUNTS: dict[str, list[int]] = parse_counts(_TABLES)
 '''
     path.write_text(text)
 
 
-def _packed(values: list[int]) -> str:
-    """base85 of zlib of LEB128 varints: for each nonzero value, the zeros before it and the value; then
-    the trailing zeros."""
-    import base64
-    import zlib
-
-    words, zeros = [], 0
-    for v in values:
-        if v:
-            words += [zeros, v]
-            zeros = 0
-        else:
-            zeros += 1
-    out = bytearray()
-    for v in [*words, zeros]:
-        while True:
-            out.append((v & 0x7F) | (0x80 if v > 0x7F else 0))
-            v >>= 7
-            if not v:
-                break
-    return base64.b85encode(zlib.compress(bytes(out), 9)).decode()
-
-
 def write_module_v6(car: str, counts: dict[str, np.ndarray], n_graphs: int) -> None:
-    """Write version 6's fitted set ``car`` as packed strings (:func:`_packed`) that the module unpacks."""
+    """Write version 6's fitted set ``car`` as packed strings (:func:`s3g.codec_tables.pack_counts`)."""
+    from s3g.codec_tables import pack_counts
+
     body = []
     for name, table in counts.items():
-        text = _packed(table.reshape(-1).tolist())
+        text = pack_counts(table.reshape(-1).tolist())
         if len(name) + len(text) <= 100:  # the layouts ``ruff format`` keeps
-            body.append(f'    "{name}": _unpack("{text}"),')
+            body.append(f'    "{name}": unpack_counts("{text}"),')
             continue
         step = 108 if len(text) > 110 else len(text)
-        body.append(f'    "{name}": _unpack(')
+        body.append(f'    "{name}": unpack_counts(')
         body += [f'        "{text[i : i + step]}"' for i in range(0, len(text), step)]
         body.append("    ),")
     text = f'''"""{_header(6, n_graphs, car)}
 """
 
-import base64
-import zlib
+from s3g.codec_tables import unpack_counts
 
 __all__ = ["COUNTS"]
-
-
-def _unpack(text: str) -> list[int]:
-    words, x, shift = [], 0, 0
-    for byte in zlib.decompress(base64.b85decode(text)):
-        x |= (byte & 0x7F) << shift
-        shift += 7
-        if not byte & 0x80:
-            words.append(x)
-            x = shift = 0
-    out: list[int] = []
-    for k in range(0, len(words) - 1, 2):
-        out += [0] * words[k] + [words[k + 1]]
-    return out + [0] * words[-1]
-
 
 COUNTS: dict[str, list[int]] = {{
 {chr(10).join(body)}

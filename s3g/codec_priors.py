@@ -7,6 +7,8 @@ Each table is flat, C order, shaped ``s3g.codec_context.TABLES[name]`` (context.
 Changing any number changes the byte format of codec version 2.
 """
 
+from s3g.codec_tables import parse_counts
+
 __all__ = ["COUNTS"]
 
 _TABLES = """
@@ -105,16 +107,4 @@ raw: 0 0
 """
 
 
-def _parse(text: str) -> dict[str, list[int]]:
-    out: dict[str, list[int]] = {}
-    name = ""
-    for word in text.split():
-        if word.endswith(":"):
-            name = word[:-1]
-            out[name] = []
-        else:
-            out[name].append(int(word))
-    return out
-
-
-COUNTS: dict[str, list[int]] = _parse(_TABLES)
+COUNTS: dict[str, list[int]] = parse_counts(_TABLES)

@@ -10,6 +10,8 @@ Changing any number changes the byte format of codec version 4. The evaluation d
 is not among them.
 """
 
+from s3g.codec_tables import parse_counts
+
 __all__ = ["COUNTS"]
 
 _TABLES = """
@@ -290,18 +292,4 @@ raw: +2
 """
 
 
-def _parse(text: str) -> dict[str, list[int]]:
-    out: dict[str, list[int]] = {}
-    name = ""
-    for word in text.split():
-        if word.endswith(":"):
-            name = word[:-1]
-            out[name] = []
-        elif word.startswith("+"):
-            out[name].extend([0] * int(word[1:]))
-        else:
-            out[name].append(int(word))
-    return out
-
-
-COUNTS: dict[str, list[int]] = _parse(_TABLES)
+COUNTS: dict[str, list[int]] = parse_counts(_TABLES)

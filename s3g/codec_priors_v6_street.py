@@ -14,32 +14,16 @@ Changing any number changes the byte format of codec version 6. The evaluation d
 is not among them, nor is the validation data (world seeds 777 and 888).
 """
 
-import base64
-import zlib
+from s3g.codec_tables import unpack_counts
 
 __all__ = ["COUNTS"]
 
-
-def _unpack(text: str) -> list[int]:
-    words, x, shift = [], 0, 0
-    for byte in zlib.decompress(base64.b85decode(text)):
-        x |= (byte & 0x7F) << shift
-        shift += 7
-        if not byte & 0x80:
-            words.append(x)
-            x = shift = 0
-    out: list[int] = []
-    for k in range(0, len(words) - 1, 2):
-        out += [0] * words[k] + [words[k + 1]]
-    return out + [0] * words[-1]
-
-
 COUNTS: dict[str, list[int]] = {
-    "count": _unpack(
+    "count": unpack_counts(
         "c-kF{p$<S`6h_azOb`Srf7VDw5p0qPnukzGss|7yS@4$b?0jcmI$p$vBd4Gtv#%)`spuG(jKw&G``;tH!X+HS&dN+nZ;>M<Aw=;BOhrYJ_yb"
         "a73j_"
     ),
-    "category": _unpack(
+    "category": unpack_counts(
         "c-kdZTZmOv82-NhUwiL!n{%5p_gl^|Gmdj<9LLbn)HG8wO7en%M3hlvMUZ3^MuwF|rB5YhB;`|d(V|`?Fp?<B9(t%uA&7|32n>1(t#6$;oXb"
         "9Yt$%(0clkH+=tnz>K8Tf=#fZ0J5MAgc*+2_AQDz2W2xZ)gJo{15>I6$sU>V~`=+IIOr9t=KB_6}Wz8ilL=ZKf+qu7A=iM4c&U=(+t#u7JS0"
         "q#bHooGc53=5I5O=XQi#SDE}8E+9sh=;t6tHf!;2lRIA#&g6LBigWBwHB}-D66#pDb=lDBPMjc4pl*0FYu=NLEt7cVhYz|zynSapA&Pcy92L"
@@ -57,7 +41,7 @@ COUNTS: dict[str, list[int]] = {
         "Cgsy6@2@MU9g<R49*4M6JCt!G>>+W3bW`OG<N7*vZ2T9jsI|q10}R1Xyj6^*T3(BFjCo)p#`Hd=Su7$+@HfrgQVy%fAyR7IIZX1WJ(sOJtgR"
         "n-!`&#?Z_BXnfc>7IBY|{UGL(2Ghhm28vTc8JT`VeM$0ti~@G537KHC^^3{7cryB7T2JneGhS}!X!#2-7Ws7Uv|mi|Q-bq3+(@7K4*|BQsQ"
     ),
-    "bearing": _unpack(
+    "bearing": unpack_counts(
         "c-kdYTZola7+q_Bd++~T{&VJb&Y4T2(_D0H8p|1{(Z-xoYQO@sw3MQHD9da>Y6vM1yF#el9wO+WL6W8-e6Su$oTBLRpoP%|K`IKOUc{gvsh8"
         "G1vS0qocUj+B>)SXT@Mn(ExEU`K6Icq5l4Yo(sN+#J797qHCmDM&hV5ua2@MPMXhA?JPZ{$*ZbunEI<z8FeiaV=sHsY|K%2#LgpZx*Q29|bu"
         "+$<5!`-Rpu9&Gpn>kd_6>G?qcO_P!-#l~NjQ5D$F{qU@a#yS?bBAj5pk}5T6-?rJ;t-=#nf7U}dOhG22hK-4fIeJ-sKn1H;J4sKVhh$<uZmT"
@@ -72,13 +56,13 @@ COUNTS: dict[str, list[int]] = {
         "E~vC@%RDvtK7$61dP6i=O4qSeD!5hr|7ejINwr_}L@PCMf8ro%ZWyiqsaVZ#~2)0svoVNKqr?Gqp27sI;_e-j%NH)y{FoOJjp;AiT7Szx_gw"
         "_(vm8^KLddA$Z+WW84{%FT7~cHHEqvxa%itUF5yU20Gan=zsb`86tV!_fcJ0GW;"
     ),
-    "range": _unpack(
+    "range": unpack_counts(
         "c-jq+O)G?97=_O{&-=XIdCf=WL(G(tMwE>*H9x?D-IPC|WT9Bh+Co`q7Gx!g#Uu+KMWhjBGbyA-S=g{)<6|)vtXPbvdv)rZx~>}`rm!5a2df"
         "s(#CCu;VhHyh8iK_v5)h{G721Zeub$oYQfI_#$Pn)VlbEByug@}`43~(@n94c|HK3=sa%%d?2-XZ<0#0H*iX<l7h1ekWETT9kP7G4G6E+j*L"
         "LT!hpqfL*g&2JF;Wp*^Su8k=EG}~Crl*?pNmZx=sU=-`s#`r!HKPxs9UG5mFg>qBqfU*esJdYUp#wc7ZsIt$@K7ZR2%LqXk87%ABX*ItNo`P"
         "Lis{FwJ>QSNHn;oAIEF`J-#X)!Bzw^kJ5cF%R^!az+qyT+z_J@9j$)WaZ29;HL%%;^"
     ),
-    "topology": _unpack(
+    "topology": unpack_counts(
         "c-k#n33yf2wO(uQz0P>2bCa8!kc26a0g`(e?gb1Ai9_O42XG+IDky@r)T(WLzP{=!Y86DQR0~?-gw|SH>s<9YQR}PPYOO;ReJVItTeOPebN2"
         "n~(2p<V4(IH%_Zt57|7-7T*vulPYCem6k*YZ(wvRb{a-T6ZL!N7=L#x(#6vqWOfo|XelZcgL<pF+{d5UXd>T!m++#*J}+oRBJWcoT8doI&=h"
         "{<$18c&9-xq&H1yOL*aVe)BCSfMKz7qD5$bSJ*cTk3O6@3V9Cg26M#5dXvA0vD3tvv8Qpfds-&uqEH+DOw!i`eQ0g)*VjWZe2*Xx*m2$y2wR"
@@ -200,7 +184,7 @@ COUNTS: dict[str, list[int]] = {
         "Sklch)P*JW5?bf5Vp6VLu03b^dMDI#YMiTv_7Cj$!7*#9U1?;DW*nxR|D=Eb)P@++%C;m$vs?z;>l#K6iHCs1D?ocAyq+@n#O6^N4joV~ts|"
         "UGqsC%F3)<Pkqjc{Drw%e7m2(xjZuCFtl5~<?dk9Ke}Z$MJsTlHk4o{NKVCNc(5v+Mv7Z}``t0X@B3mQM|?8@%RpzWy`*e>M8iCj"
     ),
-    "edge": _unpack(
+    "edge": unpack_counts(
         "c-lRg36NZ8amTyAcg(yuGdr`#%<k+ht#-AmYsKo8*OstsN!Dp0+sKZw3`VkSeBnwF@Bxv8kqkjLvCCLNIG8xLaRS%|5=bgm#T1akakxnwLIO"
         "pF#Bl-UhzY4w<=6d2(bU^{^S$qN_t*XJfA{z4m`=;IMAF5TODw4b>B>iBO!{S#(aRaROH>|><e6Abt89})GAr+pKDl1X^0LkZRh}oB>7*=@n"
         "p7EXN`tE{8|6vOx5}`5LFLV|Uhb4$lQAHF7vzJyBu5o3pH~}PDJNB?<o!{m^Eb<%sV>%aI<1>zi`*Zu?n1OoXumFgRAUXAXs&IH4GhOzW_YT"
@@ -249,6 +233,6 @@ COUNTS: dict[str, list[int]] = {
         "%=aK>RP<>_Pc*_*>V3=#*?amKT2j`{en5niivyyN$IhMBZ`3?aV+d-wb&KKAHQ;!}{!8Er@eP$bCkHHFPURlkd~OF2YiX9ot*tmgGeTlovIM"
         "zYc9e^@CUytZy@VQ_cRMjOQL=@aJWTTMK?R0+n@#~A_^kdP$bJ1W"
     ),
-    "implied": _unpack("c-rFu000dD4F"),
-    "raw": _unpack("c-mtE000930{"),
+    "implied": unpack_counts("c-rFu000dD4F"),
+    "raw": unpack_counts("c-mtE000930{"),
 }

@@ -14,31 +14,15 @@ Changing any number changes the byte format of codec version 6. The evaluation d
 is not among them, nor is the validation data (world seeds 777 and 888).
 """
 
-import base64
-import zlib
+from s3g.codec_tables import unpack_counts
 
 __all__ = ["COUNTS"]
 
-
-def _unpack(text: str) -> list[int]:
-    words, x, shift = [], 0, 0
-    for byte in zlib.decompress(base64.b85decode(text)):
-        x |= (byte & 0x7F) << shift
-        shift += 7
-        if not byte & 0x80:
-            words.append(x)
-            x = shift = 0
-    out: list[int] = []
-    for k in range(0, len(words) - 1, 2):
-        out += [0] * words[k] + [words[k + 1]]
-    return out + [0] * words[-1]
-
-
 COUNTS: dict[str, list[int]] = {
-    "count": _unpack(
+    "count": unpack_counts(
         "c-kF^p$<S`00!^-|6;R=Y?_&bBpFjQfu~SB0Nr#CAeinU{j<9(X9G483MxlVNkdETs2P}9Im9kbafw$v;{K0wVPd2sB_k%n$HQP<!h|0%B?}1"
     ),
-    "category": _unpack(
+    "category": unpack_counts(
         "c-k#iYlu}<6#l-w_Icj9<J@sxjy853ANkBlO;hucR_0?0ADCuMSc!$2p+yBnL8V1Se~PRO%ZRcP3_>HK5F`uwWBuqyMOa`(1XffKLEkzP7tY"
         "*!&OU2@ueJ6dLk&5ib)$)KXtxGNV*=_V>*&TvluS4k4J_5YF<LtghAWV=z+{vNx)VrDPYYax?O29gHVOX_uM>x8v+*2pfVj^FFo=zq#YC^H#"
         "%$b=ZnmNoW3|OvM3ozZsAp{;Q%p;V1h--nZVE&fo(VWjoT1gc+6iJ84b&?;aWCdE6Q+48`UEkWC2qhZ)UjL8BUYeO4;!j77!y?v+Hn+mROnm"
@@ -58,7 +42,7 @@ COUNTS: dict[str, list[int]] = {
         "m}^Yso*=V_^J=V`5<6X%9KU&dX!zLUw)EqsW6;FxEPRcdsg1&=OqOH`C+WNgO0eA_yFr20W?*3i}e2^rLWEslsoTAGYjK`rVH-ttZU9^fCH%"
         "lOR4^s#o;JzeMd++lubzeb!(@M($pDiQ|%0|4r#H~"
     ),
-    "bearing": _unpack(
+    "bearing": unpack_counts(
         "c-kG5TWFkB5XXNrbH4NKZg!JwnrvciVwz3Vv|do8LO}!zYA~f@i(s)}9|X~d_#&cDilw$HN)<6G1+TP<A}R_(sZgwlmx|znJ}9-+mcB@(f+7"
         "h1&$4{GA7|#w{4X=hi6-AQ>E=Dg1!o&p?c!DAAzDOg>$_{7g1>@C^VNLsoHQM5<qP9UqfJGQiZ015oSKg;-^n7YIWO~=amdLu202aEnd9NzC"
         "SwfgR59Igf`s8cJ!YiZI&LX9SW8b4r<KATTR9W#v$;LPJnppfQRg4y-u#X6le0`Vi>A6bY4CQ&*`M++#%bqt<d=<Cf;WU7iw>8S{?#nwta|?"
@@ -70,12 +54,12 @@ COUNTS: dict[str, list[int]] = {
         "B8zQ=jSJrLHiKdy(?ZI|m+f*0)0|O%lyLBHobEA%ySYn}wo=Zk8M^eZER(OEBHTe%q?JboL>@{t4i%yj7b1e;D8qXAyOvzihc0`19#W-T@cR"
         "o|7I*_@L`6CY&yW3X0K4dcHu$)LQCVmV~YD&!8rKWKBJI*oV6Uzr`-b(zJq=)?P6%IzjZDOEJ$xeR<H}GfZKcU6&Oi(^n`RxC7taN|"
     ),
-    "range": _unpack(
+    "range": unpack_counts(
         "c-j??u`dKs7{q60-?wk~xJ}kAOF?nras>*a61_%L{tzvd3k?yuP+TclS_P4lh(c7Nx<;iE3XM=p#M8_)GxHlR<0@s0Z;wNw7vU*}!>RBx#C0"
         "?|hqp|owx}s<HJbR$C>-QLE=a@AC}&WK^EfW8VX=*k)UYpfGOl4Ti3u#CB8G89R3!`>cvY|gaodtq#r7fV`{KE#u2VnKom0o@Jkg4Fr9yQrs"
         "H@hd9wo1wL{sl#ihq0!Hw7a02qJ~x<l%KGolvXF^yQR`mRM3YEVC?f*usP7G|oyyxEHP++t|rNe;dD!OV}F^2r>!BDTd8@#1NguA1#k7n*"
     ),
-    "topology": _unpack(
+    "topology": unpack_counts(
         "c-l>Q36xdkmG0jA|Mwa1y>(B`6jc;OF;o@Qy^3`WPNXnGsX=A1(;zR6wt<e4wuAjl)_a}qjv@|0Bpn4ONCcdSA;b}9R5T7m7jz;+WQZUdi~~"
         "xHsHpGTm$iDm1vQ;}&Ohwo8~(HDV`e{xmT`$my$~0bPHSt|*LVv)kRGnEXW~*jW&T-5tJr@P(oIoUN}c|FrZ&IJQIJ&V8um{L-R_G_b>7io_"
         "RX|D@Hx6iJ`$Ph_p&U*fW4IWI~*;SlGCUs=R^7rOd4$FK!=f=;M!D&mwHM3QxOgIPj}Lr(#7Qc*NFXcPV1@3pFq;6_*p{>9mcPJSXtd|9Bcc"
@@ -154,7 +138,7 @@ COUNTS: dict[str, list[int]] = {
         "8?&K-_kyuIQDgJ6wE*`lsW_N)?M(Xo>Go2R;kHuxCUlthGia&!y^cNzlaMa+&=~6*iV5x13<zvT1s4yi=vLv+tD2vm6%^k5>U+Ekt!U9I>m$"
         "IpqBl&xn=i+8$PD}fNI;HcdZ<CUdSd!aTt#=>`Bjft<5a7x;yzFKRK5aQtbV`CA%U-i{Cm(6zhShq?jZj^D4N%K"
     ),
-    "edge": _unpack(
+    "edge": unpack_counts(
         "c-lo+36NFQ5j}mE_x^u>oxi}WFoQ4*gTpQgD2u=-$Rdmif}j}61Wd%JNflAiXpAd@8{z^QjWJQt;D%+4ODd%##v&=yA|w@KG{!`US}K-%PTz"
         "-y$N%%^{d@a%pFVxM-)s?MuJE|o;2Ob3gYV!ri!R(`QO5`QF+~V0Jo0Ej7CByn5(5#(-}3yfC{4K9U<}?d*e1Bj;AMkH1<zZI!_&Fm3`$&;l"
         "ZcnaH?i9y!2`nG_luk^@5w!)zc?CpC`dmpp5ApVmY|5S{OowR)2p^I#=90XvCE)>8|VVAF);YON2f$#rMK~Tv9=`eqTe5bb%=RnJDw4I7xxH"
@@ -192,6 +176,6 @@ COUNTS: dict[str, list[int]] = {
         "u5eTbGiX*JzuQ20pOWv}z<LWvRM0YJyIH;g2KK(wL8IT4iC7wi(k#V7k>=7XlMUd4~yq>#35zt<;`6KeLU_37A@W-s@v(AKT_^R>}<4DSPqG"
         ")P&+fKO^OW#Oh`yJZ~lxv4a?CofUTu@5>@t_CNgfzm5"
     ),
-    "implied": _unpack("c-rFu000dD4F"),
-    "raw": _unpack("c-mtE000930{"),
+    "implied": unpack_counts("c-rFu000dD4F"),
+    "raw": unpack_counts("c-mtE000930{"),
 }

@@ -192,7 +192,7 @@ class LocalProcessExecutor(_Base):
                         queue.appendleft(i)
                         broken = True
                         break
-                done, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED) if running else (set(), set())
+                done = set() if broken else cf.wait(running, return_when=cf.FIRST_COMPLETED)[0]
                 if broken or any(isinstance(f.exception(), BrokenProcessPool) for f in done):
                     done, _ = cf.wait(running)  # the broken pool fails every future it holds
                     lost = []

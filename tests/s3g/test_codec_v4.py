@@ -11,6 +11,7 @@ from hypothesis.extra.numpy import arrays
 from s3g import codec_context_v4, codec_priors_v4
 from s3g.codec import NODES_ONLY, VERSION, GraphDescriptor, bit_costs, decode, encode, part_bits
 from s3g.codec_context_v4 import TABLES, Recorder, _Order, walk
+from s3g.codec_tables import pack_counts, parse_counts, unpack_counts
 from s3g.graph import build_scene_graph
 
 #: encode(build_scene_graph(frame), 2) when version 4 was introduced: old streams must keep decoding.
@@ -96,7 +97,13 @@ def test_priors_tables_match_their_shapes() -> None:
         prior = codec_context_v4.prior_counts(name)
         assert prior.shape == (*shape, k) and prior.min() >= 1
         assert np.all(prior.sum(axis=-1) <= 2 * 4096)  # well inside the coder's total limit
-    assert codec_priors_v4._parse("a: 1 +3 2 b: +2") == {"a": [1, 0, 0, 0, 2], "b": [0, 0]}
+    assert parse_counts("a: 1 +3 2 b: +2") == {"a": [1, 0, 0, 0, 2], "b": [0, 0]}
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(st.one_of(st.just(0), st.integers(0, 1 << 40)), max_size=300))
+def test_packed_counts_round_trip(values) -> None:
+    assert unpack_counts(pack_counts(values)) == values
 
 
 VALUES = st.sampled_from([10, 8, 2, 5, 0, 1, 7, 13, 255])
