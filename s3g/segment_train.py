@@ -304,7 +304,7 @@ def train_segnet(
         model = SegNet(model_config)
     cw = class_weights(labels[tr], tc.class_weights, tc.weight_clip)
     weight = None if cw is None else torch.from_numpy(cw)
-    opt = torch.optim.Adam(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay)
+    opt = torch.optim.Adam(model.parameters(), lr=tc.lr, weight_decay=tc.weight_decay, fused=True)
     steps = tc.epochs * -(-tr.size // tc.batch_size)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=tc.lr, total_steps=steps, pct_start=0.15)
     history: list[dict] = []

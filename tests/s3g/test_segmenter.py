@@ -292,3 +292,30 @@ def test_resize_labels_votes_by_area():
     thin[:3, 0] = 5  # now all 4 input pixels of the top-left output pixel are pole, 3 of 4 of the bottom-left
     assert np.array_equal(resize_labels(thin, (2, 2)), [[5, 0], [5, 0]])
     assert np.array_equal(resize_labels(blocks, (6, 4)), blocks)
+
+
+@pytest.mark.parametrize("wh", [(32, 40), (17, 23)])
+def test_merges_equal_the_concatenate_then_convolve_decoder(wh):
+    """The 1x1 convolution applied before each upsampling is the textbook decoder to float rounding."""
+    w, h = wh
+    with torch.random.fork_rng():
+        torch.manual_seed(0)
+        model = SegNet(SegmenterConfig(width=w, height=h, detail_channels=4)).eval()
+    x = torch.rand(2, 3, h, w)
+
+    def up(a, like):
+        return torch.nn.functional.interpolate(a, size=like.shape[-2:], mode="bilinear", align_corners=False)
+
+    with torch.inference_mode():
+        z = (x - model.mean) / model.std
+        s0 = model.stem(z)
+        s1 = model.enc1(s0)
+        s2 = model.enc2(s1)
+        y = model.enc3(s2)
+        for block, skip in ((model.dec2, s2), (model.dec1, s1), (model.dec0, s0), (model.fuse, model.detail(z))):
+            y = block(torch.cat([up(y, skip), skip], 1))
+        ref = model.head(y)
+        out = model(x)
+    assert out.shape == ref.shape == (2, 19, h, w)
+    assert torch.allclose(out, ref, atol=1e-4, rtol=1e-4)
+    assert out.is_contiguous(memory_format=torch.channels_last)
