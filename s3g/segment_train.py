@@ -11,9 +11,10 @@ seed: a random patch (``patch`` times each side of the frame, showing a window o
 ``crop_min``..1 of the patch's sides resized to it: a zoom; patches make an epoch cheaper
 while the logits stay at full resolution; with probability ``class_uniform`` the window is
 centred on a pixel of a class drawn uniformly among the frame's classes, so that poles and
-signs are seen as often as sky: class-uniform sampling), a horizontal flip, and colour jitter
-(brightness, contrast, saturation, and per-channel gains that shift hue and white
-balance). Weights are initialised from the torch RNG seeded with
+signs are seen as often as sky: class-uniform sampling), a horizontal flip, and, on a share
+``jitter_fraction`` of the patches, colour jitter (brightness, contrast, saturation, and
+per-channel gains that shift hue and white balance; the other patches keep the rendered
+colours, from which the thin classes are learned faster). Weights are initialised from the torch RNG seeded with
 the seed inside a forked RNG state, so the caller's RNG is untouched; batches are
 shuffled by the same numpy Generator. On CPU with deterministic algorithms the same
 seed and thread count give identical weights.
@@ -76,8 +77,9 @@ class SegTrainConfig:
     crop_min: float = 1.0
     patch: float = 0.5
     jitter: float = 0.3
+    jitter_fraction: float = 0.5
     class_weights: str = "inverse-sqrt-freq"
-    weight_clip: float = 10.0
+    weight_clip: float = 30.0
     hard_fraction: float = 1.0
     class_uniform: float = 0.5
 
@@ -92,15 +94,15 @@ class SegTrainConfig:
             raise ValueError(
                 f"SegTrainConfig: need 0 < crop_min, patch, hard_fraction <= 1 and 0 <= jitter < 1; got {self}"
             )
-        if not 0 <= self.class_uniform <= 1:
-            raise ValueError(f"SegTrainConfig: need 0 <= class_uniform <= 1; got {self}")
+        if not (0 <= self.class_uniform <= 1 and 0 <= self.jitter_fraction <= 1):
+            raise ValueError(f"SegTrainConfig: need 0 <= class_uniform, jitter_fraction <= 1; got {self}")
         if self.class_weights not in CLASS_WEIGHTS or not self.weight_clip >= 1:
             raise ValueError(
                 f"SegTrainConfig: class_weights must be one of {CLASS_WEIGHTS} and weight_clip >= 1; got {self}"
             )
 
 
-def class_weights(labels: np.ndarray, mode: str = "inverse-sqrt-freq", clip: float = 10.0) -> np.ndarray | None:
+def class_weights(labels: np.ndarray, mode: str = "inverse-sqrt-freq", clip: float = 30.0) -> np.ndarray | None:
     """Per-trainId loss weights ``(19,)`` float32 from the labels' pixel frequencies; ``None`` for ``"none"``.
 
     ``"inverse-sqrt-freq"``: with ``f_c`` the share of class ``c`` among non-void pixels,
@@ -182,7 +184,7 @@ def augment(
         rgb: (H, W, 3) uint8.
         train_ids: (H, W) uint8.
         rng: the augmentation Generator.
-        config: ``crop_min``, ``patch`` and ``jitter``.
+        config: ``crop_min``, ``patch``, ``class_uniform``, ``jitter`` and ``jitter_fraction``.
 
     Returns:
         ``(rgb, train_ids)``: (h, w, 3) and (h, w) uint8 (new arrays), ``h, w`` the patch size
@@ -205,6 +207,8 @@ def augment(
     lab = cv2.resize(train_ids[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_NEAREST_EXACT)
     if rng.random() < 0.5:
         img, lab = img[:, ::-1], lab[:, ::-1]
+    if rng.random() >= config.jitter_fraction:  # this patch keeps the rendered colours
+        return np.ascontiguousarray(img), np.ascontiguousarray(lab)
     j = config.jitter
     x = img.astype(np.float32)
     x *= rng.uniform(1 - j, 1 + j)  # brightness

@@ -59,8 +59,9 @@ __all__ = [
 ]
 
 NUM_TRAIN_IDS = 19
-#: Format of a model folder: 2 added the full-resolution detail branch (format 1 folders are refused).
-SEGMENTER_FORMAT = 2
+#: Format of a model folder: 2 added the full-resolution detail branch; 3 aligned the decoder's upsampling with
+#: the strided convolutions' grid (:meth:`SegNet._up`). Older folders are refused.
+SEGMENTER_FORMAT = 3
 WEIGHTS_NAME, CONFIG_NAME = "model.pt", "config.json"
 #: ImageNet statistics: a conventional normalisation, no pretrained weights behind it.
 _MEAN, _STD = (0.485, 0.456, 0.406), (0.229, 0.224, 0.225)
@@ -150,7 +151,18 @@ class SegNet(nn.Module):
 
     @staticmethod
     def _up(x: torch.Tensor, like: torch.Tensor) -> torch.Tensor:
-        return F.interpolate(x, size=like.shape[-2:], mode="bilinear", align_corners=False)
+        """Bilinear upsampling from a stride-2 level to ``like``'s size, on the grid the strided convolutions use.
+
+        A 3x3 convolution of stride 2 and padding 1 centres its output pixel ``j`` on input pixel
+        ``2 j`` (its output has ``ceil(n / 2)`` pixels), so the upsampled value at ``i`` interpolates
+        at ``i / 2``: ``align_corners=True`` onto ``2 h - 1`` pixels, the last row and column (an even
+        size) repeated. ``align_corners=False`` would place ``j`` at ``2 j + 0.5``: half a pixel off per
+        level, 7.5 input pixels at 1/16, which thin poles do not survive.
+        """
+        (h, w), (hh, ww) = x.shape[-2:], like.shape[-2:]
+        y = F.interpolate(x, size=(2 * h - 1, 2 * w - 1), mode="bilinear", align_corners=True)
+        y = F.pad(y, (0, ww - (2 * w - 1), 0, hh - (2 * h - 1)), mode="replicate")
+        return y
 
     def _merge(self, block: nn.Sequential, low: torch.Tensor, skip: torch.Tensor) -> torch.Tensor:
         """``block(cat([up(low), skip]))``, its leading 1x1 convolution applied to ``low`` before the upsampling.

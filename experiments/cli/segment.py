@@ -64,6 +64,18 @@ def add_parser(subparsers) -> None:
         default=_TC.class_uniform,
         help="share of training patches centred on a pixel of a class drawn uniformly among the frame's [0, 1]",
     )
+    t.add_argument(
+        "--jitter",
+        type=float,
+        default=_TC.jitter,
+        help="colour-jitter strength [0, 1): brightness, contrast and saturation factors in 1 +- J",
+    )
+    t.add_argument(
+        "--jitter-fraction",
+        type=float,
+        default=_TC.jitter_fraction,
+        help="share of training patches that get colour jitter [0, 1] (the rest keep the rendered colours)",
+    )
     t.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
     t.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
@@ -110,8 +122,11 @@ def run_train(args: argparse.Namespace) -> int:
     for name in ("patch", "hard_fraction"):
         if not 0 < getattr(args, name) <= 1:
             raise ValueError(f"--{name.replace('_', '-')}: expected a number in (0, 1], got {getattr(args, name)}")
-    if not 0 <= args.class_uniform <= 1:
-        raise ValueError(f"--class-uniform: expected a number in [0, 1], got {args.class_uniform}")
+    for name in ("class_uniform", "jitter_fraction"):
+        if not 0 <= getattr(args, name) <= 1:
+            raise ValueError(f"--{name.replace('_', '-')}: expected a number in [0, 1], got {getattr(args, name)}")
+    if not 0 <= args.jitter < 1:
+        raise ValueError(f"--jitter: expected a number in [0, 1), got {args.jitter}")
     if args.seed < 0:
         raise ValueError(f"--seed: expected a non-negative integer, got {args.seed}")
     _threads(args.threads)
@@ -125,6 +140,8 @@ def run_train(args: argparse.Namespace) -> int:
         patch=args.patch,
         hard_fraction=args.hard_fraction,
         class_uniform=args.class_uniform,
+        jitter=args.jitter,
+        jitter_fraction=args.jitter_fraction,
     )
     images, labels = load_training_frames(
         args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress

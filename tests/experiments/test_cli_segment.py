@@ -103,7 +103,13 @@ def test_corrupt_model_and_bad_train_args(trained, tmp_path, capsys):
     argv = ["segment", "train", "--data", str(data), "--session", "WI", "--out", str(tmp_path / "m"), "--epochs", "0"]
     assert main(argv) == 2
     assert "--epochs" in capsys.readouterr().err and not (tmp_path / "m").exists()
-    for flag, value in (("--class-uniform", "1.5"), ("--patch", "0"), ("--hard-fraction", "2")):
+    for flag, value in (
+        ("--class-uniform", "1.5"),
+        ("--patch", "0"),
+        ("--hard-fraction", "2"),
+        ("--jitter", "1"),
+        ("--jitter-fraction", "-0.1"),
+    ):
         assert main(argv[:-2] + [flag, value]) == 2
         err = capsys.readouterr().err
         assert flag in err and value in err and len(err.strip().splitlines()) == 1 and not (tmp_path / "m").exists()

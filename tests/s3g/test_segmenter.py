@@ -235,8 +235,8 @@ def test_logits_at_the_input_size_for_odd_sizes(wh):
 def test_older_format_and_bad_detail_channels_are_refused(tmp_path):
     d = _trained(0, tmp_path, "m")
     c = json.loads((d / "config.json").read_text())
-    (d / "config.json").write_text(json.dumps(dict(c, format=1)))
-    with pytest.raises(ModelError, match="format 1 .*older segmenter format, train it again") as exc:
+    (d / "config.json").write_text(json.dumps(dict(c, format=2)))
+    with pytest.raises(ModelError, match="format 2 .*older segmenter format, train it again") as exc:
         load_segnet(d)
     assert "\n" not in str(exc.value)
     c["model"]["detail_channels"] = 0
@@ -302,10 +302,7 @@ def test_merges_equal_the_concatenate_then_convolve_decoder(wh):
         torch.manual_seed(0)
         model = SegNet(SegmenterConfig(width=w, height=h, detail_channels=4)).eval()
     x = torch.rand(2, 3, h, w)
-
-    def up(a, like):
-        return torch.nn.functional.interpolate(a, size=like.shape[-2:], mode="bilinear", align_corners=False)
-
+    up = model._up
     with torch.inference_mode():
         z = (x - model.mean) / model.std
         s0 = model.stem(z)
@@ -319,3 +316,39 @@ def test_merges_equal_the_concatenate_then_convolve_decoder(wh):
     assert out.shape == ref.shape == (2, 19, h, w)
     assert torch.allclose(out, ref, atol=1e-4, rtol=1e-4)
     assert out.is_contiguous(memory_format=torch.channels_last)
+
+
+@pytest.mark.parametrize("n", [9, 10, 17])
+def test_upsampling_puts_a_stride_2_pixel_back_on_the_input_pixel_it_was_centred_on(n):
+    """A ramp sampled by a stride-2, padding-1 convolution (the centre tap) comes back as the ramp."""
+    ramp = torch.arange(n, dtype=torch.float32)
+    img = (ramp[:, None] * 100 + ramp[None, :]).view(1, 1, n, n)  # value 100 * row + column
+    pick = torch.zeros(1, 1, 3, 3)
+    pick[0, 0, 1, 1] = 1.0
+    low = torch.nn.functional.conv2d(img, pick, stride=2, padding=1)  # pixel j = input 2 j
+    assert low.shape[-1] == -(-n // 2)
+    out = SegNet._up(low, img)
+    assert out.shape == img.shape
+    m = 2 * (low.shape[-1] - 1)  # the last input pixel a low-res pixel sits on
+    assert torch.allclose(out[..., : m + 1, : m + 1], img[..., : m + 1, : m + 1], atol=1e-4)
+    assert torch.equal(out[..., m + 1 :, :], out[..., m : m + 1, :].expand_as(out[..., m + 1 :, :]))  # repeated
+
+
+def test_jitter_fraction_leaves_that_share_of_patches_in_their_rendered_colours():
+    rgb = np.random.default_rng(0).integers(0, 256, (20, 16, 3), dtype=np.uint8)
+    lab = np.zeros((20, 16), np.uint8)
+
+    def unchanged(cfg: SegTrainConfig, n: int = 400) -> float:
+        rng = np.random.default_rng(1)
+        same = 0
+        for _ in range(n):
+            img, _ = augment(rgb, lab, rng, cfg)
+            same += np.array_equal(img, rgb) or np.array_equal(img, rgb[:, ::-1])
+        return same / n
+
+    base = dict(patch=1.0, crop_min=1.0, class_uniform=0.0, jitter=0.3)
+    assert unchanged(SegTrainConfig(**base, jitter_fraction=1.0)) == 0.0
+    assert unchanged(SegTrainConfig(**base, jitter_fraction=0.0)) == 1.0
+    assert 0.4 < unchanged(SegTrainConfig(**base, jitter_fraction=0.5)) < 0.6
+    with pytest.raises(ValueError, match="jitter_fraction"):
+        SegTrainConfig(jitter_fraction=1.5)
