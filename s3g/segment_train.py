@@ -14,9 +14,9 @@ centred on a pixel of a class drawn uniformly among the frame's classes, so that
 signs are seen as often as sky: class-uniform sampling), a horizontal flip, and, on a share
 ``jitter_fraction`` of the patches, colour jitter (brightness, contrast, saturation, and
 per-channel gains that shift hue and white balance; the other patches keep the rendered
-colours, from which the thin classes are learned faster). Weights are initialised from the torch RNG seeded with
-the seed inside a forked RNG state, so the caller's RNG is untouched; batches are
-shuffled by the same numpy Generator. On CPU with deterministic algorithms the same
+colours, from which the thin classes are learned faster). Weights are initialised from
+the torch RNG seeded with the seed inside a forked RNG state, so the caller's RNG is
+untouched; batches are shuffled by the same numpy Generator. On CPU with deterministic algorithms the same
 seed and thread count give identical weights.
 
 Loss: cross-entropy over the 19 trainIds, void (255) ignored, class-weighted by default
