@@ -262,10 +262,14 @@ def _loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, ha
     class weights). The plain mean over every pixel keeps the class prior in place, so that
     the hard term (thin classes, boundaries) cannot buy recall with false positives.
     """
+    # (B, C, H, W) logits as (B H W, C) rows: a view of the channels-last logits (no copy) and a log-softmax over
+    # contiguous rows; the 4-d loss copied the logits to NCHW four times a step (forward and backward).
+    logits = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1])
+    y = y.reshape(-1)
     full = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
     if hard_fraction >= 1.0:
         return full
-    per = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID, reduction="none").flatten()
+    per = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID, reduction="none")
     keep = y.flatten() != VOID
     per, cls = per[keep], y.flatten()[keep]
     k = max(1, int(round(hard_fraction * per.numel())))

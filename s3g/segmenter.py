@@ -85,8 +85,8 @@ class SegmenterConfig:
 
     width: int = 308
     height: int = 404
-    channels: tuple[int, ...] = (16, 32, 48, 64)
-    detail_channels: int = 8
+    channels: tuple[int, ...] = (32, 48, 64, 96)
+    detail_channels: int = 16
     num_classes: int = NUM_TRAIN_IDS
 
     def __post_init__(self) -> None:
