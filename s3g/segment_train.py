@@ -81,7 +81,7 @@ class SegTrainConfig:
     class_weights: str = "inverse-sqrt-freq"
     weight_clip: float = 30.0
     hard_fraction: float = 1.0
-    class_uniform: float = 0.5
+    class_uniform: float = 0.8
 
     def __post_init__(self) -> None:
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
