@@ -263,7 +263,8 @@ def _loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, ha
     the hard term (thin classes, boundaries) cannot buy recall with false positives.
     """
     # (B, C, H, W) logits as (B H W, C) rows: a view of the channels-last logits (no copy) and a log-softmax over
-    # contiguous rows; the 4-d loss copied the logits to NCHW four times a step (forward and backward).
+    # contiguous rows. The 4-d loss made three NCHW copies of the logits a step (a step of the earlier, narrower
+    # net 51 -> 42 ms on 1 thread; on 2 threads the gain was within the machine's noise).
     logits = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1])
     y = y.reshape(-1)
     full = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
