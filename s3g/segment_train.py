@@ -271,8 +271,8 @@ def _loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, ha
     if hard_fraction >= 1.0:
         return full
     per = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID, reduction="none")
-    keep = y.flatten() != VOID
-    per, cls = per[keep], y.flatten()[keep]
+    keep = y != VOID
+    per, cls = per[keep], y[keep]
     k = max(1, int(round(hard_fraction * per.numel())))
     values, idx = torch.topk(per, k, sorted=False)
     return full + values.sum() / (k if weight is None else weight[cls[idx]].sum())
