@@ -109,7 +109,7 @@ class ExperimentConfig:
         labels: label source of every session: ``gt``, ``learned``, ``segnoise:<severity>`` or
             ``user:<TorchScript file or module:function>`` (:mod:`experiments.run.labels`).
         segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`);
-            48 epochs of half-frame patches (half of them centred on a pixel of a class drawn
+            48 epochs of half-frame patches (80 % of them centred on a pixel of a class drawn
             uniformly, no zoom) by default (``s3g segment train``: 30), so that ``make demo`` stays
             within its budget; ``benchmarks/bench_segment.py`` scores the choices on held-out EX.
         segment_frames: training frames of that segmenter, evenly spaced in time over the training
