@@ -1,13 +1,19 @@
 """The learned segmenter on CPU: held-out accuracy, training time and inference frames/s.
 
-Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only] [--full-size]
-[--epochs N] [--jitter J]``
+Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
+[--recipe demo|best] [--full-size] [--epochs N] [--jitter J]``
 
-Accuracy: the demo's learned-labels settings (:func:`experiments.run.labels.segmenter_configs`
-of the default ``ExperimentConfig``: model input at half the render size (``--full-size``: at
-the render size), its ``segment`` training
-config and ``segment_frames``) trained on the EX session's training split, on 2 threads, as
-the demo trains. The split is :func:`s3g.segment_train.split_frames`: the middle
+Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
+
+- ``--recipe demo`` (the default): the demo's learned-labels settings
+  (:func:`experiments.run.labels.segmenter_configs` of the default ``ExperimentConfig``: model
+  input at half the render size (``--full-size``: at the render size), its ``segment`` training
+  config and ``segment_frames``).
+- ``--recipe best``: ``s3g segment train``'s defaults on the same frames: input at the render
+  size folded 2 x 2 into channels (the net runs at half resolution, its logits at full), the
+  Lovasz term over the 7 categories beside the cross-entropy, and the flip average at inference
+  (:data:`experiments.cli.segment.DEFAULT_SPACE_TO_DEPTH` and the two after it); otherwise the
+  demo's training config. The split is :func:`s3g.segment_train.split_frames`: the middle
 ``val_fraction`` of EX's frames in time order is held out, with ``val_gap`` frames on each
 side used for neither part (a gap along the route); the training frames are
 ``segment_frames`` evenly spaced frames of the rest. Printed: the training wall time (and
@@ -43,6 +49,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from experiments.cli.segment import DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE, DEFAULT_SPACE_TO_DEPTH
 from experiments.run.config import ExperimentConfig
 from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs, training_frames
 from s3g.label_io import read_label_png
@@ -91,24 +98,31 @@ def _fmt(scores: dict) -> str:
     return " ".join(f"{k}={'-' if v is None else f'{v:.3f}'}" for k, v in scores.items())
 
 
-def _model_config(cfg: ExperimentConfig, full_size: bool, **train):
-    """The demo's segmenter settings, the model input at the label size with ``--full-size``.
+def _model_config(cfg: ExperimentConfig, full_size: bool, recipe: str = "demo", **train):
+    """A recipe's segmenter settings (module docstring); ``--full-size``: the demo's input at the label size.
 
-    ``train``: overrides of the training config; those that are ``None`` keep the demo's value.
+    ``train``: overrides of the training config; those that are ``None`` keep the recipe's value.
     """
     mc, tc = segmenter_configs(cfg)
-    if full_size:
+    if recipe == "best":
+        mc = dataclasses.replace(
+            mc, width=_FRAME_HW[1], height=_FRAME_HW[0], space_to_depth=DEFAULT_SPACE_TO_DEPTH, flip_average=True
+        )
+        tc = dataclasses.replace(tc, lovasz=DEFAULT_LOVASZ, lovasz_stride=DEFAULT_LOVASZ_STRIDE)
+    elif full_size:
         mc = dataclasses.replace(mc, width=_FRAME_HW[1], height=_FRAME_HW[0])
     return mc, dataclasses.replace(tc, **{k: v for k, v in train.items() if v is not None})
 
 
-def bench_accuracy(data: Path, session: str, threads: int, full_size: bool = False, **train) -> dict:
+def bench_accuracy(
+    data: Path, session: str, threads: int, full_size: bool = False, recipe: str = "demo", **train
+) -> dict:
     """Train the demo's segmenter on ``session``'s training split, score its held-out block and the other sessions.
 
     ``train``: overrides of the demo's training config (``epochs``, ``jitter``; ``None`` keeps the demo's).
     """
     cfg = ExperimentConfig()
-    mc, tc = _model_config(cfg, full_size, **train)
+    mc, tc = _model_config(cfg, full_size, recipe, **train)
     images, labels = load_training_frames(data, session, mc, progress=False)  # resized to the model input
     first = next(iter(sorted((data / "labels" / session).rglob("*.png"))), None)
     hw = None if first is None else read_label_png(first).shape
@@ -120,7 +134,8 @@ def bench_accuracy(data: Path, session: str, threads: int, full_size: bool = Fal
     sel = tr[training_frames(tr.size, cfg.segment_frames)]
     print(
         f"{data} {session}: {len(images)} frames; training on {sel.size} of the {tr.size} outside the held-out "
-        f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), model input {mc.width}x{mc.height}, {tc.epochs} epochs"
+        f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), recipe {recipe}: model input {mc.width}x{mc.height}, "
+        f"space-to-depth {mc.space_to_depth}, flip average {mc.flip_average}, Lovasz {tc.lovasz:g}, {tc.epochs} epochs"
     )
     before = torch.get_num_threads()
     torch.set_num_threads(threads)
@@ -167,7 +182,8 @@ def main() -> None:
     ap.add_argument("--session", default="EX", help="training session")
     ap.add_argument("--step", type=float, default=4.0, help="frame spacing of the render made without --data, m")
     ap.add_argument("--speed-only", action="store_true", help="inference frames/s of an untrained net only")
-    ap.add_argument("--full-size", action="store_true", help="model input at the label size, not the demo's half")
+    ap.add_argument("--recipe", choices=("demo", "best"), default="demo", help="segmenter settings (see above)")
+    ap.add_argument("--full-size", action="store_true", help="demo recipe: model input at the label size, not half")
     ap.add_argument("--epochs", type=int, default=None, help="training epochs (default: the demo's)")
     ap.add_argument("--jitter", type=float, default=None, help="colour-jitter strength (default: the demo's)")
     args = ap.parse_args()
@@ -175,7 +191,7 @@ def main() -> None:
     if args.speed_only:
         with torch.random.fork_rng():
             torch.manual_seed(0)
-            model = SegNet(_model_config(ExperimentConfig(), args.full_size)[0]).eval()
+            model = SegNet(_model_config(ExperimentConfig(), args.full_size, args.recipe)[0]).eval()
     else:
         with tempfile.TemporaryDirectory(prefix="bench-segment-") as tmp:
             data = args.data
@@ -187,7 +203,13 @@ def main() -> None:
                     f"{time.perf_counter() - t:.0f} s"
                 )
             acc = bench_accuracy(
-                data, args.session, SEGMENTER_THREADS, args.full_size, epochs=args.epochs, jitter=args.jitter
+                data,
+                args.session,
+                SEGMENTER_THREADS,
+                args.full_size,
+                args.recipe,
+                epochs=args.epochs,
+                jitter=args.jitter,
             )
         model = acc["model"]
         result["heldout_ex_miou7"] = acc["held"]["category_miou"]
@@ -201,7 +223,10 @@ def main() -> None:
     for th in args.threads:
         fps = bench_inference(model, th)
         result[f"infer_fps_{th}threads"] = fps
-        print(f"inference 308x404 frames, model input {mc.width}x{mc.height}, {th} thread(s): {fps:6.1f} frames/s")
+        print(
+            f"inference 308x404 frames, model input {mc.width}x{mc.height} (space-to-depth {mc.space_to_depth}, "
+            f"flip average {mc.flip_average}), {th} thread(s): {fps:6.1f} frames/s"
+        )
     print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print("RESULT " + " ".join(f"{k}={v:.4f}" for k, v in result.items()))
 

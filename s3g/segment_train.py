@@ -26,7 +26,10 @@ Loss: cross-entropy over the 19 trainIds, void (255) ignored, class-weighted by 
 mean weight is 1 before clipping; absent classes weigh 1); with ``hard_fraction`` < 1,
 plus the same loss averaged over the hardest ``hard_fraction`` of the pixels (hard-pixel
 mining: thin classes and boundaries, which the easy sky and road pixels would otherwise
-drown). Adam, one-cycle learning-rate
+drown); with ``lovasz`` > 0, plus that weight times the Lovasz-softmax loss over the 7
+S2G categories (:func:`lovasz_categories`, on one pixel of each ``lovasz_stride`` square: a
+surrogate of one minus the batch's 7-category IoU, the metric the segmenter is scored on; it
+lifts the thin classes, which the per-pixel loss trades for the large ones). Adam, one-cycle learning-rate
 schedule; the weights of the last epoch are kept (the record holds every epoch's loss
 and held-out mIoU).
 """
@@ -46,7 +49,7 @@ from common.seeds import factor_rng
 from s3g.datasets import load_session
 from s3g.errors import DatasetError
 from s3g.label_io import read_label_png
-from s3g.labels import VOID
+from s3g.labels import NUM_CATEGORIES, TRAIN_ID_TO_CATEGORY, VOID, to_categories
 from s3g.segment_eval import confusion, iou_scores, read_rgb
 from s3g.segmenter import SegmenterConfig, SegNet, predict_train_ids
 
@@ -61,6 +64,7 @@ __all__ = [
     "augment",
     "split_frames",
     "train_segnet",
+    "lovasz_categories",
 ]
 
 
@@ -82,8 +86,12 @@ class SegTrainConfig:
     weight_clip: float = 30.0
     hard_fraction: float = 1.0
     class_uniform: float = 0.8
+    lovasz: float = 0.0
+    lovasz_stride: int = 1
 
     def __post_init__(self) -> None:
+        if not 1 <= int(self.lovasz_stride) <= 8:
+            raise ValueError(f"SegTrainConfig.lovasz_stride: expected 1..8, got {self.lovasz_stride}")
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
             raise ValueError(f"SegTrainConfig: need epochs >= 1, batch_size >= 1, val_gap >= 0; got {self}")
         if not (self.lr > 0 and self.weight_decay >= 0 and 0 <= self.val_fraction < 1):
@@ -94,8 +102,8 @@ class SegTrainConfig:
             raise ValueError(
                 f"SegTrainConfig: need 0 < crop_min, patch, hard_fraction <= 1 and 0 <= jitter < 1; got {self}"
             )
-        if not (0 <= self.class_uniform <= 1 and 0 <= self.jitter_fraction <= 1):
-            raise ValueError(f"SegTrainConfig: need 0 <= class_uniform, jitter_fraction <= 1; got {self}")
+        if not (0 <= self.class_uniform <= 1 and 0 <= self.jitter_fraction <= 1 and self.lovasz >= 0):
+            raise ValueError(f"SegTrainConfig: need 0 <= class_uniform, jitter_fraction <= 1, lovasz >= 0; got {self}")
         if self.class_weights not in CLASS_WEIGHTS or not self.weight_clip >= 1:
             raise ValueError(
                 f"SegTrainConfig: class_weights must be one of {CLASS_WEIGHTS} and weight_clip >= 1; got {self}"
@@ -278,6 +286,47 @@ def _loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, ha
     return full + values.sum() / (k if weight is None else weight[cls[idx]].sum())
 
 
+#: Pixels whose category error is at most this are left out of the Lovasz sort (the loss changes by less).
+LOVASZ_EPS = 1e-3
+#: (19, 7) 0/1 matrix: trainId -> S2G category, for the category probabilities of the Lovasz term.
+_TO_CATEGORY = torch.zeros(19, NUM_CATEGORIES)
+for _t, _c in TRAIN_ID_TO_CATEGORY.items():
+    _TO_CATEGORY[_t, _c] = 1.0
+
+
+def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1) -> torch.Tensor:
+    """The Lovasz-softmax loss (Berman et al., 2018) over the 7 S2G categories, void ignored.
+
+    The softmax over the 19 trainIds is summed into category probabilities ``p_c``; for each
+    category present in the batch the pixels' errors ``|[y = c] - p_c|`` are sorted in decreasing
+    order and dotted with the discrete gradient of the Jaccard loss along that order (the
+    Lovasz extension of ``1 - IoU``), and the mean is over the categories present. It is a
+    convex surrogate of one minus the batch's 7-category mIoU, the metric the segmenter is scored on.
+    """
+    if stride > 1:  # one pixel of each stride x stride block: the batch's counts at a quarter of the sort
+        logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
+    prob = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1]).softmax(-1) @ _TO_CATEGORY
+    cat = torch.from_numpy(to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
+    scored = cat != VOID
+    losses = []
+    for c in torch.unique(cat[scored]).tolist():
+        fg = (cat == c).float()
+        err = torch.where(scored, (fg - prob[:, c]).abs(), 0.0)  # void pixels: no error, never sorted
+        total = fg.sum()
+        # Only the pixels with an error over LOVASZ_EPS are sorted: the others come last in the order, so the
+        # prefix counts of the kept ones are the full sort's, and what they would add is under LOVASZ_EPS
+        # (their errors times Jaccard increments that sum to at most 1).
+        keep = err > LOVASZ_EPS
+        err, order = torch.sort(err[keep], descending=True)
+        fg = fg[keep][order]
+        inter = total - fg.cumsum(0)
+        union = total + (1.0 - fg).cumsum(0)
+        jac = 1.0 - inter / union
+        jac = torch.cat([jac[:1], jac[1:] - jac[:-1]])
+        losses.append(err @ jac)
+    return torch.stack(losses).mean() if losses else logits.sum() * 0.0
+
+
 def train_segnet(
     images: np.ndarray,
     labels: np.ndarray,
@@ -329,7 +378,10 @@ def train_segnet(
                 y = torch.from_numpy(np.stack([p[1] for p in pairs]).astype(np.int64))
                 if bool((y == VOID).all()):
                     continue
-                loss = _loss(model(x), y, weight, tc.hard_fraction)
+                logits = model(x)
+                loss = _loss(logits, y, weight, tc.hard_fraction)
+                if tc.lovasz > 0:
+                    loss = loss + tc.lovasz * lovasz_categories(logits, y, tc.lovasz_stride)
                 opt.zero_grad()
                 loss.backward()
                 opt.step()

@@ -10,8 +10,14 @@ normalises internally. It is fully convolutional but is trained and run at one
 input size (:attr:`SegmenterConfig.width` x :attr:`SegmenterConfig.height`, by
 default the demo's label size): a frame is resized to it, and the logits are
 resized bilinearly to the label resolution (when that differs) before the argmax
-(:func:`predict_train_ids`). Training lives in :mod:`s3g.segment_train`;
-speed is measured by ``benchmarks/bench_segment.py``.
+(:func:`predict_train_ids`). With :attr:`SegmenterConfig.space_to_depth` 2 (``s3g segment
+train``'s default) the input is taken at the label size and each 2 x 2 block of pixels folded
+into 12 channels: the net runs at half resolution, at the half-size net's cost, but sees every
+pixel, and its head writes 4 x 19 logits per position that unfold to the input's resolution, so
+no resize is needed and a pole 1 px wide is representable. With
+:attr:`SegmenterConfig.flip_average` the prediction is the mean of the frame's logits and its
+mirror image's. Training lives in :mod:`s3g.segment_train`; speed and held-out accuracy are
+measured by ``benchmarks/bench_segment.py``.
 
 A model folder holds ``model.pt`` (``torch.save`` of the state dict, loaded with
 ``weights_only=True``, strict keys, NaN refused) and ``config.json`` (architecture,
@@ -81,6 +87,12 @@ class SegmenterConfig:
         detail_channels: channels of the full-resolution branch (the stride-1 convolution of the input
             and the fused features the head reads).
         num_classes: output logits (the 19 Cityscapes trainIds).
+        space_to_depth: ``s`` > 1 folds each ``s`` x ``s`` block of input pixels into channels
+            before the stem (:func:`_space_to_depth`), and unfolds ``s * s`` logits per position back
+            after the head (:func:`_depth_to_space`): the net runs at ``1 / s`` of the input's resolution,
+            but sees every input pixel and writes logits at the input's resolution.
+        flip_average: :func:`predict_train_ids` takes the mean of the logits of the frame and of
+            its mirror image, mirrored back (test-time flip: twice the inference cost).
     """
 
     width: int = 308
@@ -88,9 +100,13 @@ class SegmenterConfig:
     channels: tuple[int, ...] = (32, 48, 64, 96)
     detail_channels: int = 16
     num_classes: int = NUM_TRAIN_IDS
+    space_to_depth: int = 1
+    flip_average: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "channels", tuple(int(c) for c in self.channels))
+        if not isinstance(self.flip_average, bool):
+            raise ValueError(f"SegmenterConfig.flip_average: expected true or false, got {self.flip_average!r}")
         if not (8 <= int(self.width) <= _MAX_SIDE and 8 <= int(self.height) <= _MAX_SIDE):
             raise ValueError(
                 f"SegmenterConfig: width and height must be in 8..{_MAX_SIDE}, got {self.width}x{self.height}"
@@ -101,6 +117,8 @@ class SegmenterConfig:
             raise ValueError(
                 f"SegmenterConfig.detail_channels: expected 1..{_MAX_CHANNELS}, got {self.detail_channels}"
             )
+        if not 1 <= int(self.space_to_depth) <= 4:
+            raise ValueError(f"SegmenterConfig.space_to_depth: expected 1..4, got {self.space_to_depth}")
         if int(self.num_classes) != NUM_TRAIN_IDS:
             raise ValueError(f"SegmenterConfig.num_classes: must be {NUM_TRAIN_IDS}, got {self.num_classes}")
 
@@ -109,6 +127,25 @@ class SegmenterConfig:
         d = asdict(self)
         d["channels"] = list(self.channels)
         return d
+
+
+def _space_to_depth(x: torch.Tensor, s: int) -> torch.Tensor:
+    """``(B, C, s h, s w)`` -> channels-last ``(B, s s C, h, w)``: channel ``(i s + j) C + c`` is ``(s y + i, s x + j)``
+
+    One copy, written straight into the channels-last layout (``F.pixel_unshuffle`` orders the
+    channels ``c s s + i s + j`` and writes NCHW, which the channels-last convolutions then reorder).
+    """
+    b, c, hh, ww = x.shape
+    y = x.reshape(b, c, hh // s, s, ww // s, s).permute(0, 2, 4, 3, 5, 1).reshape(b, hh // s, ww // s, s * s * c)
+    return y.permute(0, 3, 1, 2)
+
+
+def _depth_to_space(y: torch.Tensor, s: int) -> torch.Tensor:
+    """The inverse of :func:`_space_to_depth`: ``(B, s s K, h, w)`` -> channels-last ``(B, K, s h, s w)``."""
+    b, sk, h, w = y.shape
+    k = sk // (s * s)
+    z = y.permute(0, 2, 3, 1).reshape(b, h, w, s, s, k).permute(0, 1, 3, 2, 4, 5).reshape(b, h * s, w * s, k)
+    return z.permute(0, 3, 1, 2)
 
 
 def _conv_bn(cin: int, cout: int, k: int, stride: int = 1, groups: int = 1) -> list[nn.Module]:
@@ -132,7 +169,9 @@ class SegNet(nn.Module):
         super().__init__()
         self.config = config
         c0, c1, c2, c3 = config.channels
-        self.stem = nn.Sequential(*_conv_bn(3, c0, 3, 2))  # 1/2
+        fold = config.space_to_depth
+        cin = 3 * fold * fold
+        self.stem = nn.Sequential(*_conv_bn(cin, c0, 3, 2))  # 1/2
         self.enc1 = nn.Sequential(_sep(c0, c1, 2), _sep(c1, c1))  # 1/4
         self.enc2 = nn.Sequential(_sep(c1, c2, 2), _sep(c2, c2))  # 1/8
         self.enc3 = nn.Sequential(_sep(c2, c3, 2), _sep(c3, c3))  # 1/16
@@ -140,9 +179,9 @@ class SegNet(nn.Module):
         self.dec1 = nn.Sequential(*_conv_bn(c2 + c1, c1, 1), _sep(c1, c1))
         self.dec0 = nn.Sequential(*_conv_bn(c1 + c0, c1, 1), _sep(c1, c1))
         cd = config.detail_channels
-        self.detail = nn.Sequential(*_conv_bn(3, cd, 3))  # full resolution, stride 1
+        self.detail = nn.Sequential(*_conv_bn(cin, cd, 3))  # full resolution, stride 1
         self.fuse = nn.Sequential(*_conv_bn(c1 + cd, 2 * cd, 1), _sep(2 * cd, 2 * cd))
-        self.head = nn.Conv2d(2 * cd, config.num_classes, 1)
+        self.head = nn.Conv2d(2 * cd, config.num_classes * fold * fold, 1)
         self.register_buffer("mean", torch.tensor(_MEAN).view(1, 3, 1, 1), persistent=False)
         self.register_buffer("std", torch.tensor(_STD).view(1, 3, 1, 1), persistent=False)
         # Channels-last (NHWC) weights and activations: oneDNN's convolutions run without reorders, and a
@@ -178,7 +217,12 @@ class SegNet(nn.Module):
         return block[1:](y)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        x = ((x - self.mean) / self.std).contiguous(memory_format=torch.channels_last)
+        x = (x - self.mean) / self.std
+        fold = self.config.space_to_depth
+        h, w = x.shape[-2:]
+        if fold > 1:
+            x = _space_to_depth(F.pad(x, (0, -w % fold, 0, -h % fold), mode="replicate"), fold)
+        x = x.contiguous(memory_format=torch.channels_last)
         s0 = self.stem(x)
         s1 = self.enc1(s0)
         s2 = self.enc2(s1)
@@ -187,7 +231,10 @@ class SegNet(nn.Module):
         y = self._merge(self.dec1, y, s1)
         y = self._merge(self.dec0, y, s0)
         y = self._merge(self.fuse, y, self.detail(x))
-        return self.head(y)
+        y = self.head(y)
+        if fold > 1:
+            y = _depth_to_space(y, fold)[..., :h, :w]
+        return y
 
 
 def to_input(rgb: np.ndarray, config: SegmenterConfig) -> np.ndarray:
@@ -200,8 +247,9 @@ def to_input(rgb: np.ndarray, config: SegmenterConfig) -> np.ndarray:
 def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | None = None) -> np.ndarray:
     """Segment one frame: ``(H, W, 3)`` uint8 RGB -> ``out_hw`` (default ``(H, W)``) uint8 trainIds 0..18.
 
-    The logits (at the model's input size) are resized bilinearly to ``out_hw``, when that differs, before
-    the argmax.
+    The logits (at the model's input size; with :attr:`SegmenterConfig.flip_average`, the mean of the
+    frame's and its mirror image's, in one batch of two) are resized bilinearly to ``out_hw``, when that
+    differs, before the argmax.
     """
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
@@ -209,7 +257,11 @@ def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | 
     out_hw = tuple(rgb.shape[:2]) if out_hw is None else tuple(int(v) for v in out_hw)
     x = torch.from_numpy(to_input(rgb, model.config))[None]
     with torch.inference_mode():
-        logits = model(x)[0].permute(1, 2, 0).contiguous().numpy()
+        if model.config.flip_average:
+            y = model(torch.cat([x, x.flip(-1)]))
+            logits = ((y[0] + y[1].flip(-1)) * 0.5).permute(1, 2, 0).contiguous().numpy()
+        else:
+            logits = model(x)[0].permute(1, 2, 0).contiguous().numpy()
     # cv2's bilinear resize of channels-last logits is torch's (align_corners=False), several times faster,
     # and the argmax over the contiguous last axis avoids torch's strided channel reduction.
     if logits.shape[:2] != out_hw:

@@ -2,7 +2,7 @@
 
 Example::
 
-    s3g segment train --data DATA --session EX --out models/seg --size 308x404 --epochs 30
+    s3g segment train --data DATA --session EX --out models/seg --size 308x404 --epochs 200
     s3g segment apply --model models/seg --data DATA --session WI --out LABELS
     s3g segment eval --model models/seg --data DATA --sessions EX,WI,SP,SU,AU --out reports/seg
 
@@ -32,6 +32,9 @@ __all__ = ["add_parser", "run_train", "run_apply", "run_eval"]
 _TC = SegTrainConfig()
 _MC = SegmenterConfig()
 MAX_EPOCHS = 100_000
+#: The command's recipe (``benchmarks/bench_segment.py --recipe best``): the net at half the input's
+#: resolution with logits at the input's, the Lovasz term on every second pixel, and the flip average.
+DEFAULT_SPACE_TO_DEPTH, DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE = 2, 1.0, 2
 
 
 def add_parser(subparsers) -> None:
@@ -75,6 +78,26 @@ def add_parser(subparsers) -> None:
         type=float,
         default=_TC.jitter_fraction,
         help="share of training patches that get colour jitter [0, 1] (the rest keep the rendered colours)",
+    )
+    t.add_argument(
+        "--space-to-depth",
+        type=int,
+        default=DEFAULT_SPACE_TO_DEPTH,
+        help="fold S x S input pixels into channels: the net runs at 1/S of --size, logits at --size "
+        f"(1..4, default {DEFAULT_SPACE_TO_DEPTH})",
+    )
+    t.add_argument(
+        "--lovasz",
+        type=float,
+        default=DEFAULT_LOVASZ,
+        help="weight of the Lovasz-softmax term over the 7 categories, 0 = cross-entropy only "
+        f"(default {DEFAULT_LOVASZ:g})",
+    )
+    t.add_argument(
+        "--no-flip-average",
+        dest="flip_average",
+        action="store_false",
+        help="predict from the frame alone, not the mean with its mirror image (half the inference cost)",
     )
     t.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
     t.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
@@ -131,7 +154,13 @@ def run_train(args: argparse.Namespace) -> int:
         raise ValueError(f"--seed: expected a non-negative integer, got {args.seed}")
     _threads(args.threads)
     torch.manual_seed(args.seed)  # the one global seed; training also forks its own
-    mc = SegmenterConfig(width=args.size[0], height=args.size[1])
+    if not 1 <= args.space_to_depth <= 4:
+        raise ValueError(f"--space-to-depth: expected 1..4, got {args.space_to_depth}")
+    if not 0 <= args.lovasz <= 100:
+        raise ValueError(f"--lovasz: expected a number in [0, 100], got {args.lovasz}")
+    mc = SegmenterConfig(
+        width=args.size[0], height=args.size[1], space_to_depth=args.space_to_depth, flip_average=args.flip_average
+    )
     tc = SegTrainConfig(
         epochs=args.epochs,
         batch_size=args.batch,
@@ -142,6 +171,8 @@ def run_train(args: argparse.Namespace) -> int:
         class_uniform=args.class_uniform,
         jitter=args.jitter,
         jitter_fraction=args.jitter_fraction,
+        lovasz=args.lovasz,
+        lovasz_stride=DEFAULT_LOVASZ_STRIDE,
     )
     images, labels = load_training_frames(
         args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress

@@ -32,6 +32,9 @@ def test_train_writes_model_and_record(trained):
     cfg = json.loads((model / "config.json").read_text())
     assert cfg["model"]["width"] == SIZE[0] and cfg["model"]["height"] == SIZE[1]
     assert [h["epoch"] for h in cfg["history"]] == [1, 2] and cfg["seed"] == 0
+    # the command's recipe: folded 2 x 2, the flip average, the Lovasz term on every second pixel
+    assert cfg["model"]["space_to_depth"] == 2 and cfg["model"]["flip_average"] is True
+    assert cfg["hyperparameters"]["lovasz"] == 1.0 and cfg["hyperparameters"]["lovasz_stride"] == 2
     assert cfg["train"]["session"] == "WI" and cfg["train"]["train_frames"] + cfg["train"]["val_frames"] > 0
 
 
@@ -109,6 +112,9 @@ def test_corrupt_model_and_bad_train_args(trained, tmp_path, capsys):
         ("--hard-fraction", "2"),
         ("--jitter", "1"),
         ("--jitter-fraction", "-0.1"),
+        ("--space-to-depth", "0"),
+        ("--space-to-depth", "5"),
+        ("--lovasz", "-1"),
     ):
         assert main(argv[:-2] + [flag, value]) == 2
         err = capsys.readouterr().err

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import torch
 
+import s3g.segment_train as st
 from common.trainids import CITYSCAPES_PALETTE
 from s3g.errors import ModelError
 from s3g.segment_eval import category_confusion, confusion, iou_scores
@@ -18,10 +19,20 @@ from s3g.segment_train import (
     _loss,
     augment,
     class_weights,
+    lovasz_categories,
     split_frames,
     train_segnet,
 )
-from s3g.segmenter import SegmenterConfig, SegNet, load_segnet, predict_train_ids, save_segnet
+from s3g.segmenter import (
+    SegmenterConfig,
+    SegNet,
+    _depth_to_space,
+    _space_to_depth,
+    load_segnet,
+    predict_train_ids,
+    save_segnet,
+    to_input,
+)
 
 torch.set_num_threads(1)
 
@@ -95,7 +106,9 @@ def test_split_and_augment_keep_labels_aligned():
 def test_overfits_a_tiny_set():
     images, labels = _synthetic(8)
     cfg = SegmenterConfig(width=32, height=40)
-    tc = SegTrainConfig(epochs=60, batch_size=4, lr=2e-2, val_fraction=0.0, jitter=0.1, crop_min=0.8, patch=1.0)
+    # 90 epochs: at 60 the pole's IoU over seeds 0..3 was 0.80..0.97 on one CPU (0.80 at seed 0, on the
+    # threshold), at 90 it is 0.91..0.97.
+    tc = SegTrainConfig(epochs=90, batch_size=4, lr=2e-2, val_fraction=0.0, jitter=0.1, crop_min=0.8, patch=1.0)
     model, history = train_segnet(images, labels, cfg, tc, seed=0, progress=False)
     assert history[-1]["train_loss"] < history[0]["train_loss"] / 4
     conf = sum(confusion(predict_train_ids(model, im), lab) for im, lab in zip(images, labels, strict=True))
@@ -352,3 +365,87 @@ def test_jitter_fraction_leaves_that_share_of_patches_in_their_rendered_colours(
     assert 0.4 < unchanged(SegTrainConfig(**base, jitter_fraction=0.5)) < 0.6
     with pytest.raises(ValueError, match="jitter_fraction"):
         SegTrainConfig(jitter_fraction=1.5)
+
+
+def test_space_to_depth_layout_and_round_trip():
+    """Channel ``(i s + j) C + c`` of the folded tensor holds pixel ``(s y + i, s x + j)`` of channel ``c``."""
+    x = torch.arange(2 * 3 * 4 * 6, dtype=torch.float32).view(2, 3, 4, 6)
+    y = _space_to_depth(x, 2)
+    assert y.shape == (2, 12, 2, 3) and y.is_contiguous(memory_format=torch.channels_last)
+    for i, j, c, yy, xx in [(0, 0, 0, 0, 0), (1, 0, 2, 1, 2), (0, 1, 1, 0, 1), (1, 1, 0, 1, 0)]:
+        assert y[1, (i * 2 + j) * 3 + c, yy, xx] == x[1, c, 2 * yy + i, 2 * xx + j]
+    assert torch.equal(_depth_to_space(y, 2), x)
+    assert torch.equal(_depth_to_space(_space_to_depth(x[..., :3, :3], 3), 3), x[..., :3, :3])
+
+
+@pytest.mark.parametrize("wh", [(17, 23), (32, 40)])
+def test_space_to_depth_net_has_logits_at_the_input_size_and_sees_each_pixel(wh):
+    w, h = wh
+    with torch.random.fork_rng():
+        torch.manual_seed(0)
+        model = SegNet(SegmenterConfig(width=w, height=h, detail_channels=4, space_to_depth=2)).eval()
+    x = torch.rand(1, 3, h, w)
+    with torch.inference_mode():
+        out = model(x)
+        x2 = x.clone()
+        x2[0, :, 5, 7] = 1.0 - x2[0, :, 5, 7]  # one full-resolution pixel
+        diff = (model(x2) - out).abs()[0].sum(0)
+    assert out.shape == (1, 19, h, w)
+    # Its own logits change, and its 2 x 2 block-mates' differently: the folded net tells them apart.
+    assert diff[5, 7] > 0 and not torch.allclose(diff[4:6, 6:8], diff[5, 7].expand(2, 2))
+
+
+def test_space_to_depth_net_overfits_a_one_pixel_pole_at_full_resolution():
+    images, labels = _synthetic(8)
+    cfg = SegmenterConfig(width=32, height=40, space_to_depth=2)
+    tc = SegTrainConfig(epochs=60, batch_size=4, lr=2e-2, val_fraction=0.0, jitter=0.1, patch=1.0)
+    model, _ = train_segnet(images, labels, cfg, tc, seed=0, progress=False)
+    conf = sum(confusion(predict_train_ids(model, im), lab) for im, lab in zip(images, labels, strict=True))
+    s = iou_scores(conf)
+    assert s["pixel_acc"] > 0.97 and s["per_class"]["pole"] > 0.8, s  # the net runs at 16x20, its poles at 1 px
+
+
+def test_flip_average_is_the_mean_of_the_frame_and_its_mirror():
+    rgb = np.random.default_rng(2).integers(0, 256, (40, 32, 3), dtype=np.uint8)
+    with torch.random.fork_rng():
+        torch.manual_seed(0)
+        plain = SegNet(SegmenterConfig(width=16, height=20)).eval()
+    with torch.no_grad():
+        plain.head.weight.mul_(100.0)  # an untrained net's logits barely vary: make its argmax vary across the frame
+    flip = SegNet(SegmenterConfig(width=16, height=20, flip_average=True)).eval()
+    flip.load_state_dict(plain.state_dict())
+    x = torch.from_numpy(to_input(rgb, plain.config))[None]
+    with torch.inference_mode():
+        mean = 0.5 * (plain(x) + plain(x.flip(-1)).flip(-1))
+        ref = torch.nn.functional.interpolate(mean, size=(40, 32), mode="bilinear").argmax(1)[0].numpy()
+    pred = predict_train_ids(flip, rgb)
+    assert (pred == ref).mean() > 0.999
+    assert (pred != predict_train_ids(plain, rgb)).any()  # the mirror image changes some decisions
+    with pytest.raises(ValueError, match="flip_average"):
+        SegmenterConfig(flip_average=1)
+
+
+def test_lovasz_of_hard_predictions_is_one_minus_the_category_miou():
+    # 2 x 3 pixels; truth: sky sky pole / road(0) sidewalk(1, road) void; predicted: sky pole pole / road road car.
+    y = torch.tensor([[[10, 10, 5], [0, 1, 255]]])
+    pred = [10, 5, 5, 0, 0, 13]
+    logits = torch.full((1, 19, 2, 3), -60.0)
+    for k, t in enumerate(pred):
+        logits[0, t, k // 3, k % 3] = 60.0
+    # sky: 1 / 2; pole: 1 / 2; road: 2 / 2 (sidewalk is road); void ignored (its car prediction too).
+    assert lovasz_categories(logits, y).item() == pytest.approx(1 - (0.5 + 0.5 + 1.0) / 3, abs=1e-6)
+    assert lovasz_categories(logits, y, stride=2).item() == pytest.approx(1 - (1.0 + 1.0) / 2, abs=1e-6)  # (0,0), (0,2)
+
+
+def test_lovasz_left_out_pixels_change_the_loss_by_less_than_eps(monkeypatch):
+    g = torch.Generator().manual_seed(0)
+    logits = (torch.randn(2, 19, 12, 10, generator=g) * 6).requires_grad_()
+    y = torch.randint(0, 19, (2, 12, 10), generator=g)
+    y[0, :2] = 255
+    kept = lovasz_categories(logits, y)
+    kept.backward()
+    assert logits.grad.abs().sum() > 0
+    eps = st.LOVASZ_EPS
+    monkeypatch.setattr(st, "LOVASZ_EPS", -1.0)  # every pixel sorted
+    full = lovasz_categories(logits, y)
+    assert 0 <= (full - kept).item() < eps
