@@ -9,11 +9,12 @@ Accuracy: a recipe trained on the EX session's training split, on 2 threads, as 
   (:func:`experiments.run.labels.segmenter_configs` of the default ``ExperimentConfig``: model
   input at half the render size (``--full-size``: at the render size), its ``segment`` training
   config and ``segment_frames``).
-- ``--recipe best``: ``s3g segment train``'s defaults on the same frames: input at the render
-  size folded 2 x 2 into channels (the net runs at half resolution, its logits at full), the
-  Lovasz term over the 7 categories beside the cross-entropy, and the flip average at inference
-  (:data:`experiments.cli.segment.DEFAULT_SPACE_TO_DEPTH` and the two after it); otherwise the
-  demo's training config. The split is :func:`s3g.segment_train.split_frames`: the middle
+- ``--recipe best``: the demo's config with ``segment_input = "fold"`` (input at the render size
+  folded 2 x 2 into channels: the net runs at half resolution, its logits at full; the flip
+  average at inference) and the Lovasz term over the 7 categories beside the cross-entropy
+  (:data:`experiments.cli.segment.DEFAULT_LOVASZ` on every ``DEFAULT_LOVASZ_STRIDE``-th pixel):
+  the net and loss of ``s3g segment train``'s defaults, at the demo's epochs unless ``--epochs``
+  (200 reach the 0.85 target). The split is :func:`s3g.segment_train.split_frames`: the middle
 ``val_fraction`` of EX's frames in time order is held out, with ``val_gap`` frames on each
 side used for neither part (a gap along the route); the training frames are
 ``segment_frames`` evenly spaced frames of the rest. Printed: the training wall time (and
@@ -49,7 +50,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from experiments.cli.segment import DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE, DEFAULT_SPACE_TO_DEPTH
+from experiments.cli.segment import DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE
 from experiments.run.config import ExperimentConfig
 from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs, training_frames
 from s3g.label_io import read_label_png
@@ -103,13 +104,11 @@ def _model_config(cfg: ExperimentConfig, full_size: bool, recipe: str = "demo", 
 
     ``train``: overrides of the training config; those that are ``None`` keep the recipe's value.
     """
+    if recipe == "best":  # the demo's config with the fold input and the Lovasz term (ExperimentConfig docs)
+        lovasz = dataclasses.replace(cfg.segment, lovasz=DEFAULT_LOVASZ, lovasz_stride=DEFAULT_LOVASZ_STRIDE)
+        cfg = cfg.replace(segment_input="fold", segment=lovasz)
     mc, tc = segmenter_configs(cfg)
-    if recipe == "best":
-        mc = dataclasses.replace(
-            mc, width=_FRAME_HW[1], height=_FRAME_HW[0], space_to_depth=DEFAULT_SPACE_TO_DEPTH, flip_average=True
-        )
-        tc = dataclasses.replace(tc, lovasz=DEFAULT_LOVASZ, lovasz_stride=DEFAULT_LOVASZ_STRIDE)
-    elif full_size:
+    if full_size and recipe == "demo":
         mc = dataclasses.replace(mc, width=_FRAME_HW[1], height=_FRAME_HW[0])
     return mc, dataclasses.replace(tc, **{k: v for k, v in train.items() if v is not None})
 

@@ -114,6 +114,10 @@ class ExperimentConfig:
             within its budget; ``benchmarks/bench_segment.py`` scores the choices on held-out EX.
         segment_frames: training frames of that segmenter, evenly spaced in time over the training
             session (0 = every frame).
+        segment_input: that segmenter's input: ``half`` (the default: half the render size, logits
+            resized to the labels') or ``fold`` (the render size, each 2 x 2 block folded into channels,
+            logits at the labels' size, the flip average at inference: ``s3g segment train``'s net; with
+            ``[segment]`` ``lovasz = 1``, ``lovasz_stride = 2``, 200 epochs, ``bench_segment.py --recipe best``).
         robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol
             (:mod:`experiments.run.cross_robot`); empty (the default): no cross-robot part,
             and ``to_dict`` leaves the field out.
@@ -150,6 +154,7 @@ class ExperimentConfig:
     labels: str = "gt"
     segment: SegTrainConfig = SegTrainConfig(epochs=48)
     segment_frames: int = 120
+    segment_input: str = "half"
     robots: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
@@ -182,6 +187,8 @@ class ExperimentConfig:
             d[f.name] = val
         if not d["robots"]:  # no cross-robot part: the config (and results.json) of a run without one
             del d["robots"]
+        if d["segment_input"] == "half":  # likewise: the configs written before the field stay as they were
+            del d["segment_input"]
         return json.loads(json.dumps(d))
 
     @classmethod
@@ -324,6 +331,8 @@ def _validate(c: ExperimentConfig) -> None:
         raise bad("workers", "must be >= 0")
     if c.render_step_m <= 0:
         raise bad("render_step_m", "must be > 0")
+    if c.segment_input not in ("half", "fold") or (c.segment_input == "fold" and max(c.render_size) > 4096):
+        raise bad("segment_input", "expected 'half' or 'fold' ('fold': render_size sides up to 4096 px)")
     if c.passive not in ("random", "fixed"):
         raise bad("passive", "expected 'random' or 'fixed'")
     if not 1 <= c.fixed_step_m <= c.env.num_actions:

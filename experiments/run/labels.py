@@ -64,16 +64,19 @@ SEGMENTER_THREADS = 2
 
 
 def segmenter_configs(cfg: ExperimentConfig):
-    """``(SegmenterConfig, SegTrainConfig)`` of the learned source: input at half the render size.
+    """``(SegmenterConfig, SegTrainConfig)`` of the learned source (``cfg.segment_input``).
 
-    The model's logits come out at its input size and are resized to the labels'; training runs on
-    whole frames or patches (``SegTrainConfig.patch``; whole in the demo). Half size, not full: at the budget of
-    ``make demo`` the full-size input gave no better held-out mIoU and cost four times the
-    inference time (``benchmarks/bench_segment.py --full-size``).
+    ``half`` (the default): input at half the render size, the logits resized to the labels'. Half
+    size, not full: at the budget of ``make demo`` the full-size input gave no better held-out mIoU and
+    cost four times the inference time (``benchmarks/bench_segment.py --full-size``). ``fold``: input at
+    the render size folded 2 x 2 into channels (the net runs at half resolution, its logits at full)
+    and the flip average at inference, the net of ``s3g segment train``.
     """
     from s3g.segmenter import SegmenterConfig
 
     w, h = cfg.render_size
+    if cfg.segment_input == "fold":
+        return SegmenterConfig(width=w, height=h, space_to_depth=2, flip_average=True), cfg.segment
     return SegmenterConfig(width=max(16, w // 2), height=max(16, h // 2)), cfg.segment
 
 

@@ -62,6 +62,25 @@ def test_labels_in_config_files_and_dict(tmp_path):
         cfg.replace(**{"segment.lr": -1.0})
 
 
+def test_segment_input_half_by_default_fold_is_the_segment_commands_net(tmp_path):
+    from experiments.cli.segment import DEFAULT_SPACE_TO_DEPTH
+    from experiments.run.labels import segmenter_configs
+
+    half, _ = segmenter_configs(ExperimentConfig())
+    assert (half.width, half.height, half.space_to_depth, half.flip_average) == (154, 202, 1, False)
+    assert "segment_input" not in ExperimentConfig().to_dict()  # configs written before the field: unchanged
+    p = tmp_path / "c.toml"
+    p.write_text('segment_input = "fold"\nrender_size = [160, 120]\n[segment]\nlovasz = 1.0\nlovasz_stride = 2\n')
+    cfg = load_config(p)
+    fold, tc = segmenter_configs(cfg)
+    assert (fold.width, fold.height, fold.flip_average) == (160, 120, True)
+    assert fold.space_to_depth == DEFAULT_SPACE_TO_DEPTH and (tc.lovasz, tc.lovasz_stride) == (1.0, 2)
+    assert cfg.to_dict()["segment_input"] == "fold" and cfg.stage_key() != cfg.replace(segment_input="half").stage_key()
+    for bad in ({"segment_input": "full"}, {"segment_input": "fold", "render_size": [5000, 400]}):
+        with pytest.raises(ConfigError, match="^cfg.json: segment_input"):
+            ExperimentConfig.from_dict(bad, source="cfg.json")
+
+
 # --------------------------------------------------------------------------- label folders on a small render
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
