@@ -19,7 +19,8 @@ Accuracy: a recipe trained on the EX session's training split, on 2 threads, as 
 side used for neither part (a gap along the route); the training frames are
 ``segment_frames`` evenly spaced frames of the rest. Printed: the training wall time (and
 its CPU time), the held-out EX 7-category and 19-trainId mIoU, per-class and per-category
-IoU, and the mIoU of every other session (all their frames: the per-season drop).
+IoU, and the mIoU of every other session (all their frames: the per-season drop); with the flip
+average, the held-out score and the frames/s without it too (``*_noflip`` in ``RESULT``).
 
 ``--data`` is a campus-small render at the demo's size, e.g.::
 
@@ -39,6 +40,7 @@ Prints figures, asserts nothing.
 from __future__ import annotations
 
 import argparse
+import copy
 import dataclasses
 import os
 import subprocess
@@ -151,8 +153,13 @@ def bench_accuracy(
             if (mc.height, mc.width) == _FRAME_HW
             else load_training_frames(data, session, full, progress=False)
         )
-        conf = sum(confusion(predict_train_ids(model, hi[i], hl[i].shape), hl[i]) for i in va)
-        held = iou_scores(conf)
+        held = iou_scores(sum(confusion(predict_train_ids(model, hi[i], hl[i].shape), hl[i]) for i in va))
+        plain = _without_flip(model)
+        held_plain = (
+            held
+            if plain is model
+            else iou_scores(sum(confusion(predict_train_ids(plain, hi[i], hl[i].shape), hl[i]) for i in va))
+        )
         others = {}
         for s in SESSIONS:
             if s != session and (data / "images" / s).is_dir():
@@ -164,6 +171,8 @@ def bench_accuracy(
         f"held-out {session} ({va.size} frames): mIoU 7 categories {held['category_miou']:.3f}, "
         f"19 trainIds {held['miou']:.3f}, pixel accuracy {held['pixel_acc']:.3f}"
     )
+    if held_plain is not held:
+        print(f"  without the flip average: mIoU 7 categories {held_plain['category_miou']:.3f}")
     print(f"  per category: {_fmt(held['per_category'])}")
     print(f"  per class: {_fmt({k: v for k, v in held['per_class'].items() if v is not None})}")
     for s, sc in others.items():
@@ -171,7 +180,23 @@ def bench_accuracy(
             f"{s} (all frames): mIoU 7 categories {sc['category_miou']:.3f}, 19 trainIds {sc['miou']:.3f}; "
             f"{_fmt(sc['per_category'])}"
         )
-    return {"model": model, "held": held, "others": others, "train_s": train_s, "train_cpu_s": train_cpu}
+    return {
+        "model": model,
+        "held": held,
+        "held_plain": held_plain,
+        "others": others,
+        "train_s": train_s,
+        "train_cpu_s": train_cpu,
+    }
+
+
+def _without_flip(model: SegNet) -> SegNet:
+    """``model`` when it has no flip average, else a shallow copy (the same weights) that predicts without it."""
+    if not model.config.flip_average:
+        return model
+    plain = copy.copy(model)
+    plain.config = dataclasses.replace(model.config, flip_average=False)
+    return plain
 
 
 def main() -> None:
@@ -213,19 +238,23 @@ def main() -> None:
         model = acc["model"]
         result["heldout_ex_miou7"] = acc["held"]["category_miou"]
         result["heldout_ex_miou19"] = acc["held"]["miou"]
+        if acc["held_plain"] is not acc["held"]:
+            result["heldout_ex_miou7_noflip"] = acc["held_plain"]["category_miou"]
         result["train_s"], result["train_cpu_s"] = acc["train_s"], acc["train_cpu_s"]
         for cat in ("pole", "traffic sign"):
             result[f"heldout_ex_{cat.replace(' ', '_')}"] = acc["held"]["per_category"][cat] or 0.0
         for s, sc in acc["others"].items():
             result[f"{s.lower()}_miou7"] = sc["category_miou"]
-    mc = model.config
-    for th in args.threads:
-        fps = bench_inference(model, th)
-        result[f"infer_fps_{th}threads"] = fps
-        print(
-            f"inference 308x404 frames, model input {mc.width}x{mc.height} (space-to-depth {mc.space_to_depth}, "
-            f"flip average {mc.flip_average}), {th} thread(s): {fps:6.1f} frames/s"
-        )
+    nets = [(model, "")] + ([] if _without_flip(model) is model else [(_without_flip(model), "_noflip")])
+    for net, tag in nets:
+        mc = net.config
+        for th in args.threads:
+            fps = bench_inference(net, th)
+            result[f"infer_fps_{th}threads{tag}"] = fps
+            print(
+                f"inference 308x404 frames, model input {mc.width}x{mc.height} (space-to-depth "
+                f"{mc.space_to_depth}, flip average {mc.flip_average}), {th} thread(s): {fps:6.1f} frames/s"
+            )
     print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print("RESULT " + " ".join(f"{k}={v:.4f}" for k, v in result.items()))
 
