@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import argparse
 import time
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import torch
@@ -110,6 +110,7 @@ def add_parser(subparsers) -> None:
     a.add_argument("--out", required=True, help="label folder to write: OUT/<session>/lb3/Cam5/<utime>.png")
     a.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
     a.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    _no_flip(a)
     a.set_defaults(func=run_apply)
     e = sub.add_parser("eval", help="per-session mIoU (trainIds and categories), per-class IoU, confusion plots")
     e.add_argument("--model", required=True, help="segmenter folder from `s3g segment train`")
@@ -119,7 +120,25 @@ def add_parser(subparsers) -> None:
     e.add_argument("--out", default=None, help="folder for segmentation.json, segmentation.md and confusion plots")
     e.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
     e.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+    _no_flip(e)
     e.set_defaults(func=run_eval)
+
+
+def _no_flip(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--no-flip-average",
+        dest="flip_average",
+        action="store_false",
+        help="predict from the frame alone even if the model averages it with its mirror image (twice as fast)",
+    )
+
+
+def _load(args: argparse.Namespace):
+    """``load_segnet(args.model)``, without the flip average under ``--no-flip-average``."""
+    model, cfg = load_segnet(args.model)
+    if not args.flip_average:
+        model.config = replace(model.config, flip_average=False)
+    return model, cfg
 
 
 def _sessions(text: str, flag: str) -> list[str]:
@@ -195,7 +214,7 @@ def run_train(args: argparse.Namespace) -> int:
 
 def run_apply(args: argparse.Namespace) -> int:
     _threads(args.threads)
-    model, _ = load_segnet(args.model)
+    model, _ = _load(args)
     for session in _sessions(args.session, "--session"):
         n = apply_session(model, args.data, session, args.out, progress=args.progress)
         print(f"segmented {session}: {n} frames -> {Path(args.out) / session}")
@@ -207,7 +226,7 @@ def run_eval(args: argparse.Namespace) -> int:
 
     sessions = _sessions(args.sessions, "--sessions")
     _threads(args.threads)
-    model, cfg = load_segnet(args.model)
+    model, cfg = _load(args)
     confs = {
         s: evaluate_session(model, args.data, s, labels_root=args.labels_root, progress=args.progress) for s in sessions
     }
@@ -216,7 +235,8 @@ def run_eval(args: argparse.Namespace) -> int:
     print(md, end="")
     if args.out is not None:
         out = Path(args.out)
-        record = {"model": str(args.model), "data": str(args.data), "sessions": scores}
+        record = {"model": str(args.model), "data": str(args.data), "flip_average": model.config.flip_average}
+        record["sessions"] = scores
         record["confusion"] = {s: c.tolist() for s, c in confs.items()}
         atomic_write_json(out / "segmentation.json", record)
         atomic_write_text(out / "segmentation.md", md)

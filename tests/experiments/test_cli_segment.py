@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -12,7 +13,8 @@ from tiny_data import SIZE, render_tiny
 from experiments.cli import main
 from s3g.datasets import load_session
 from s3g.label_io import read_label_png
-from s3g.segment_eval import confusion, iou_scores
+from s3g.segment_eval import confusion, iou_scores, read_rgb
+from s3g.segmenter import load_segnet, predict_train_ids
 
 torch.set_num_threads(1)
 
@@ -77,6 +79,31 @@ def test_eval_matches_applied_labels(trained, capsys):
         assert (report / f"confusion_{s}.png").read_bytes()[:4] == b"\x89PNG"
         assert f"| {s} | {expect['miou']:.3f} |" in printed
     assert "| WI |" in (report / "segmentation.md").read_text()
+
+
+def test_no_flip_average_predicts_from_the_frame_alone(trained, capsys):
+    base, data, model = trained
+    argv = ["segment", "apply", "--model", str(model), "--data", str(data), "--session", "SP", "--no-progress"]
+    assert main(argv + ["--out", str(base / "FLIP")]) == 0
+    assert main(argv + ["--out", str(base / "PLAIN"), "--no-flip-average"]) == 0
+    net, _ = load_segnet(model)
+    plain = load_segnet(model)[0]
+    plain.config = replace(plain.config, flip_average=False)
+    frames = load_session(data, "SP")
+    for f in frames:
+        rel = f.label_path.relative_to(data / "labels")
+        hw = read_label_png(f.label_path).shape
+        for folder, m in (("FLIP", net), ("PLAIN", plain)):
+            assert np.array_equal(read_label_png(base / folder / rel), predict_train_ids(m, read_rgb(f.image_path), hw))
+    # the two differ somewhere, or the flag would be untested
+    assert any(
+        not np.array_equal(read_label_png(base / "FLIP" / r), read_label_png(base / "PLAIN" / r))
+        for r in (f.label_path.relative_to(data / "labels") for f in frames)
+    )
+    report = base / "report-plain"
+    argv = ["segment", "eval", "--model", str(model), "--data", str(data), "--sessions", "SP", "--out", str(report)]
+    assert main(argv + ["--no-progress", "--no-flip-average"]) == 0
+    assert json.loads((report / "segmentation.json").read_text())["flip_average"] is False
 
 
 @pytest.mark.parametrize(
