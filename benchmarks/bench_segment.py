@@ -1,7 +1,7 @@
 """The learned segmenter on CPU: held-out accuracy, training time and inference frames/s.
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
-[--recipe demo|best] [--full-size] [--epochs N] [--jitter J]``
+[--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -116,7 +116,13 @@ def _model_config(cfg: ExperimentConfig, full_size: bool, recipe: str = "demo", 
 
 
 def bench_accuracy(
-    data: Path, session: str, threads: int, full_size: bool = False, recipe: str = "demo", **train
+    data: Path,
+    session: str,
+    threads: int,
+    full_size: bool = False,
+    recipe: str = "demo",
+    seed: int = 0,
+    **train,
 ) -> dict:
     """Train the demo's segmenter on ``session``'s training split, score its held-out block and the other sessions.
 
@@ -136,14 +142,15 @@ def bench_accuracy(
     print(
         f"{data} {session}: {len(images)} frames; training on {sel.size} of the {tr.size} outside the held-out "
         f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), recipe {recipe}: model input {mc.width}x{mc.height}, "
-        f"space-to-depth {mc.space_to_depth}, flip average {mc.flip_average}, Lovasz {tc.lovasz:g}, {tc.epochs} epochs"
+        f"space-to-depth {mc.space_to_depth}, flip average {mc.flip_average}, Lovasz {tc.lovasz:g}, "
+        f"{tc.epochs} epochs, seed {seed}"
     )
     before = torch.get_num_threads()
     torch.set_num_threads(threads)
     try:
         t, c = time.perf_counter(), time.process_time()
         model, _ = train_segnet(
-            images[sel], labels[sel], mc, dataclasses.replace(tc, val_fraction=0.0), seed=0, progress=False
+            images[sel], labels[sel], mc, dataclasses.replace(tc, val_fraction=0.0), seed=seed, progress=False
         )
         train_s, train_cpu = time.perf_counter() - t, time.process_time() - c
         # Held-out frames scored at the label resolution, as ``s3g segment eval`` scores them.
@@ -210,6 +217,7 @@ def main() -> None:
     ap.add_argument("--full-size", action="store_true", help="demo recipe: model input at the label size, not half")
     ap.add_argument("--epochs", type=int, default=None, help="training epochs (default: the demo's)")
     ap.add_argument("--jitter", type=float, default=None, help="colour-jitter strength (default: the demo's)")
+    ap.add_argument("--seed", type=int, default=0, help="training seed (the held-out score moves by about 0.02)")
     args = ap.parse_args()
     result: dict[str, float] = {}
     if args.speed_only:
@@ -232,6 +240,7 @@ def main() -> None:
                 SEGMENTER_THREADS,
                 args.full_size,
                 args.recipe,
+                args.seed,
                 epochs=args.epochs,
                 jitter=args.jitter,
             )
