@@ -117,8 +117,9 @@ class SegmenterConfig:
             raise ValueError(
                 f"SegmenterConfig.detail_channels: expected 1..{_MAX_CHANNELS}, got {self.detail_channels}"
             )
-        if not 1 <= int(self.space_to_depth) <= 4:
-            raise ValueError(f"SegmenterConfig.space_to_depth: expected 1..4, got {self.space_to_depth}")
+        s2d = self.space_to_depth
+        if isinstance(s2d, bool) or not isinstance(s2d, int) or not 1 <= s2d <= 4:
+            raise ValueError(f"SegmenterConfig.space_to_depth: expected an integer in 1..4, got {s2d!r}")
         if int(self.num_classes) != NUM_TRAIN_IDS:
             raise ValueError(f"SegmenterConfig.num_classes: must be {NUM_TRAIN_IDS}, got {self.num_classes}")
 

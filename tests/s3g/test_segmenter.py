@@ -217,6 +217,19 @@ def test_save_load_round_trip_and_refusals(tmp_path):
         load_segnet(d)
 
 
+@pytest.mark.parametrize(
+    "field, value", [("space_to_depth", 2.5), ("space_to_depth", 0), ("space_to_depth", True), ("flip_average", "yes")]
+)
+def test_bad_fold_or_flip_in_a_model_config_is_one_line(tmp_path, field, value):
+    d = _trained(0, tmp_path, "m")
+    c = json.loads((d / "config.json").read_text())
+    c["model"][field] = value
+    (d / "config.json").write_text(json.dumps(c))
+    with pytest.raises(ModelError, match=f"invalid segmenter config .*{field}") as exc:
+        load_segnet(d)
+    assert "\n" not in str(exc.value)
+
+
 @pytest.mark.parametrize("out_hw", [(40, 32), (7, 5), (80, 64)])
 def test_prediction_is_bilinear_logits_then_argmax(out_hw):
     with torch.random.fork_rng():
