@@ -14,7 +14,7 @@ Accuracy: a recipe trained on the EX session's training split, on 2 threads, as 
   average at inference) and the Lovasz term over the 7 categories beside the cross-entropy
   (:data:`experiments.cli.segment.DEFAULT_LOVASZ` on every ``DEFAULT_LOVASZ_STRIDE``-th pixel):
   the net and loss of ``s3g segment train``'s defaults, at the demo's epochs unless ``--epochs``
-  (200 reach the 0.85 target). The split is :func:`s3g.segment_train.split_frames`: the middle
+  (200: 0.83-0.86 over seeds 0-2). The split is :func:`s3g.segment_train.split_frames`: the middle
 ``val_fraction`` of EX's frames in time order is held out, with ``val_gap`` frames on each
 side used for neither part (a gap along the route); the training frames are
 ``segment_frames`` evenly spaced frames of the rest. Printed: the training wall time (and
@@ -124,9 +124,9 @@ def bench_accuracy(
     seed: int = 0,
     **train,
 ) -> dict:
-    """Train the demo's segmenter on ``session``'s training split, score its held-out block and the other sessions.
+    """Train a recipe's segmenter on ``session``'s training split, score its held-out block and the other sessions.
 
-    ``train``: overrides of the demo's training config (``epochs``, ``jitter``; ``None`` keeps the demo's).
+    ``train``: overrides of the recipe's training config (``epochs``, ``jitter``; ``None`` keeps the recipe's).
     """
     cfg = ExperimentConfig()
     mc, tc = _model_config(cfg, full_size, recipe, **train)
@@ -254,7 +254,8 @@ def main() -> None:
             result[f"heldout_ex_{cat.replace(' ', '_')}"] = acc["held"]["per_category"][cat] or 0.0
         for s, sc in acc["others"].items():
             result[f"{s.lower()}_miou7"] = sc["category_miou"]
-    nets = [(model, "")] + ([] if _without_flip(model) is model else [(_without_flip(model), "_noflip")])
+    plain = _without_flip(model)
+    nets = [(model, "")] + ([] if plain is model else [(plain, "_noflip")])
     for net, tag in nets:
         mc = net.config
         for th in args.threads:

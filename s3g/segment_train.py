@@ -90,8 +90,9 @@ class SegTrainConfig:
     lovasz_stride: int = 1
 
     def __post_init__(self) -> None:
-        if not 1 <= int(self.lovasz_stride) <= 8:
-            raise ValueError(f"SegTrainConfig.lovasz_stride: expected 1..8, got {self.lovasz_stride}")
+        st = self.lovasz_stride
+        if isinstance(st, bool) or not isinstance(st, int) or not 1 <= st <= 8:
+            raise ValueError(f"SegTrainConfig.lovasz_stride: expected an integer in 1..8, got {st!r}")
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
             raise ValueError(f"SegTrainConfig: need epochs >= 1, batch_size >= 1, val_gap >= 0; got {self}")
         if not (self.lr > 0 and self.weight_decay >= 0 and 0 <= self.val_fraction < 1):
@@ -303,7 +304,7 @@ def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1) ->
     Lovasz extension of ``1 - IoU``), and the mean is over the categories present. It is a
     convex surrogate of one minus the batch's 7-category mIoU, the metric the segmenter is scored on.
     """
-    if stride > 1:  # one pixel of each stride x stride block: the batch's counts at a quarter of the sort
+    if stride > 1:  # one pixel of each stride x stride block: 1 / stride^2 of the pixels to sort
         logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
     prob = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1]).softmax(-1) @ _TO_CATEGORY
     cat = torch.from_numpy(to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))

@@ -462,3 +462,9 @@ def test_lovasz_left_out_pixels_change_the_loss_by_less_than_eps(monkeypatch):
     monkeypatch.setattr(st, "LOVASZ_EPS", -1.0)  # every pixel sorted
     full = lovasz_categories(logits, y)
     assert 0 <= (full - kept).item() < eps
+
+
+@pytest.mark.parametrize("stride", [0, 9, 2.5, True])
+def test_lovasz_stride_must_be_an_integer_in_range(stride):
+    with pytest.raises(ValueError, match="lovasz_stride: expected an integer in 1..8"):
+        SegTrainConfig(lovasz_stride=stride)
