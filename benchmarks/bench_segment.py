@@ -1,7 +1,8 @@
 """The learned segmenter on CPU: held-out accuracy, training time and inference frames/s.
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
-[--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S]``
+[--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
+[--lovasz-stride K] [--train-threads T]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -30,7 +31,8 @@ average, the held-out score and the frames/s without it too (``*_noflip`` in ``R
 Without ``--data`` the script runs those two commands itself into a temporary folder, so
 one command reproduces the figures. Inference is the whole per-frame path of
 ``s3g segment apply``: a 308x404 (WxH) RGB frame resized to the model's input size, the
-forward pass, logits at 308x404, argmax. The last line is machine-readable::
+forward pass of the fused net (BatchNorm folded into the convolutions, as ``load_segnet`` gives it),
+logits at 308x404, argmax. The last line is machine-readable::
 
     RESULT heldout_ex_miou7=<f> heldout_ex_miou19=<f> train_s=<f> train_cpu_s=<f> infer_fps_2threads=<f> ...
 
@@ -122,6 +124,7 @@ def bench_accuracy(
     full_size: bool = False,
     recipe: str = "demo",
     seed: int = 0,
+    frames: int | None = None,
     **train,
 ) -> dict:
     """Train a recipe's segmenter on ``session``'s training split, score its held-out block and the other sessions.
@@ -129,6 +132,8 @@ def bench_accuracy(
     ``train``: overrides of the recipe's training config (``epochs``, ``jitter``; ``None`` keeps the recipe's).
     """
     cfg = ExperimentConfig()
+    if frames is not None:
+        cfg = cfg.replace(segment_frames=frames)
     mc, tc = _model_config(cfg, full_size, recipe, **train)
     images, labels = load_training_frames(data, session, mc, progress=False)  # resized to the model input
     first = next(iter(sorted((data / "labels" / session).rglob("*.png"))), None)
@@ -153,6 +158,7 @@ def bench_accuracy(
             images[sel], labels[sel], mc, dataclasses.replace(tc, val_fraction=0.0), seed=seed, progress=False
         )
         train_s, train_cpu = time.perf_counter() - t, time.process_time() - c
+        model = model.fused()  # the inference net that load_segnet gives s3g segment apply and eval
         # Held-out frames scored at the label resolution, as ``s3g segment eval`` scores them.
         full = SegmenterConfig(width=_FRAME_HW[1], height=_FRAME_HW[0])
         hi, hl = (
@@ -218,12 +224,19 @@ def main() -> None:
     ap.add_argument("--epochs", type=int, default=None, help="training epochs (default: the demo's)")
     ap.add_argument("--jitter", type=float, default=None, help="colour-jitter strength (default: the demo's)")
     ap.add_argument("--seed", type=int, default=0, help="training seed (the held-out score moves by about 0.02)")
+    ap.add_argument("--frames", type=int, default=None, help="training frames, 0: all (default: the demo's)")
+    ap.add_argument("--patch", type=float, default=None, help="training patch, a fraction of each side (recipe's)")
+    ap.add_argument("--batch-size", type=int, default=None, help="training batch (default: the recipe's)")
+    ap.add_argument("--lovasz-stride", type=int, default=None, help="Lovasz pixel stride (default: the recipe's)")
+    ap.add_argument(
+        "--train-threads", type=int, default=SEGMENTER_THREADS, help="training threads (default: the demo's)"
+    )
     args = ap.parse_args()
     result: dict[str, float] = {}
     if args.speed_only:
         with torch.random.fork_rng():
             torch.manual_seed(0)
-            model = SegNet(_model_config(ExperimentConfig(), args.full_size, args.recipe)[0]).eval()
+            model = SegNet(_model_config(ExperimentConfig(), args.full_size, args.recipe)[0]).fused()
     else:
         with tempfile.TemporaryDirectory(prefix="bench-segment-") as tmp:
             data = args.data
@@ -237,12 +250,16 @@ def main() -> None:
             acc = bench_accuracy(
                 data,
                 args.session,
-                SEGMENTER_THREADS,
+                args.train_threads,
                 args.full_size,
                 args.recipe,
                 args.seed,
+                args.frames,
                 epochs=args.epochs,
                 jitter=args.jitter,
+                patch=args.patch,
+                batch_size=args.batch_size,
+                lovasz_stride=args.lovasz_stride,
             )
         model = acc["model"]
         result["heldout_ex_miou7"] = acc["held"]["category_miou"]

@@ -70,7 +70,12 @@ __all__ = [
 
 @dataclass(frozen=True)
 class SegTrainConfig:
-    """Optimizer, schedule, validation split and augmentation strength."""
+    """Optimizer, schedule, validation split and augmentation strength.
+
+    ``val_every``: the held-out block is scored every ``val_every`` epochs and after the last
+    (scoring does not touch the weights or the random streams, so the trained net is the same for
+    any value; scoring every epoch took as long as the training steps of the folded net).
+    """
 
     epochs: int = 30
     batch_size: int = 8
@@ -88,11 +93,13 @@ class SegTrainConfig:
     class_uniform: float = 0.8
     lovasz: float = 0.0
     lovasz_stride: int = 1
+    val_every: int = 10
 
     def __post_init__(self) -> None:
-        st = self.lovasz_stride
-        if isinstance(st, bool) or not isinstance(st, int) or not 1 <= st <= 8:
-            raise ValueError(f"SegTrainConfig.lovasz_stride: expected an integer in 1..8, got {st!r}")
+        for name, top in (("lovasz_stride", 8), ("val_every", 1000)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= top:
+                raise ValueError(f"SegTrainConfig.{name}: expected an integer in 1..{top}, got {v!r}")
         if int(self.epochs) < 1 or int(self.batch_size) < 1 or self.val_gap < 0:
             raise ValueError(f"SegTrainConfig: need epochs >= 1, batch_size >= 1, val_gap >= 0; got {self}")
         if not (self.lr > 0 and self.weight_decay >= 0 and 0 <= self.val_fraction < 1):
@@ -256,6 +263,7 @@ def _deterministic():
 
 
 def _val_scores(model: SegNet, images: np.ndarray, labels: np.ndarray) -> dict:
+    model = model.fused()  # the net that load_segnet gives s3g segment eval and apply
     conf = np.zeros((19, 19), dtype=np.int64)
     for img, lab in zip(images, labels, strict=True):
         conf += confusion(predict_train_ids(model, img, lab.shape), lab)
@@ -293,6 +301,7 @@ LOVASZ_EPS = 1e-3
 _TO_CATEGORY = torch.zeros(19, NUM_CATEGORIES)
 for _t, _c in TRAIN_ID_TO_CATEGORY.items():
     _TO_CATEGORY[_t, _c] = 1.0
+_INT32_MAX = torch.iinfo(torch.int32).max
 
 
 def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1) -> torch.Tensor:
@@ -303,29 +312,41 @@ def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1) ->
     order and dotted with the discrete gradient of the Jaccard loss along that order (the
     Lovasz extension of ``1 - IoU``), and the mean is over the categories present. It is a
     convex surrogate of one minus the batch's 7-category mIoU, the metric the segmenter is scored on.
+
+    The order is piecewise constant in the errors, so the loss is ``sum(err * g)`` with ``g`` the
+    Jaccard increments put back at the pixels' places, computed without gradient: the same value
+    and (sub)gradient as sorting the errors with autograd, and the backward pass is elementwise. The
+    sort is of the errors' float32 bit patterns as int32 keys (for non-negative floats the integer
+    order is the float order), which torch sorts by radix, ten times faster than a float sort; only
+    the prefix of errors over :data:`LOVASZ_EPS` is used.
     """
     if stride > 1:  # one pixel of each stride x stride block: 1 / stride^2 of the pixels to sort
         logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
     prob = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1]).softmax(-1) @ _TO_CATEGORY
     cat = torch.from_numpy(to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
     scored = cat != VOID
-    losses = []
-    for c in torch.unique(cat[scored]).tolist():
-        fg = (cat == c).float()
-        err = torch.where(scored, (fg - prob[:, c]).abs(), 0.0)  # void pixels: no error, never sorted
-        total = fg.sum()
-        # Only the pixels with an error over LOVASZ_EPS are sorted: the others come last in the order, so the
-        # prefix counts of the kept ones are the full sort's, and what they would add is under LOVASZ_EPS
-        # (their errors times Jaccard increments that sum to at most 1).
-        keep = err > LOVASZ_EPS
-        err, order = torch.sort(err[keep], descending=True)
-        fg = fg[keep][order]
-        inter = total - fg.cumsum(0)
-        union = total + (1.0 - fg).cumsum(0)
-        jac = 1.0 - inter / union
-        jac = torch.cat([jac[:1], jac[1:] - jac[:-1]])
-        losses.append(err @ jac)
-    return torch.stack(losses).mean() if losses else logits.sum() * 0.0
+    counts = torch.bincount(cat[scored], minlength=NUM_CATEGORIES)
+    present = torch.nonzero(counts).flatten().tolist()
+    if not present:
+        return logits.sum() * 0.0
+    fg = (cat[:, None] == torch.tensor(present)).float()  # (N, present categories)
+    err = torch.where(scored[:, None], (fg - prob[:, present]).abs(), 0.0)  # void pixels: no error, never sorted
+    g = torch.zeros_like(err)
+    with torch.no_grad():
+        for j, c in enumerate(present):
+            e = err[:, j].contiguous()
+            k = int((e > LOVASZ_EPS).sum())
+            # Ascending keys INT32_MAX - bits: decreasing error. Pixels at or under LOVASZ_EPS come last in the
+            # full order, so the prefix counts of the first k are the full sort's, and what the rest would add is
+            # under LOVASZ_EPS (their errors times Jaccard increments that sum to at most 1).
+            order = torch.sort(_INT32_MAX - e.view(torch.int32)).indices[:k]
+            f = fg[order, j]
+            total = float(counts[c])
+            inter = total - f.cumsum(0)
+            union = total + (1.0 - f).cumsum(0)
+            jac = 1.0 - inter / union
+            g[order, j] = torch.cat([jac[:1], jac[1:] - jac[:-1]])
+    return (err * g).sum(0).mean()
 
 
 def train_segnet(
@@ -345,7 +366,7 @@ def train_segnet(
         model_config: architecture and input size.
         train_config: optimizer, schedule, split and augmentation.
         seed: seeds weights, shuffling and augmentation.
-        progress: a bar over epochs with loss, held-out mIoU, rate and ETA.
+        progress: a bar over epochs with loss, the latest held-out mIoU, rate and ETA.
 
     Raises:
         ValueError: shapes that do not match each other or the model's input size.
@@ -390,8 +411,9 @@ def train_segnet(
                 tot, n = tot + loss.item() * len(pairs), n + len(pairs)
             model.eval()
             rec = {"epoch": epoch, "train_loss": tot / max(n, 1)}
-            if va.size:
+            if va.size and (epoch % tc.val_every == 0 or epoch == tc.epochs):
                 rec.update(_val_scores(model, images[va], labels[va]))
             history.append(rec)
-            bar.set_postfix(loss=f"{rec['train_loss']:.3f}", val_miou=f"{rec.get('val_miou', float('nan')):.3f}")
+            val = next((h["val_miou"] for h in reversed(history) if "val_miou" in h), float("nan"))
+            bar.set_postfix(loss=f"{rec['train_loss']:.3f}", val_miou=f"{val:.3f}")
     return model.eval(), history

@@ -37,6 +37,7 @@ Example:
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import io
 import json
@@ -48,6 +49,7 @@ import numpy as np
 import torch
 from torch import nn
 from torch.nn import functional as F
+from torch.nn.utils.fusion import fuse_conv_bn_eval
 
 from common.files import atomic_write_bytes, atomic_write_json
 from s3g.errors import ModelError
@@ -214,10 +216,43 @@ class SegNet(nn.Module):
         """
         w = block[0].weight
         c = low.shape[1]
-        y = self._up(F.conv2d(low, w[:, :c]), skip) + F.conv2d(skip, w[:, c:])
+        y = self._up(F.conv2d(low, w[:, :c]), skip) + F.conv2d(skip, w[:, c:], block[0].bias)
         return block[1:](y)
 
+    #: True for the inference copy of :meth:`fused` (no BatchNorm layers left; not to be trained or saved).
+    is_fused: bool = False
+
+    def fused(self) -> SegNet:
+        """An inference copy in eval mode: each BatchNorm folded into the convolution before it.
+
+        A BatchNorm with its running statistics is an affine map per channel, so it folds into the
+        preceding convolution's weights and a bias (``torch.nn.utils.fusion.fuse_conv_bn_eval``): the
+        same function to float rounding, one pass over each activation fewer. :func:`load_segnet`
+        returns this; :func:`save_segnet` refuses it (its state dict has no BatchNorm entries).
+        """
+        net = copy.deepcopy(self).eval()
+        for seq in net.modules():
+            if isinstance(seq, nn.Sequential):
+                for i in range(len(seq) - 1):
+                    if isinstance(seq[i], nn.Conv2d) and isinstance(seq[i + 1], nn.BatchNorm2d):
+                        seq[i], seq[i + 1] = fuse_conv_bn_eval(seq[i], seq[i + 1]), nn.Identity()
+        net.is_fused = True
+        return net.to(memory_format=torch.channels_last)
+
     def forward(self, x: torch.Tensor) -> torch.Tensor:
+        h, w = x.shape[-2:]
+        y = self.folded_logits(x)
+        fold = self.config.space_to_depth
+        if fold > 1:
+            y = _depth_to_space(y, fold)[..., :h, :w]
+        return y
+
+    def folded_logits(self, x: torch.Tensor) -> torch.Tensor:
+        """The head's output before the unfold: ``(B, s s 19, ceil(H / s), ceil(W / s))``, ``s`` the fold.
+
+        Channel ``(i s + j) 19 + k`` is logit ``k`` of input pixel ``(s y + i, s x + j)`` (:func:`_space_to_depth`'s
+        order); the input is padded by replication to multiples of ``s``. With fold 1 this is :meth:`forward`.
+        """
         x = (x - self.mean) / self.std
         fold = self.config.space_to_depth
         h, w = x.shape[-2:]
@@ -232,10 +267,7 @@ class SegNet(nn.Module):
         y = self._merge(self.dec1, y, s1)
         y = self._merge(self.dec0, y, s0)
         y = self._merge(self.fuse, y, self.detail(x))
-        y = self.head(y)
-        if fold > 1:
-            y = _depth_to_space(y, fold)[..., :h, :w]
-        return y
+        return self.head(y)
 
 
 def to_input(rgb: np.ndarray, config: SegmenterConfig) -> np.ndarray:
@@ -250,21 +282,33 @@ def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | 
 
     The logits (at the model's input size; with :attr:`SegmenterConfig.flip_average`, the mean of the
     frame's and its mirror image's, in one batch of two) are resized bilinearly to ``out_hw``, when that
-    differs, before the argmax.
+    differs, before the argmax. Fastest with the fused net that :func:`load_segnet` returns
+    (:meth:`SegNet.fused`).
+
+    When the logits need no resize, the mirror image's logits are mirrored back and averaged at the
+    fold's resolution (the block column reversed with the pixel column inside each block, exact when
+    the input's width is a multiple of the fold) and the argmax taken per pixel there; the trainIds,
+    not the logits, are unfolded.
     """
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
         raise ValueError(f"predict_train_ids: expected (H, W, 3) uint8 RGB, got {rgb.dtype} {rgb.shape}")
     out_hw = tuple(rgb.shape[:2]) if out_hw is None else tuple(int(v) for v in out_hw)
-    x = torch.from_numpy(to_input(rgb, model.config))[None]
+    cfg = model.config
+    s, (h, w) = cfg.space_to_depth, (cfg.height, cfg.width)
+    x = torch.from_numpy(to_input(rgb, cfg))[None]
+    flip = cfg.flip_average
     with torch.inference_mode():
-        if model.config.flip_average:
-            y = model(torch.cat([x, x.flip(-1)]))
-            logits = ((y[0] + y[1].flip(-1)) * 0.5).permute(1, 2, 0).contiguous().numpy()
-        else:
-            logits = model(x)[0].permute(1, 2, 0).contiguous().numpy()
-    # cv2's bilinear resize of channels-last logits is torch's (align_corners=False), several times faster,
-    # and the argmax over the contiguous last axis avoids torch's strided channel reduction.
+        y = model.folded_logits(torch.cat([x, x.flip(-1)]) if flip else x)
+        b, _, fh, fw = y.shape
+        z = y.permute(0, 2, 3, 1).reshape(b, fh, fw, s, s, -1)  # (B, y, x, i, j, k): a view of channels-last
+        if out_hw == (h, w) and w % s == 0:
+            z = (z[0] + z[1].flip(1, 3)) * 0.5 if flip else z[0]
+            ids = z.argmax(-1).to(torch.uint8)  # (y, x, i, j)
+            return ids.permute(0, 2, 1, 3).reshape(fh * s, fw * s)[:h, :w].contiguous().numpy()
+        full = z.permute(0, 1, 3, 2, 4, 5).reshape(b, fh * s, fw * s, -1)[:, :h, :w]
+        logits = ((full[0] + full[1].flip(1)) * 0.5 if flip else full[0]).contiguous().numpy()
+    # cv2's bilinear resize of channels-last logits is torch's (align_corners=False), several times faster.
     if logits.shape[:2] != out_hw:
         logits = cv2.resize(logits, (out_hw[1], out_hw[0]), interpolation=cv2.INTER_LINEAR)
     return logits.reshape(*out_hw, -1).argmax(-1).astype(np.uint8)
@@ -278,6 +322,8 @@ def save_segnet(out_dir: str | Path, model: SegNet, extra: dict | None = None) -
         model: the trained net.
         extra: the JSON-ready training record (keys in :data:`EXTRA_KEYS`).
     """
+    if model.is_fused:
+        raise ValueError("save_segnet: a fused inference copy (SegNet.fused) has no BatchNorm; save the trained net")
     unknown = sorted(set(extra or {}) - EXTRA_KEYS)
     if unknown:
         raise ValueError(f"save_segnet: extra: {unknown[0]}: unknown key (expected one of {sorted(EXTRA_KEYS)})")
@@ -299,8 +345,11 @@ def save_segnet(out_dir: str | Path, model: SegNet, extra: dict | None = None) -
     return out
 
 
-def load_segnet(model_dir: str | Path) -> tuple[SegNet, dict]:
+def load_segnet(model_dir: str | Path, *, fused: bool = True) -> tuple[SegNet, dict]:
     """Load a folder written by :func:`save_segnet`: ``(model in eval mode, config dict)``.
+
+    ``fused``: return the inference copy (:meth:`SegNet.fused`); ``False``: the net as trained, with its
+    BatchNorm layers (to train further or save again).
 
     Raises:
         ModelError: missing files, unreadable JSON or weights, unknown fields, a format
@@ -348,4 +397,4 @@ def load_segnet(model_dir: str | Path) -> tuple[SegNet, dict]:
     except (RuntimeError, TypeError, AttributeError) as exc:
         msg = str(exc).replace("\n", " ")[:200]
         raise ModelError(f"{w_path}: weights do not match config {cfg_path} ({msg})") from None
-    return model.eval(), cfg
+    return (model.fused() if fused else model.eval()), cfg

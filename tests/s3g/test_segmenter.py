@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import io
 import json
@@ -468,3 +469,104 @@ def test_lovasz_left_out_pixels_change_the_loss_by_less_than_eps(monkeypatch):
 def test_lovasz_stride_must_be_an_integer_in_range(stride):
     with pytest.raises(ValueError, match="lovasz_stride: expected an integer in 1..8"):
         SegTrainConfig(lovasz_stride=stride)
+
+
+def _net_with_stats(config: SegmenterConfig, seed: int = 0) -> SegNet:
+    """An untrained net whose BatchNorms have non-trivial running statistics and whose argmax varies."""
+    with torch.random.fork_rng():
+        torch.manual_seed(seed)
+        net = SegNet(config)
+        with torch.no_grad():
+            for m in net.modules():
+                if isinstance(m, torch.nn.BatchNorm2d):
+                    m.running_mean.uniform_(-0.2, 0.2)
+                    m.running_var.uniform_(0.5, 2.0)
+                    m.weight.uniform_(0.5, 1.5)
+                    m.bias.uniform_(-0.2, 0.2)
+            net.head.weight.mul_(100.0)
+    return net.eval()
+
+
+@pytest.mark.parametrize("fold", [1, 2])
+def test_fused_net_is_the_same_function_without_batchnorm(tmp_path, fold):
+    net = _net_with_stats(SegmenterConfig(width=24, height=20, space_to_depth=fold))
+    fused = net.fused()
+    assert fused.is_fused and not net.is_fused
+    assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in fused.modules())
+    x = torch.rand(2, 3, 20, 24, generator=torch.Generator().manual_seed(1))
+    with torch.inference_mode():
+        a, b = net(x), fused(x)
+    assert torch.allclose(a, b, rtol=1e-4, atol=1e-4 * float(a.abs().max()))
+    with pytest.raises(ValueError, match="fused inference copy"):
+        save_segnet(tmp_path / "f", fused)
+    d = save_segnet(tmp_path / "m", net)
+    loaded, _ = load_segnet(d)
+    assert loaded.is_fused
+    raw, _ = load_segnet(d, fused=False)
+    assert not raw.is_fused and all(torch.equal(v, net.state_dict()[k]) for k, v in raw.state_dict().items())
+
+
+@pytest.mark.parametrize(("fold", "wh"), [(2, (24, 20)), (2, (25, 21)), (1, (24, 20)), (3, (24, 19))])
+def test_flip_average_at_the_fold_resolution_is_the_full_resolution_mean(fold, wh):
+    """The folded-level mirror (block column and pixel column reversed) gives the full-resolution mean's argmax."""
+    w, h = wh
+    images, labels = _synthetic(4, h, w)
+    cfg = SegmenterConfig(width=w, height=h, space_to_depth=fold, flip_average=True)
+    tc = SegTrainConfig(epochs=3, batch_size=2, lr=2e-2, val_fraction=0.0, patch=1.0)
+    net = train_segnet(images, labels, cfg, tc, seed=0, progress=False)[0].fused()
+    x = torch.from_numpy(to_input(images[0], net.config))[None]
+    with torch.inference_mode():
+        mean = 0.5 * (net(x) + net(x.flip(-1)).flip(-1))
+    ref = mean[0].argmax(0).numpy()
+    pred = predict_train_ids(net, images[0])
+    assert pred.shape == (h, w) and pred.dtype == np.uint8
+    assert (pred == ref).mean() > 0.999  # the sums are the same numbers; only an exact tie could differ
+    net.config = dataclasses.replace(net.config, flip_average=False)
+    assert len(np.unique(pred)) > 2 and (pred != predict_train_ids(net, images[0])).any()  # not a trivial frame
+
+
+def _lovasz_by_sorting_with_autograd(logits, y, stride=1):
+    """An independent Lovasz-softmax: the errors sorted as floats with autograd, every pixel kept."""
+    if stride > 1:
+        logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
+    prob = logits.permute(0, 2, 3, 1).reshape(-1, 19).softmax(-1) @ st._TO_CATEGORY
+    cat = torch.from_numpy(st.to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
+    losses = []
+    for c in sorted(set(cat[cat != st.VOID].tolist())):
+        fg = (cat[cat != st.VOID] == c).float()
+        err, order = torch.sort((fg - prob[cat != st.VOID, c]).abs(), descending=True)
+        fg = fg[order]
+        jac = 1.0 - (fg.sum() - fg.cumsum(0)) / (fg.sum() + (1.0 - fg).cumsum(0))
+        losses.append(err @ torch.cat([jac[:1], jac[1:] - jac[:-1]]))
+    return torch.stack(losses).mean()
+
+
+@pytest.mark.parametrize("stride", [1, 2])
+def test_lovasz_value_and_gradient_match_an_autograd_sort(monkeypatch, stride):
+    monkeypatch.setattr(st, "LOVASZ_EPS", -1.0)  # every pixel sorted, as the reference does
+    g = torch.Generator().manual_seed(stride)
+    logits = (3 * torch.randn(3, 19, 14, 10, generator=g)).contiguous(memory_format=torch.channels_last)
+    y = torch.randint(0, 19, (3, 14, 10), generator=g)
+    y[0, :4] = 255
+    grads = []
+    for fn in (lovasz_categories, _lovasz_by_sorting_with_autograd):
+        x = logits.clone().requires_grad_()
+        v = fn(x, y, stride)
+        v.backward()
+        grads.append((v.item(), x.grad))
+    assert grads[0][0] == pytest.approx(grads[1][0], abs=1e-6)
+    assert torch.allclose(grads[0][1], grads[1][1], atol=1e-7)
+
+
+def test_validation_every_k_epochs_leaves_the_weights_alone():
+    images, labels = _synthetic(4, 20, 16)
+    cfg = SegmenterConfig(width=16, height=20)
+    nets = {}
+    for every in (1, 3):
+        tc = SegTrainConfig(epochs=4, batch_size=2, val_fraction=0.25, val_gap=0, val_every=every, patch=1.0)
+        net, hist = train_segnet(images, labels, cfg, tc, seed=0, progress=False)
+        nets[every] = net
+        assert [h["epoch"] for h in hist if "val_miou" in h] == ([1, 2, 3, 4] if every == 1 else [3, 4])
+    assert all(torch.equal(v, nets[3].state_dict()[k]) for k, v in nets[1].state_dict().items())
+    with pytest.raises(ValueError, match="val_every: expected an integer"):
+        SegTrainConfig(val_every=0)
