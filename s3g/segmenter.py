@@ -308,10 +308,11 @@ def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | 
             return ids.permute(0, 2, 1, 3).reshape(fh * s, fw * s)[:h, :w].contiguous().numpy()
         full = z.permute(0, 1, 3, 2, 4, 5).reshape(b, fh * s, fw * s, -1)[:, :h, :w]
         logits = ((full[0] + full[1].flip(1)) * 0.5 if flip else full[0]).contiguous().numpy()
-    # cv2's bilinear resize of channels-last logits is torch's (align_corners=False), several times faster.
+    # cv2's bilinear resize of channels-last logits is torch's (align_corners=False), several times faster; torch's
+    # argmax over the contiguous last axis runs on the torch threads (numpy's on one).
     if logits.shape[:2] != out_hw:
         logits = cv2.resize(logits, (out_hw[1], out_hw[0]), interpolation=cv2.INTER_LINEAR)
-    return logits.reshape(*out_hw, -1).argmax(-1).astype(np.uint8)
+    return torch.from_numpy(logits.reshape(*out_hw, -1)).argmax(-1).to(torch.uint8).numpy()
 
 
 def save_segnet(out_dir: str | Path, model: SegNet, extra: dict | None = None) -> Path:

@@ -99,6 +99,12 @@ def add_parser(subparsers) -> None:
         action="store_false",
         help="predict from the frame alone, not the mean with its mirror image (half the inference cost)",
     )
+    t.add_argument(
+        "--val-every",
+        type=int,
+        default=_TC.val_every,
+        help="score the held-out block every N epochs and after the last (the weights do not depend on it)",
+    )
     t.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
     t.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
     t.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
@@ -177,6 +183,8 @@ def run_train(args: argparse.Namespace) -> int:
         raise ValueError(f"--space-to-depth: expected 1..4, got {args.space_to_depth}")
     if not 0 <= args.lovasz <= 100:
         raise ValueError(f"--lovasz: expected a number in [0, 100], got {args.lovasz}")
+    if not 1 <= args.val_every <= 1000:
+        raise ValueError(f"--val-every: expected 1..1000, got {args.val_every}")
     mc = SegmenterConfig(
         width=args.size[0], height=args.size[1], space_to_depth=args.space_to_depth, flip_average=args.flip_average
     )
@@ -192,6 +200,7 @@ def run_train(args: argparse.Namespace) -> int:
         jitter_fraction=args.jitter_fraction,
         lovasz=args.lovasz,
         lovasz_stride=DEFAULT_LOVASZ_STRIDE,
+        val_every=args.val_every,
     )
     images, labels = load_training_frames(
         args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress

@@ -142,6 +142,7 @@ def test_corrupt_model_and_bad_train_args(trained, tmp_path, capsys):
         ("--space-to-depth", "0"),
         ("--space-to-depth", "5"),
         ("--lovasz", "-1"),
+        ("--val-every", "0"),
     ):
         assert main(argv[:-2] + [flag, value]) == 2
         err = capsys.readouterr().err
