@@ -20,14 +20,14 @@ untouched; batches are shuffled by the same numpy Generator. On CPU with determi
 seed and thread count give identical weights.
 
 Loss: cross-entropy over the 19 trainIds, void (255) ignored, class-weighted by default
-(``class_weights``, see :func:`class_weights`: ``"inverse-sqrt-freq"`` gives class
+(``class_weights``, see :func:`s3g.segment_loss.class_weights`: ``"inverse-sqrt-freq"`` gives class
 ``c`` of pixel share ``f_c`` among the training frames' non-void pixels the weight
 ``f_c ** -0.5 / sum_k sqrt(f_k)``, clipped to ``weight_clip``, so the pixel-weighted
 mean weight is 1 before clipping; absent classes weigh 1); with ``hard_fraction`` < 1,
 plus the same loss averaged over the hardest ``hard_fraction`` of the pixels (hard-pixel
 mining: thin classes and boundaries, which the easy sky and road pixels would otherwise
 drown); with ``lovasz`` > 0, plus that weight times the Lovasz-softmax loss over the 7
-S2G categories (:func:`lovasz_categories`, on one pixel of each ``lovasz_stride`` square: a
+S2G categories (:func:`s3g.segment_loss.lovasz_categories`, on one pixel of each ``lovasz_stride`` square: a
 surrogate of one minus the batch's 7-category IoU, the metric the segmenter is scored on; it
 lifts the thin classes, which the per-pixel loss trades for the large ones). Adam, one-cycle learning-rate
 schedule; the weights of the last epoch are kept (the record holds every epoch's loss
@@ -42,18 +42,17 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 import torch
-from torch.nn import functional as F
 
 from common.progress import progress_bar
 from common.seeds import factor_rng
 from s3g.datasets import load_session
 from s3g.errors import DatasetError
 from s3g.label_io import read_label_png
-from s3g.labels import NUM_CATEGORIES, TRAIN_ID_TO_CATEGORY, VOID, to_categories
+from s3g.labels import VOID
 from s3g.segment_eval import confusion, iou_scores, read_rgb
+from s3g.segment_loss import CLASS_WEIGHTS, class_weights, lovasz_categories
+from s3g.segment_loss import pixel_loss as _loss
 from s3g.segmenter import SegmenterConfig, SegNet, predict_train_ids
-
-CLASS_WEIGHTS = ("none", "inverse-sqrt-freq")
 
 __all__ = [
     "CLASS_WEIGHTS",
@@ -116,34 +115,6 @@ class SegTrainConfig:
             raise ValueError(
                 f"SegTrainConfig: class_weights must be one of {CLASS_WEIGHTS} and weight_clip >= 1; got {self}"
             )
-
-
-def class_weights(labels: np.ndarray, mode: str = "inverse-sqrt-freq", clip: float = 30.0) -> np.ndarray | None:
-    """Per-trainId loss weights ``(19,)`` float32 from the labels' pixel frequencies; ``None`` for ``"none"``.
-
-    ``"inverse-sqrt-freq"``: with ``f_c`` the share of class ``c`` among non-void pixels,
-    ``w_c = f_c ** -0.5 / sum_k sqrt(f_k)`` (so ``sum_c f_c w_c = 1``), then clipped to
-    ``[0, clip]``; classes with no pixels get 1.
-
-    Example:
-        >>> [round(float(v), 4) for v in class_weights(np.array([0] * 9 + [1] + [255] * 5, dtype=np.uint8))[:3]]
-        [0.8333, 2.5, 1.0]
-
-    Raises:
-        ValueError: an unknown mode, or labels with no non-void pixel.
-    """
-    if mode not in CLASS_WEIGHTS:
-        raise ValueError(f"class_weights: mode must be one of {CLASS_WEIGHTS}, got {mode!r}")
-    if mode == "none":
-        return None
-    counts = np.bincount(np.asarray(labels, dtype=np.uint8).ravel(), minlength=256)[:19].astype(np.float64)
-    if counts.sum() == 0:
-        raise ValueError("class_weights: labels have no non-void pixel")
-    f = counts / counts.sum()
-    w = np.ones(19)
-    seen = f > 0
-    w[seen] = f[seen] ** -0.5 / np.sqrt(f[seen]).sum()
-    return np.clip(w, 0.0, clip).astype(np.float32)
 
 
 def load_training_frames(
@@ -269,84 +240,6 @@ def _val_scores(model: SegNet, images: np.ndarray, labels: np.ndarray) -> dict:
         conf += confusion(predict_train_ids(model, img, lab.shape), lab)
     s = iou_scores(conf)
     return {"val_miou": s["miou"], "val_category_miou": s["category_miou"], "val_pixel_acc": s["pixel_acc"]}
-
-
-def _loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, hard_fraction: float) -> torch.Tensor:
-    """Class-weighted cross-entropy, void ignored, plus (``hard_fraction`` < 1) its mean over the hardest pixels.
-
-    The hardest pixels are the ``hard_fraction`` of the scored pixels with the largest weighted
-    loss; both means are weighted as ``F.cross_entropy``'s (divided by the sum of the pixels'
-    class weights). The plain mean over every pixel keeps the class prior in place, so that
-    the hard term (thin classes, boundaries) cannot buy recall with false positives.
-    """
-    # (B, C, H, W) logits as (B H W, C) rows: a view of the channels-last logits (no copy) and a log-softmax over
-    # contiguous rows. The 4-d loss made three NCHW copies of the logits a step (a step of the earlier, narrower
-    # net 51 -> 42 ms on 1 thread; on 2 threads the gain was within the machine's noise).
-    logits = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1])
-    y = y.reshape(-1)
-    full = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
-    if hard_fraction >= 1.0:
-        return full
-    per = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID, reduction="none")
-    keep = y != VOID
-    per, cls = per[keep], y[keep]
-    k = max(1, int(round(hard_fraction * per.numel())))
-    values, idx = torch.topk(per, k, sorted=False)
-    return full + values.sum() / (k if weight is None else weight[cls[idx]].sum())
-
-
-#: Pixels whose category error is at most this are left out of the Lovasz sort (the loss changes by less).
-LOVASZ_EPS = 1e-3
-#: (19, 7) 0/1 matrix: trainId -> S2G category, for the category probabilities of the Lovasz term.
-_TO_CATEGORY = torch.zeros(19, NUM_CATEGORIES)
-for _t, _c in TRAIN_ID_TO_CATEGORY.items():
-    _TO_CATEGORY[_t, _c] = 1.0
-_INT32_MAX = torch.iinfo(torch.int32).max
-
-
-def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1) -> torch.Tensor:
-    """The Lovasz-softmax loss (Berman et al., 2018) over the 7 S2G categories, void ignored.
-
-    The softmax over the 19 trainIds is summed into category probabilities ``p_c``; for each
-    category present in the batch the pixels' errors ``|[y = c] - p_c|`` are sorted in decreasing
-    order and dotted with the discrete gradient of the Jaccard loss along that order (the
-    Lovasz extension of ``1 - IoU``), and the mean is over the categories present. It is a
-    convex surrogate of one minus the batch's 7-category mIoU, the metric the segmenter is scored on.
-
-    The order is piecewise constant in the errors, so the loss is ``sum(err * g)`` with ``g`` the
-    Jaccard increments put back at the pixels' places, computed without gradient: the same value
-    and (sub)gradient as sorting the errors with autograd, and the backward pass is elementwise. The
-    sort is of the errors' float32 bit patterns as int32 keys (for non-negative floats the integer
-    order is the float order), which torch sorts by radix, ten times faster than a float sort; only
-    the prefix of errors over :data:`LOVASZ_EPS` is used.
-    """
-    if stride > 1:  # one pixel of each stride x stride block: 1 / stride^2 of the pixels to sort
-        logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
-    prob = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1]).softmax(-1) @ _TO_CATEGORY
-    cat = torch.from_numpy(to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
-    scored = cat != VOID
-    counts = torch.bincount(cat[scored], minlength=NUM_CATEGORIES)
-    present = torch.nonzero(counts).flatten().tolist()
-    if not present:
-        return logits.sum() * 0.0
-    fg = (cat[:, None] == torch.tensor(present)).float()  # (N, present categories)
-    err = torch.where(scored[:, None], (fg - prob[:, present]).abs(), 0.0)  # void pixels: no error, never sorted
-    g = torch.zeros_like(err)
-    with torch.no_grad():
-        for j, c in enumerate(present):
-            e = err[:, j].contiguous()
-            k = int((e > LOVASZ_EPS).sum())
-            # Ascending keys INT32_MAX - bits: decreasing error. Pixels at or under LOVASZ_EPS come last in the
-            # full order, so the prefix counts of the first k are the full sort's, and what the rest would add is
-            # under LOVASZ_EPS (their errors times Jaccard increments that sum to at most 1).
-            order = torch.sort(_INT32_MAX - e.view(torch.int32)).indices[:k]
-            f = fg[order, j]
-            total = float(counts[c])
-            inter = total - f.cumsum(0)
-            union = total + (1.0 - f).cumsum(0)
-            jac = 1.0 - inter / union
-            g[order, j] = torch.cat([jac[:1], jac[1:] - jac[:-1]])
-    return (err * g).sum(0).mean()
 
 
 def train_segnet(

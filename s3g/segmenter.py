@@ -19,11 +19,7 @@ no resize is needed and a pole 1 px wide is representable. With
 mirror image's. Training lives in :mod:`s3g.segment_train`; speed and held-out accuracy are
 measured by ``benchmarks/bench_segment.py``.
 
-A model folder holds ``model.pt`` (``torch.save`` of the state dict, loaded with
-``weights_only=True``, strict keys, NaN refused) and ``config.json`` (architecture,
-SHA-256 of ``model.pt``, versions, and the training record). Both are written
-atomically; :func:`load_segnet` refuses a corrupt or foreign folder, or one of an
-older format (:data:`SEGMENTER_FORMAT`), with one :class:`~s3g.errors.ModelError` line.
+Model folders (save, load) are :mod:`s3g.segmenter_files`.
 
 Example:
     >>> import numpy as np, torch
@@ -38,11 +34,7 @@ Example:
 from __future__ import annotations
 
 import copy
-import hashlib
-import io
-import json
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import cv2
 import numpy as np
@@ -51,31 +43,17 @@ from torch import nn
 from torch.nn import functional as F
 from torch.nn.utils.fusion import fuse_conv_bn_eval
 
-from common.files import atomic_write_bytes, atomic_write_json
-from s3g.errors import ModelError
-from s3g.file_checks import loads_finite, reject_non_finite, reject_unknown
-
 __all__ = [
     "SegmenterConfig",
     "SegNet",
     "NUM_TRAIN_IDS",
-    "SEGMENTER_FORMAT",
     "to_input",
     "predict_train_ids",
-    "save_segnet",
-    "load_segnet",
 ]
 
 NUM_TRAIN_IDS = 19
-#: Format of a model folder: 2 added the full-resolution detail branch; 3 aligned the decoder's upsampling with
-#: the strided convolutions' grid (:meth:`SegNet._up`). Older folders are refused.
-SEGMENTER_FORMAT = 3
-WEIGHTS_NAME, CONFIG_NAME = "model.pt", "config.json"
 #: ImageNet statistics: a conventional normalisation, no pretrained weights behind it.
 _MEAN, _STD = (0.485, 0.456, 0.406), (0.229, 0.224, 0.225)
-_CONFIG_KEYS = frozenset({"format", "method", "model", "weights_file", "weights_sha256", "versions"})
-#: Keys of the training record that :func:`save_segnet` accepts beside the config.
-EXTRA_KEYS = frozenset({"seed", "train", "hyperparameters", "history", "result"})
 _MAX_SIDE, _MAX_CHANNELS = 4096, 512
 
 
@@ -227,8 +205,8 @@ class SegNet(nn.Module):
 
         A BatchNorm with its running statistics is an affine map per channel, so it folds into the
         preceding convolution's weights and a bias (``torch.nn.utils.fusion.fuse_conv_bn_eval``): the
-        same function to float rounding, one pass over each activation fewer. :func:`load_segnet`
-        returns this; :func:`save_segnet` refuses it (its state dict has no BatchNorm entries).
+        same function to float rounding, one pass over each activation fewer. :func:`~s3g.segmenter_files.load_segnet`
+        returns this; :func:`~s3g.segmenter_files.save_segnet` refuses it (its state dict has no BatchNorm entries).
         """
         net = copy.deepcopy(self).eval()
         for seq in net.modules():
@@ -282,7 +260,7 @@ def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | 
 
     The logits (at the model's input size; with :attr:`SegmenterConfig.flip_average`, the mean of the
     frame's and its mirror image's, in one batch of two) are resized bilinearly to ``out_hw``, when that
-    differs, before the argmax. Fastest with the fused net that :func:`load_segnet` returns
+    differs, before the argmax. Fastest with the fused net that :func:`~s3g.segmenter_files.load_segnet` returns
     (:meth:`SegNet.fused`).
 
     When the logits need no resize, the mirror image's logits are mirrored back and averaged at the
@@ -313,89 +291,3 @@ def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | 
     if logits.shape[:2] != out_hw:
         logits = cv2.resize(logits, (out_hw[1], out_hw[0]), interpolation=cv2.INTER_LINEAR)
     return torch.from_numpy(logits.reshape(*out_hw, -1)).argmax(-1).to(torch.uint8).numpy()
-
-
-def save_segnet(out_dir: str | Path, model: SegNet, extra: dict | None = None) -> Path:
-    """Write a model folder (``model.pt`` + ``config.json``) into ``out_dir``, atomically; returns it.
-
-    Args:
-        out_dir: the folder (created).
-        model: the trained net.
-        extra: the JSON-ready training record (keys in :data:`EXTRA_KEYS`).
-    """
-    if model.is_fused:
-        raise ValueError("save_segnet: a fused inference copy (SegNet.fused) has no BatchNorm; save the trained net")
-    unknown = sorted(set(extra or {}) - EXTRA_KEYS)
-    if unknown:
-        raise ValueError(f"save_segnet: extra: {unknown[0]}: unknown key (expected one of {sorted(EXTRA_KEYS)})")
-    buf = io.BytesIO()
-    torch.save(model.state_dict(), buf)
-    data = buf.getvalue()
-    cfg = {
-        "format": SEGMENTER_FORMAT,
-        "method": "segnet",
-        "model": model.config.to_dict(),
-        "weights_file": WEIGHTS_NAME,
-        "weights_sha256": hashlib.sha256(data).hexdigest(),
-        "versions": {"torch": torch.__version__, "numpy": np.__version__},
-        **(extra or {}),
-    }
-    out = Path(out_dir)
-    atomic_write_bytes(out / WEIGHTS_NAME, data)
-    atomic_write_json(out / CONFIG_NAME, cfg)
-    return out
-
-
-def load_segnet(model_dir: str | Path, *, fused: bool = True) -> tuple[SegNet, dict]:
-    """Load a folder written by :func:`save_segnet`: ``(model in eval mode, config dict)``.
-
-    ``fused``: return the inference copy (:meth:`SegNet.fused`); ``False``: the net as trained, with its
-    BatchNorm layers (to train further or save again).
-
-    Raises:
-        ModelError: missing files, unreadable JSON or weights, unknown fields, a format
-            or checksum mismatch, NaN weights, or weights that do not fit the config.
-    """
-    d = Path(model_dir)
-    cfg_path = d / CONFIG_NAME
-    if not cfg_path.is_file():
-        raise ModelError(f"{cfg_path}: segmenter model file not found")
-    try:
-        cfg = loads_finite(cfg_path.read_text())
-        if not isinstance(cfg, dict) or not isinstance(cfg.get("model"), dict):
-            raise TypeError("expected an object with a 'model' object")
-    except (json.JSONDecodeError, UnicodeDecodeError, TypeError, ValueError) as exc:
-        raise ModelError(f"{cfg_path}: invalid segmenter config ({type(exc).__name__}: {exc})") from None
-    reject_unknown(cfg, _CONFIG_KEYS | EXTRA_KEYS, cfg_path)
-    reject_unknown(cfg["model"], SegmenterConfig.__dataclass_fields__, cfg_path, "model.")
-    if cfg.get("format") != SEGMENTER_FORMAT or cfg.get("method") != "segnet":
-        raise ModelError(
-            f"{cfg_path}: format {cfg.get('format')!r} method {cfg.get('method')!r}; "
-            f"expected {SEGMENTER_FORMAT}, segnet (an older segmenter format, train it again; "
-            "or a place-classifier model?)"
-        )
-    try:
-        mc = SegmenterConfig(**cfg["model"])
-    except (TypeError, ValueError) as exc:
-        raise ModelError(f"{cfg_path}: invalid segmenter config ({type(exc).__name__}: {exc})") from None
-    w_path = d / WEIGHTS_NAME
-    if not w_path.is_file():
-        raise ModelError(f"{w_path}: segmenter model file not found")
-    data = w_path.read_bytes()
-    if hashlib.sha256(data).hexdigest() != cfg.get("weights_sha256"):
-        raise ModelError(f"{w_path}: checksum does not match {cfg_path} (corrupt or from another model)")
-    try:
-        state = torch.load(io.BytesIO(data), weights_only=True)
-    except Exception as exc:  # torch raises many types for corrupt pickles/zips
-        raise ModelError(f"{w_path}: unreadable weights ({type(exc).__name__}: {str(exc)[:120]})") from None
-    if not isinstance(state, dict):
-        raise ModelError(f"{w_path}: expected a state dict, got {type(state).__name__}")
-    reject_non_finite(state, w_path, what="; the model is corrupt, train it again")
-    with torch.random.fork_rng():  # the init is overwritten; keep the caller's RNG untouched
-        model = SegNet(mc)
-    try:
-        model.load_state_dict(state, strict=True)
-    except (RuntimeError, TypeError, AttributeError) as exc:
-        msg = str(exc).replace("\n", " ")[:200]
-        raise ModelError(f"{w_path}: weights do not match config {cfg_path} ({msg})") from None
-    return (model.fused() if fused else model.eval()), cfg

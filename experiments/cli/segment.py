@@ -25,7 +25,8 @@ from common.files import atomic_write_json, atomic_write_text
 from experiments.cli.render import parse_size
 from s3g.segment_eval import apply_session, evaluate_session, iou_scores
 from s3g.segment_train import CLASS_WEIGHTS, SegTrainConfig, load_training_frames, split_frames, train_segnet
-from s3g.segmenter import SegmenterConfig, load_segnet, save_segnet
+from s3g.segmenter import SegmenterConfig
+from s3g.segmenter_files import load_segnet, save_segnet
 
 __all__ = ["add_parser", "run_train", "run_apply", "run_eval"]
 

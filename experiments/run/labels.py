@@ -130,8 +130,10 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
     Returns:
         the model folder (``model.pt`` + ``config.json``, as ``s3g segment train`` writes).
     """
+    import s3g.segment_loss
     import s3g.segment_train
     import s3g.segmenter
+    import s3g.segmenter_files
     from common.source_hash import source_digest
 
     mc, tc = segmenter_configs(cfg)
@@ -144,7 +146,7 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
             "frames": cfg.segment_frames,
             "session": folder,
             "files": _files_digest(*_folders(src, folder)),
-            "code": source_digest(s3g.segmenter, s3g.segment_train),
+            "code": source_digest(s3g.segmenter, s3g.segmenter_files, s3g.segment_train, s3g.segment_loss),
             "threads": SEGMENTER_THREADS,
         },
         sort_keys=True,
@@ -156,7 +158,7 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
     def build(out: Path) -> None:
         from common.seeds import derive_seed
         from s3g.segment_train import load_training_frames, train_segnet
-        from s3g.segmenter import save_segnet
+        from s3g.segmenter_files import save_segnet
 
         seed = derive_seed(cfg.seed, "segmenter", bits=32)
         images, labels = load_training_frames(src.root, folder, mc, labels_root=src.labels_root, progress=pipe.progress)
@@ -215,7 +217,8 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
     if ls.kind == "gt":
         return src, record
     if ls.kind == "learned":
-        from s3g.segmenter import load_segnet, predict_train_ids
+        from s3g.segmenter import predict_train_ids
+        from s3g.segmenter_files import load_segnet
 
         model_dir = train_segmenter(cfg, pipe, src)
         model, _ = load_segnet(model_dir)

@@ -14,7 +14,8 @@ from experiments.cli import main
 from s3g.datasets import load_session
 from s3g.label_io import read_label_png
 from s3g.segment_eval import confusion, iou_scores, read_rgb
-from s3g.segmenter import load_segnet, predict_train_ids
+from s3g.segmenter import predict_train_ids
+from s3g.segmenter_files import load_segnet
 
 torch.set_num_threads(1)
 

@@ -11,29 +11,22 @@ import numpy as np
 import pytest
 import torch
 
-import s3g.segment_train as st
+import s3g.segment_loss as sl
 from common.trainids import CITYSCAPES_PALETTE
 from s3g.errors import ModelError
 from s3g.segment_eval import category_confusion, confusion, iou_scores
-from s3g.segment_train import (
-    SegTrainConfig,
-    _loss,
-    augment,
-    class_weights,
-    lovasz_categories,
-    split_frames,
-    train_segnet,
-)
+from s3g.segment_loss import class_weights, lovasz_categories
+from s3g.segment_loss import pixel_loss as _loss
+from s3g.segment_train import SegTrainConfig, augment, split_frames, train_segnet
 from s3g.segmenter import (
     SegmenterConfig,
     SegNet,
     _depth_to_space,
     _space_to_depth,
-    load_segnet,
     predict_train_ids,
-    save_segnet,
     to_input,
 )
+from s3g.segmenter_files import load_segnet, save_segnet
 
 torch.set_num_threads(1)
 
@@ -459,8 +452,8 @@ def test_lovasz_left_out_pixels_change_the_loss_by_less_than_eps(monkeypatch):
     kept = lovasz_categories(logits, y)
     kept.backward()
     assert logits.grad.abs().sum() > 0
-    eps = st.LOVASZ_EPS
-    monkeypatch.setattr(st, "LOVASZ_EPS", -1.0)  # every pixel sorted
+    eps = sl.LOVASZ_EPS
+    monkeypatch.setattr(sl, "LOVASZ_EPS", -1.0)  # every pixel sorted
     full = lovasz_categories(logits, y)
     assert 0 <= (full - kept).item() < eps
 
@@ -529,12 +522,12 @@ def _lovasz_by_sorting_with_autograd(logits, y, stride=1):
     """An independent Lovasz-softmax: the errors sorted as floats with autograd, every pixel kept."""
     if stride > 1:
         logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
-    prob = logits.permute(0, 2, 3, 1).reshape(-1, 19).softmax(-1) @ st._TO_CATEGORY
-    cat = torch.from_numpy(st.to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
+    prob = logits.permute(0, 2, 3, 1).reshape(-1, 19).softmax(-1) @ sl._TO_CATEGORY
+    cat = torch.from_numpy(sl.to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
     losses = []
-    for c in sorted(set(cat[cat != st.VOID].tolist())):
-        fg = (cat[cat != st.VOID] == c).float()
-        err, order = torch.sort((fg - prob[cat != st.VOID, c]).abs(), descending=True)
+    for c in sorted(set(cat[cat != sl.VOID].tolist())):
+        fg = (cat[cat != sl.VOID] == c).float()
+        err, order = torch.sort((fg - prob[cat != sl.VOID, c]).abs(), descending=True)
         fg = fg[order]
         jac = 1.0 - (fg.sum() - fg.cumsum(0)) / (fg.sum() + (1.0 - fg).cumsum(0))
         losses.append(err @ torch.cat([jac[:1], jac[1:] - jac[:-1]]))
@@ -543,7 +536,7 @@ def _lovasz_by_sorting_with_autograd(logits, y, stride=1):
 
 @pytest.mark.parametrize("stride", [1, 2])
 def test_lovasz_value_and_gradient_match_an_autograd_sort(monkeypatch, stride):
-    monkeypatch.setattr(st, "LOVASZ_EPS", -1.0)  # every pixel sorted, as the reference does
+    monkeypatch.setattr(sl, "LOVASZ_EPS", -1.0)  # every pixel sorted, as the reference does
     g = torch.Generator().manual_seed(stride)
     logits = (3 * torch.randn(3, 19, 14, 10, generator=g)).contiguous(memory_format=torch.channels_last)
     y = torch.randint(0, 19, (3, 14, 10), generator=g)
