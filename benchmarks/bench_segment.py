@@ -2,7 +2,7 @@
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
-[--lovasz-stride K] [--train-threads T]``
+[--lovasz-stride K] [--train-threads T] [--lovasz-speed]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -59,6 +59,7 @@ from experiments.run.config import ExperimentConfig
 from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs, training_frames
 from s3g.label_io import read_label_png
 from s3g.segment_eval import confusion, evaluate_session, iou_scores
+from s3g.segment_loss import lovasz_categories, lovasz_float_sort
 from s3g.segment_train import load_training_frames, split_frames, train_segnet
 from s3g.segmenter import SegmenterConfig, SegNet, predict_train_ids
 
@@ -78,6 +79,33 @@ def bench_inference(model: SegNet, threads: int, frames: int = 40) -> float:
         for _ in range(frames):
             predict_train_ids(model, rgb, _FRAME_HW)
         return frames / (time.perf_counter() - t)
+    finally:
+        torch.set_num_threads(before)
+
+
+def bench_lovasz(threads: int, stride: int = 2, reps: int = 12) -> tuple[float, float]:
+    """ms per forward + backward of :func:`lovasz_categories` and of its float-sort form, interleaved.
+
+    On one training batch's logits (8 patches of 202 x 154, the best recipe's), random (every error over
+    the eps, the most a sort can take); the medians of ``reps`` interleaved blocks of 3 calls each.
+    """
+    before = torch.get_num_threads()
+    torch.set_num_threads(threads)
+    try:
+        g = torch.Generator().manual_seed(0)
+        shape = (8, 19, _FRAME_HW[0] // 2, _FRAME_HW[1] // 2)
+        logits = (3 * torch.randn(shape, generator=g)).contiguous(memory_format=torch.channels_last)
+        y = torch.randint(0, 19, (shape[0], *shape[2:]), generator=g)
+        times: dict = {lovasz_categories: [], lovasz_float_sort: []}
+        for _ in range(reps):
+            for fn, ts in times.items():
+                x = logits.clone().requires_grad_()
+                fn(x, y, stride).backward()
+                t = time.perf_counter()
+                for _ in range(3):
+                    fn(x, y, stride).backward()
+                ts.append((time.perf_counter() - t) / 3 * 1000)
+        return float(np.median(times[lovasz_categories])), float(np.median(times[lovasz_float_sort]))
     finally:
         torch.set_num_threads(before)
 
@@ -219,6 +247,9 @@ def main() -> None:
     ap.add_argument("--session", default="EX", help="training session")
     ap.add_argument("--step", type=float, default=4.0, help="frame spacing of the render made without --data, m")
     ap.add_argument("--speed-only", action="store_true", help="inference frames/s of an untrained net only")
+    ap.add_argument(
+        "--lovasz-speed", action="store_true", help="only the Lovasz term's ms per batch against the float-sort form"
+    )
     ap.add_argument("--recipe", choices=("demo", "best"), default="demo", help="segmenter settings (see above)")
     ap.add_argument("--full-size", action="store_true", help="demo recipe: model input at the label size, not half")
     ap.add_argument("--epochs", type=int, default=None, help="training epochs (default: the demo's)")
@@ -233,6 +264,16 @@ def main() -> None:
     )
     args = ap.parse_args()
     result: dict[str, float] = {}
+    if args.lovasz_speed:
+        ours, ref = bench_lovasz(SEGMENTER_THREADS)
+        print(
+            f"Lovasz term, forward + backward, 8 x 202x154 logits, stride 2, {SEGMENTER_THREADS} threads: "
+            f"{ours:.1f} ms (radix sort of the bits, gradient without the sort) vs {ref:.1f} ms (float sort, "
+            f"autograd through it): {ref / ours:.2f} times"
+        )
+        print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+        print(f"RESULT lovasz_ms={ours:.2f} lovasz_float_sort_ms={ref:.2f} lovasz_speedup={ref / ours:.3f}")
+        return
     if args.speed_only:
         with torch.random.fork_rng():
             torch.manual_seed(0)

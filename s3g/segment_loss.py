@@ -12,7 +12,7 @@ from torch.nn import functional as F
 
 from s3g.labels import NUM_CATEGORIES, TRAIN_ID_TO_CATEGORY, VOID, to_categories
 
-__all__ = ["CLASS_WEIGHTS", "LOVASZ_EPS", "class_weights", "lovasz_categories", "pixel_loss"]
+__all__ = ["CLASS_WEIGHTS", "LOVASZ_EPS", "class_weights", "lovasz_categories", "lovasz_float_sort", "pixel_loss"]
 
 CLASS_WEIGHTS = ("none", "inverse-sqrt-freq")
 
@@ -123,3 +123,23 @@ def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1) ->
             jac = 1.0 - inter / union
             g[order, j] = torch.cat([jac[:1], jac[1:] - jac[:-1]])
     return (err * g).sum(0).mean()
+
+
+def lovasz_float_sort(logits: torch.Tensor, y: torch.Tensor, stride: int) -> torch.Tensor:
+    """:func:`lovasz_categories` in its textbook form: every pixel's error sorted as floats, autograd through the sort.
+
+    The reference that the tests check :func:`lovasz_categories` against (the same value and gradient with
+    ``LOVASZ_EPS`` below 0) and that ``bench_segment.py --lovasz-speed`` times it against.
+    """
+    logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
+    prob = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1]).softmax(-1) @ _TO_CATEGORY
+    cat = torch.from_numpy(to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
+    scored = cat != VOID
+    losses = []
+    for c in torch.unique(cat[scored]).tolist():
+        fg = (cat[scored] == c).float()
+        err, order = torch.sort((fg - prob[scored, c]).abs(), descending=True)
+        fg = fg[order]
+        jac = 1.0 - (fg.sum() - fg.cumsum(0)) / (fg.sum() + (1.0 - fg).cumsum(0))
+        losses.append(err @ torch.cat([jac[:1], jac[1:] - jac[:-1]]))
+    return torch.stack(losses).mean()

@@ -518,22 +518,6 @@ def test_flip_average_at_the_fold_resolution_is_the_full_resolution_mean(fold, w
     assert len(np.unique(pred)) > 2 and (pred != predict_train_ids(net, images[0])).any()  # not a trivial frame
 
 
-def _lovasz_by_sorting_with_autograd(logits, y, stride=1):
-    """An independent Lovasz-softmax: the errors sorted as floats with autograd, every pixel kept."""
-    if stride > 1:
-        logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
-    prob = logits.permute(0, 2, 3, 1).reshape(-1, 19).softmax(-1) @ sl._TO_CATEGORY
-    cat = torch.from_numpy(sl.to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
-    losses = []
-    for c in sorted(set(cat[cat != sl.VOID].tolist())):
-        fg = (cat[cat != sl.VOID] == c).float()
-        err, order = torch.sort((fg - prob[cat != sl.VOID, c]).abs(), descending=True)
-        fg = fg[order]
-        jac = 1.0 - (fg.sum() - fg.cumsum(0)) / (fg.sum() + (1.0 - fg).cumsum(0))
-        losses.append(err @ torch.cat([jac[:1], jac[1:] - jac[:-1]]))
-    return torch.stack(losses).mean()
-
-
 @pytest.mark.parametrize("stride", [1, 2])
 def test_lovasz_value_and_gradient_match_an_autograd_sort(monkeypatch, stride):
     monkeypatch.setattr(sl, "LOVASZ_EPS", -1.0)  # every pixel sorted, as the reference does
@@ -542,7 +526,7 @@ def test_lovasz_value_and_gradient_match_an_autograd_sort(monkeypatch, stride):
     y = torch.randint(0, 19, (3, 14, 10), generator=g)
     y[0, :4] = 255
     grads = []
-    for fn in (lovasz_categories, _lovasz_by_sorting_with_autograd):
+    for fn in (lovasz_categories, sl.lovasz_float_sort):
         x = logits.clone().requires_grad_()
         v = fn(x, y, stride)
         v.backward()
