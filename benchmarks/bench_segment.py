@@ -32,7 +32,9 @@ Without ``--data`` the script runs those two commands itself into a temporary fo
 one command reproduces the figures. Inference is the whole per-frame path of
 ``s3g segment apply``: a 308x404 (WxH) RGB frame resized to the model's input size, the
 forward pass of the fused net (BatchNorm folded into the convolutions, as ``load_segnet`` gives it),
-logits at 308x404, argmax. The last line is machine-readable::
+logits at 308x404, argmax; one frame at a time and in batches of 2, 4 and 8, interleaved (``s3g segment
+apply/eval`` and the demo's labelling run :data:`s3g.segment_eval.PREDICT_BATCH` images per pass). The last
+line is machine-readable::
 
     RESULT heldout_ex_miou7=<f> heldout_ex_miou19=<f> train_s=<f> train_cpu_s=<f> infer_fps_2threads=<f> ...
 
@@ -58,27 +60,35 @@ from experiments.cli.segment import DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE
 from experiments.run.config import ExperimentConfig
 from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs, training_frames
 from s3g.label_io import read_label_png
-from s3g.segment_eval import confusion, evaluate_session, iou_scores
+from s3g.segment_eval import PREDICT_BATCH, confusion, evaluate_session, iou_scores
 from s3g.segment_loss import lovasz_categories, lovasz_float_sort
 from s3g.segment_train import load_training_frames, split_frames, train_segnet
-from s3g.segmenter import SegmenterConfig, SegNet, predict_train_ids
+from s3g.segmenter import SegmenterConfig, SegNet, predict_batch, predict_train_ids
 
 SESSIONS = ("EX", "WI", "SP", "SU", "AU")
 _FRAME_HW = (404, 308)
 
 
-def bench_inference(model: SegNet, threads: int, frames: int = 40) -> float:
-    """Frames/s of :func:`predict_train_ids` on a 308x404 frame with ``threads`` torch threads."""
+def bench_inference(model: SegNet, threads: int, batches=(1,), frames: int = 40, blocks: int = 4) -> dict[int, float]:
+    """Frames/s of :func:`predict_batch` on 308x404 frames with ``threads`` torch threads, per batch size.
+
+    Batch 1 is :func:`predict_train_ids` (``frames`` frames); each batch size runs ``frames`` frames per
+    block, the sizes interleaved over ``blocks`` blocks, and the median block is given.
+    """
     before = torch.get_num_threads()
     torch.set_num_threads(threads)
     try:
         rgb = np.random.default_rng(0).integers(0, 256, (*_FRAME_HW, 3), dtype=np.uint8)
-        for _ in range(3):
-            predict_train_ids(model, rgb, _FRAME_HW)
-        t = time.perf_counter()
-        for _ in range(frames):
-            predict_train_ids(model, rgb, _FRAME_HW)
-        return frames / (time.perf_counter() - t)
+        for b in batches:
+            predict_batch(model, [rgb] * b, _FRAME_HW)
+        fps: dict[int, list[float]] = {b: [] for b in batches}
+        for _ in range(blocks):
+            for b in batches:
+                t = time.perf_counter()
+                for _ in range(max(1, frames // b)):
+                    predict_batch(model, [rgb] * b, _FRAME_HW)
+                fps[b].append(max(1, frames // b) * b / (time.perf_counter() - t))
+        return {b: float(np.median(v)) for b, v in fps.items()}
     finally:
         torch.set_num_threads(before)
 
@@ -317,12 +327,20 @@ def main() -> None:
     for net, tag in nets:
         mc = net.config
         for th in args.threads:
-            fps = bench_inference(net, th)
-            result[f"infer_fps_{th}threads{tag}"] = fps
+            fps = bench_inference(net, th, (1, 2, 4, 8))
+            result[f"infer_fps_{th}threads{tag}"] = fps[1]
+            for b in (2, 4, 8):
+                result[f"infer_fps_{th}threads_batch{b}{tag}"] = fps[b]
             print(
                 f"inference 308x404 frames, model input {mc.width}x{mc.height} (space-to-depth "
-                f"{mc.space_to_depth}, flip average {mc.flip_average}), {th} thread(s): {fps:6.1f} frames/s"
+                f"{mc.space_to_depth}, flip average {mc.flip_average}), {th} thread(s): {fps[1]:6.1f} frames/s "
+                f"one at a time; in batches of 2, 4, 8: "
+                + ", ".join(f"{fps[b]:.1f} ({fps[b] / fps[1]:.2f} times)" for b in (2, 4, 8))
             )
+        print(
+            f"  apply, eval and the demo run {max(1, PREDICT_BATCH // (2 if mc.flip_average else 1))} frame(s) "
+            f"per forward pass (PREDICT_BATCH {PREDICT_BATCH} images, mirror images included)"
+        )
     print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print("RESULT " + " ".join(f"{k}={v:.4f}" for k, v in result.items()))
 

@@ -30,6 +30,9 @@ def reciprocal_rank(scores: np.ndarray) -> np.ndarray:
         raise ValueError(f"reciprocal_rank: expected (C,) or (B, C) scores, got shape {scores.shape}")
     order = np.argsort(-scores, axis=-1, kind="stable")
     ranks = np.empty_like(order)
-    idx = np.arange(scores.shape[-1])
-    np.put_along_axis(ranks, order, np.broadcast_to(idx, order.shape), axis=-1)
-    return (1.0 / (ranks + 1)).astype(np.float32)
+    idx = np.arange(1, scores.shape[-1] + 1)
+    if order.ndim == 1:  # one view per filter step: a scatter, without put_along_axis's index grids
+        ranks[order] = idx
+    else:
+        np.put_along_axis(ranks, order, np.broadcast_to(idx, order.shape), axis=-1)
+    return (1.0 / ranks).astype(np.float32)

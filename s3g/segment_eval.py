@@ -28,7 +28,7 @@ from s3g.datasets import CAMERA_SUBDIR, load_session
 from s3g.errors import DatasetError, ImageError
 from s3g.label_io import read_label_png
 from s3g.labels import CATEGORIES, TRAIN_ID_TO_CATEGORY
-from s3g.segmenter import predict_train_ids
+from s3g.segmenter import predict_batch
 
 __all__ = [
     "confusion",
@@ -36,6 +36,8 @@ __all__ = [
     "iou_scores",
     "read_rgb",
     "session_images",
+    "PREDICT_BATCH",
+    "predict_images",
     "evaluate_session",
     "apply_session",
 ]
@@ -43,6 +45,10 @@ __all__ = [
 _N = 19
 _IMAGE_EXTS = (".png", ".tiff", ".tif")
 _TO_CAT = np.array([TRAIN_ID_TO_CATEGORY[i] for i in range(_N)], dtype=np.int64)
+#: Images per forward pass of :func:`predict_images` (``s3g segment apply/eval``, the learned label source): two
+#: frames, or one frame and its mirror image with the flip average. On 2 cores two frames per pass run the demo's
+#: net about 1.1 times faster than one; four or eight run slower than one (``benchmarks/bench_segment.py``).
+PREDICT_BATCH = 2
 
 
 def confusion(pred: np.ndarray, truth: np.ndarray, num_classes: int = _N) -> np.ndarray:
@@ -132,6 +138,39 @@ def read_rgb(path) -> np.ndarray:
     return np.ascontiguousarray(img[:, :, ::-1])
 
 
+def predict_images(model, items, *, batch: int | None = None):
+    """Segment a stream of frames ``batch`` at a time: for each ``(rgb, out_hw, tag)`` of ``items``, ``(tag, ids)``.
+
+    ``ids`` is :func:`~s3g.segmenter.predict_train_ids` ``(model, rgb, out_hw)`` (up to float rounding; see
+    :func:`~s3g.segmenter.predict_batch`), in the order of ``items``, which is read lazily (``batch`` frames
+    held at once; default :data:`PREDICT_BATCH` images per forward pass, the mirror images included).
+    Consecutive frames of the same image and output size share a forward pass.
+    """
+    if batch is None:
+        batch = max(1, PREDICT_BATCH // (2 if model.config.flip_average else 1))
+    if batch < 1:
+        raise ValueError(f"predict_images: batch must be >= 1, got {batch}")
+    buf: list = []
+
+    def flush():
+        i = 0
+        while i < len(buf):
+            j = i + 1
+            key = (np.shape(buf[i][0]), tuple(buf[i][1]))
+            while j < len(buf) and (np.shape(buf[j][0]), tuple(buf[j][1])) == key:
+                j += 1
+            ids = predict_batch(model, [b[0] for b in buf[i:j]], key[1])
+            yield from ((b[2], v) for b, v in zip(buf[i:j], ids, strict=True))
+            i = j
+        buf.clear()
+
+    for item in items:
+        buf.append(item)
+        if len(buf) == batch:
+            yield from flush()
+    yield from flush()
+
+
 def evaluate_session(model, root, session: str, *, labels_root=None, progress: bool = True) -> np.ndarray:
     """The 19 x 19 confusion of ``model`` over a session's frames, predicted at the label resolution.
 
@@ -144,9 +183,17 @@ def evaluate_session(model, root, session: str, *, labels_root=None, progress: b
     """
     data = load_session(root, session, labels_root=labels_root, require_images=True)
     conf = np.zeros((_N, _N), dtype=np.int64)
-    for f in progress_bar(data.frames, desc=f"eval {session}", unit="frame", disable=not progress, leave=False):
-        truth = read_label_png(f.label_path)
-        conf += confusion(predict_train_ids(model, read_rgb(f.image_path), truth.shape), truth)
+
+    def items():
+        for f in data.frames:
+            truth = read_label_png(f.label_path)
+            yield read_rgb(f.image_path), truth.shape, truth
+
+    preds = predict_images(model, items())
+    for truth, pred in progress_bar(
+        preds, total=len(data.frames), desc=f"eval {session}", unit="frame", disable=not progress, leave=False
+    ):
+        conf += confusion(pred, truth)
     return conf
 
 
@@ -167,8 +214,9 @@ def apply_session(model, root, session: str, out_root, *, progress: bool = True)
     paths = session_images(root, session)
     hw = _label_size(root, session, paths[0])
     out_dir = Path(out_root) / session / CAMERA_SUBDIR
-    for p in progress_bar(paths, desc=f"segment {session}", unit="frame", disable=not progress):
-        ok, buf = cv2.imencode(".png", predict_train_ids(model, read_rgb(p), hw))
+    preds = predict_images(model, ((read_rgb(p), hw, p) for p in paths))
+    for p, ids in progress_bar(preds, total=len(paths), desc=f"segment {session}", unit="frame", disable=not progress):
+        ok, buf = cv2.imencode(".png", ids)
         if not ok:
             raise OSError(f"{p}: PNG encoding of the predicted labels failed")
         atomic_write_bytes(out_dir / f"{p.stem}.png", buf.tobytes(), fsync=False)

@@ -49,6 +49,7 @@ __all__ = [
     "NUM_TRAIN_IDS",
     "to_input",
     "predict_train_ids",
+    "predict_batch",
 ]
 
 NUM_TRAIN_IDS = 19
@@ -261,33 +262,51 @@ def predict_train_ids(model: SegNet, rgb: np.ndarray, out_hw: tuple[int, int] | 
     The logits (at the model's input size; with :attr:`SegmenterConfig.flip_average`, the mean of the
     frame's and its mirror image's, in one batch of two) are resized bilinearly to ``out_hw``, when that
     differs, before the argmax. Fastest with the fused net that :func:`~s3g.segmenter_files.load_segnet` returns
-    (:meth:`SegNet.fused`).
+    (:meth:`SegNet.fused`); :func:`predict_batch` runs several frames as one batch.
 
     When the logits need no resize, the mirror image's logits are mirrored back and averaged at the
     fold's resolution (the block column reversed with the pixel column inside each block, exact when
     the input's width is a multiple of the fold) and the argmax taken per pixel there; the trainIds,
     not the logits, are unfolded.
     """
-    rgb = np.asarray(rgb)
-    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
-        raise ValueError(f"predict_train_ids: expected (H, W, 3) uint8 RGB, got {rgb.dtype} {rgb.shape}")
-    out_hw = tuple(rgb.shape[:2]) if out_hw is None else tuple(int(v) for v in out_hw)
+    return predict_batch(model, [rgb], out_hw)[0]
+
+
+def predict_batch(model: SegNet, rgbs, out_hw: tuple[int, int] | None = None) -> np.ndarray:
+    """:func:`predict_train_ids` of each of ``rgbs`` (same-size ``(H, W, 3)`` uint8 RGB), run as one batch.
+
+    Returns ``(N, *out_hw)`` uint8. Each frame's trainIds are those of :func:`predict_train_ids` up to float
+    rounding (on this project's 2-core hosts they were the same bytes); batch sizes worth running are
+    :data:`~s3g.segment_eval.PREDICT_BATCH`'s.
+
+    Raises:
+        ValueError: no frames, a frame that is not uint8 RGB, or frames of different sizes.
+    """
+    rgbs = [np.asarray(r) for r in rgbs]
+    if not rgbs:
+        raise ValueError("predict_batch: no frames")
+    for r in rgbs:
+        if r.ndim != 3 or r.shape[2] != 3 or r.dtype != np.uint8:
+            raise ValueError(f"predict_train_ids: expected (H, W, 3) uint8 RGB, got {r.dtype} {r.shape}")
+        if r.shape != rgbs[0].shape:
+            raise ValueError(f"predict_batch: frames of different sizes, {rgbs[0].shape} and {r.shape}")
+    out_hw = tuple(rgbs[0].shape[:2]) if out_hw is None else tuple(int(v) for v in out_hw)
     cfg = model.config
-    s, (h, w) = cfg.space_to_depth, (cfg.height, cfg.width)
-    x = torch.from_numpy(to_input(rgb, cfg))[None]
+    s, (h, w), n = cfg.space_to_depth, (cfg.height, cfg.width), len(rgbs)
+    x = torch.from_numpy(np.stack([to_input(r, cfg) for r in rgbs]))
     flip = cfg.flip_average
     with torch.inference_mode():
         y = model.folded_logits(torch.cat([x, x.flip(-1)]) if flip else x)
         b, _, fh, fw = y.shape
         z = y.permute(0, 2, 3, 1).reshape(b, fh, fw, s, s, -1)  # (B, y, x, i, j, k): a view of channels-last
         if out_hw == (h, w) and w % s == 0:
-            z = (z[0] + z[1].flip(1, 3)) * 0.5 if flip else z[0]
-            ids = z.argmax(-1).to(torch.uint8)  # (y, x, i, j)
-            return ids.permute(0, 2, 1, 3).reshape(fh * s, fw * s)[:h, :w].contiguous().numpy()
+            z = (z[:n] + z[n:].flip(2, 4)) * 0.5 if flip else z
+            ids = z.argmax(-1).to(torch.uint8)  # (N, y, x, i, j)
+            return ids.permute(0, 1, 3, 2, 4).reshape(n, fh * s, fw * s)[:, :h, :w].contiguous().numpy()
         full = z.permute(0, 1, 3, 2, 4, 5).reshape(b, fh * s, fw * s, -1)[:, :h, :w]
-        logits = ((full[0] + full[1].flip(1)) * 0.5 if flip else full[0]).contiguous().numpy()
+        logits = ((full[:n] + full[n:].flip(2)) * 0.5 if flip else full).contiguous().numpy()
     # cv2's bilinear resize of channels-last logits is torch's (align_corners=False), several times faster; torch's
     # argmax over the contiguous last axis runs on the torch threads (numpy's on one).
-    if logits.shape[:2] != out_hw:
-        logits = cv2.resize(logits, (out_hw[1], out_hw[0]), interpolation=cv2.INTER_LINEAR)
-    return torch.from_numpy(logits.reshape(*out_hw, -1)).argmax(-1).to(torch.uint8).numpy()
+    if logits.shape[1:3] != out_hw:
+        logits = np.stack([cv2.resize(v, (out_hw[1], out_hw[0]), interpolation=cv2.INTER_LINEAR) for v in logits])
+    return torch.from_numpy(logits.reshape(n, *out_hw, -1)).argmax(-1).to(torch.uint8).numpy()

@@ -179,9 +179,10 @@ def _season(code: str) -> str:
 
 
 def _write_folder(out_root: Path, folder: str, frames, make, hw: tuple[int, int]) -> None:
-    """``out_root/<folder>/lb3/Cam5/<utime>.png`` from ``make(frame, hw)`` for every frame, replacing the folder.
+    """``out_root/<folder>/lb3/Cam5/<utime>.png`` for every frame, replacing the folder.
 
-    ``hw`` is the ground-truth label resolution (H, W); an output of another size is resized to it (nearest).
+    ``make(frames, hw)`` yields ``(frame, trainIds)`` for every frame, in order. ``hw`` is the ground-truth
+    label resolution (H, W); an output of another size is resized to it (nearest).
     """
     from common.files import atomic_write_bytes
     from render.png import encode_png
@@ -190,11 +191,16 @@ def _write_folder(out_root: Path, folder: str, frames, make, hw: tuple[int, int]
     dst = out_root / folder / CAMERA_SUBDIR
     shutil.rmtree(dst, ignore_errors=True)
     dst.mkdir(parents=True)
-    for f in frames:
-        ids = np.ascontiguousarray(make(f, hw), dtype=np.uint8)
+    for f, ids in make(frames, hw):
+        ids = np.ascontiguousarray(ids, dtype=np.uint8)
         if ids.shape != hw:
             ids = cv2.resize(ids, (hw[1], hw[0]), interpolation=cv2.INTER_NEAREST)
         atomic_write_bytes(dst / f"{f.utime}.png", encode_png(ids), fsync=False)
+
+
+def _per_frame(make):
+    """``make(frame, hw) -> trainIds`` as :func:`_write_folder`'s ``make``."""
+    return lambda frames, hw: ((f, make(f, hw)) for f in frames)
 
 
 def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tuple[DataSource, dict]:
@@ -217,7 +223,7 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
     if ls.kind == "gt":
         return src, record
     if ls.kind == "learned":
-        from s3g.segmenter import predict_train_ids
+        from s3g.segment_eval import predict_images
         from s3g.segmenter_files import load_segnet
 
         model_dir = train_segmenter(cfg, pipe, src)
@@ -228,7 +234,7 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
         tag = f"learned|{model_dir.name}"
 
         def make_for(code):
-            return lambda f, hw: predict_train_ids(model, read_rgb(f.image_path), hw)
+            return lambda frames, hw: predict_images(model, ((read_rgb(f.image_path), hw, f) for f in frames))
     elif ls.kind == "segnoise":
         from common.seeds import derive_seed
         from experiments.stress.segnoise import SegNoise, apply_segnoise
@@ -241,7 +247,7 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
                 rng = np.random.default_rng(derive_seed(cfg.seed, "segnoise", src.sessions[code], f.utime, bits=32))
                 return apply_segnoise(read_label_png(f.label_path), noise, _season(code), rng)
 
-            return make
+            return _per_frame(make)
     else:
         from experiments.stress.segmenter import load_segmenter
 
@@ -250,7 +256,7 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
         tag = f"user|{ls.spec}|{stamp}"
 
         def make_for(code):
-            return lambda f, hw: seg(read_rgb(f.image_path), where=str(f.image_path))
+            return _per_frame(lambda f, hw: seg(read_rgb(f.image_path), where=str(f.image_path)))
 
     root = pipe.entry("labels", hashlib.sha256(f"{tag}|{src.root.resolve()}".encode()).hexdigest()[:16])
     pipe.header("labels", f"{ls.name}: {len(src.sessions)} sessions")

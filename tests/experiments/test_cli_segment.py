@@ -95,7 +95,9 @@ def test_no_flip_average_predicts_from_the_frame_alone(trained, capsys):
         rel = f.label_path.relative_to(data / "labels")
         hw = read_label_png(f.label_path).shape
         for folder, m in (("FLIP", net), ("PLAIN", plain)):
-            assert np.array_equal(read_label_png(base / folder / rel), predict_train_ids(m, read_rgb(f.image_path), hw))
+            # apply runs batches of frames: the same trainIds as one at a time, up to a near-tie's float rounding
+            agree = read_label_png(base / folder / rel) == predict_train_ids(m, read_rgb(f.image_path), hw)
+            assert agree.mean() > 0.999
     # the two differ somewhere, or the flag would be untested
     assert any(
         not np.array_equal(read_label_png(base / "FLIP" / r), read_label_png(base / "PLAIN" / r))

@@ -173,6 +173,9 @@ def test_grouped_knn_is_exact(classes):
         queries = np.concatenate([reciprocal_rank(rng.normal(0, 1, (20, classes))), x[:20] + 1e-3])
         for s in queries.astype(np.float32):
             rows, d2 = mem.knn(s, 4)
+            slow_rows, slow_d2 = mem.knn(s, 4, shortcut=False)  # the group loop read to its end
+            np.testing.assert_array_equal(rows, slow_rows)
+            np.testing.assert_array_equal(d2, slow_d2)
             ref_rows, ref_d2 = mem.knn_brute(s, 4)
             np.testing.assert_allclose(np.sort(d2, axis=1), np.sort(ref_d2, axis=1), atol=1e-5)
             ok = rows >= 0
@@ -184,6 +187,37 @@ def test_grouped_knn_is_exact(classes):
             ref0 = np.sort(all_d[mem.act[: mem.n] == 0])[:4]  # independent reference
             np.testing.assert_allclose(np.sort(d2[0]), ref0, atol=1e-5)
         assert (rows[3] >= 0).sum() == 1
+
+
+def test_knn_shortcut_is_taken_only_when_the_group_loop_falls_back(monkeypatch):
+    """The shortcut's prediction against what the group loop actually does, query by query."""
+    from s3g.ranking import reciprocal_rank
+    from s3g.state_memory import StateMemory
+
+    rng = np.random.default_rng(7)
+    n, classes = 300, 60  # as in NNQL's per-step memories: a few states per group, ~n / 10 per action
+    mem = StateMemory(classes, 10)
+    logits = rng.normal(0, 1, (n, classes)) + 2 * np.eye(classes)[rng.integers(classes, size=n)]
+    for row in reciprocal_rank(logits):
+        mem.add(row, int(rng.integers(0, 10)), 0.0)
+    fell_back = []
+    brute = mem._brute
+    monkeypatch.setattr(mem, "_brute", lambda *a: (fell_back.append(True), brute(*a))[1])
+    taken = {True: 0, False: 0}
+    for s in reciprocal_rank(rng.normal(0, 1, (200, classes)) * 3).astype(np.float32):
+        for k in (1, 4, 8):
+            fell_back.clear()
+            mem.knn(s, k, shortcut=False)
+            loop_fell_back = bool(fell_back)
+            c = int(np.argmax(s))
+            lb = np.maximum(mem.lo - s, 0) + np.maximum(s - mem.hi, 0)
+            m_s = float(np.diff(np.partition(s, classes - 2)[-2:])[0])
+            bound = np.maximum(lb * lb, 0.5 * (mem.min_margin + m_s) ** 2)
+            bound[c] = (lb * lb)[c]
+            pred = mem._must_fall_back(np.argsort(bound, kind="stable"), bound, np.minimum(mem.counts, k))
+            assert not pred or loop_fell_back  # never a shortcut where the loop would have stopped early
+            taken[pred] += 1
+    assert taken[True] > 0 and taken[False] > 0
 
 
 def test_novelty_radius_merges_near_duplicates():

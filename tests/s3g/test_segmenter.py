@@ -14,7 +14,7 @@ import torch
 import s3g.segment_loss as sl
 from common.trainids import CITYSCAPES_PALETTE
 from s3g.errors import ModelError
-from s3g.segment_eval import category_confusion, confusion, iou_scores
+from s3g.segment_eval import category_confusion, confusion, iou_scores, predict_images
 from s3g.segment_loss import class_weights, lovasz_categories
 from s3g.segment_loss import pixel_loss as _loss
 from s3g.segment_train import SegTrainConfig, augment, split_frames, train_segnet
@@ -23,6 +23,7 @@ from s3g.segmenter import (
     SegNet,
     _depth_to_space,
     _space_to_depth,
+    predict_batch,
     predict_train_ids,
     to_input,
 )
@@ -547,3 +548,59 @@ def test_validation_every_k_epochs_leaves_the_weights_alone():
     assert all(torch.equal(v, nets[3].state_dict()[k]) for k, v in nets[1].state_dict().items())
     with pytest.raises(ValueError, match="val_every: expected an integer"):
         SegTrainConfig(val_every=0)
+
+
+def _margin(net: SegNet, rgb: np.ndarray) -> np.ndarray:
+    """Per pixel of the frame at the input size: the gap between its top two flip-averaged logits."""
+    x = torch.from_numpy(to_input(rgb, net.config))[None]
+    with torch.inference_mode():
+        y = net(x)
+        if net.config.flip_average:
+            y = 0.5 * (y + net(x.flip(-1)).flip(-1))
+    top = y[0].topk(2, dim=0).values
+    return (top[0] - top[1]).numpy()
+
+
+@pytest.mark.parametrize(
+    ("fold", "flip", "wh", "out_hw"),
+    [(1, False, (24, 20), (40, 48)), (2, True, (24, 20), None), (2, True, (33, 29), None), (2, False, (24, 20), None)],
+)
+def test_a_batch_predicts_what_each_frame_predicts_alone(fold, flip, wh, out_hw):
+    w, h = wh
+    images, labels = _synthetic(6, h, w, seed=2)
+    cfg = SegmenterConfig(width=w, height=h, space_to_depth=fold, flip_average=flip)
+    tc = SegTrainConfig(epochs=3, batch_size=2, lr=2e-2, val_fraction=0.0, patch=1.0)
+    net = train_segnet(images, labels, cfg, tc, seed=0, progress=False)[0].fused()
+    rgbs = list(images)
+    batch = predict_batch(net, rgbs, out_hw)
+    assert batch.dtype == np.uint8 and batch.shape == (6, *(out_hw or (h, w)))
+    for rgb, ids in zip(rgbs, batch, strict=True):
+        alone = predict_train_ids(net, rgb, out_hw)
+        assert len(np.unique(alone)) >= 2  # not a trivial frame
+        if out_hw is None:  # at the input size: only a near-tie of the top two logits may differ
+            assert np.all((ids == alone) | (_margin(net, rgb) < 1e-4))
+        else:
+            assert (ids == alone).mean() > 0.999
+    with pytest.raises(ValueError, match="no frames"):
+        predict_batch(net, [])
+    with pytest.raises(ValueError, match="different sizes"):
+        predict_batch(net, [rgbs[0], rgbs[1][:-1]])
+    with pytest.raises(ValueError, match="uint8 RGB"):
+        predict_batch(net, [rgbs[0].astype(np.float32)])
+
+
+def test_predict_images_keeps_order_and_tags_across_sizes_and_batches():
+    images, labels = _synthetic(8, 20, 24, seed=3)
+    cfg = SegmenterConfig(width=24, height=20, space_to_depth=2, flip_average=True)
+    tc = SegTrainConfig(epochs=3, batch_size=2, lr=2e-2, val_fraction=0.0, patch=1.0)
+    net = train_segnet(images, labels, cfg, tc, seed=0, progress=False)[0].fused()
+    small = [2, 6]  # frames cut to another size, which the net resizes to its input
+    items = [(im[:15, :18].copy(), (15, 18), k) if k in small else (im, (20, 24), k) for k, im in enumerate(images)]
+    for batch in (1, 3, 8):
+        got = list(predict_images(net, iter(items), batch=batch))
+        assert [t for t, _ in got] == list(range(len(items)))
+        for (rgb, hw, _), (_, ids) in zip(items, got, strict=True):
+            assert ids.shape == hw and (ids == predict_train_ids(net, rgb, hw)).mean() > 0.999
+    assert list(predict_images(net, iter([]))) == []
+    with pytest.raises(ValueError, match="batch must be >= 1"):
+        list(predict_images(net, iter(items), batch=0))
