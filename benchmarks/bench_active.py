@@ -13,7 +13,8 @@ keys are the experiment runner's ``method~feature~merge~edges~db~query`` names
 (training queries: the map session; evaluation queries: the test session).
 
 Targets (issue 5): <= 50 µs per filter update with 1,000 particles; <= 1 ms per
-NNQL decision with 100,000 stored states. Timings are medians of repeated runs
+NNQL decision with 100,000 stored states. Also printed: NNQL training time with the kNN
+shortcut against without it (the same stored states). Timings are medians of repeated runs
 on one thread; on a shared machine they are noisy.
 """
 
@@ -127,6 +128,44 @@ def bench_nnql(classes: int, states: int) -> None:
     print(f"  scipy cKDTree, one action ({states // 10:,} states) {t:7.1f} µs  (x10 actions = {10 * t / 1000:.1f} ms)")
 
 
+def bench_nnql_training(classes: int, episodes: int = 150, repeats: int = 3) -> None:
+    """NNQL training (the paper preset, the demo's 150 episodes) with the kNN shortcut and without, interleaved.
+
+    Without it, :meth:`s3g.state_memory.StateMemory.knn` reads its groups until the brute-force fallback
+    (``shortcut=False``); the stored states must come out the same.
+    """
+    from s3g.planner import NNQL_PRESETS
+    from s3g.state_memory import StateMemory
+
+    map_table, route = toy_tables(classes)
+    knn = StateMemory.knn
+    times: dict[bool, list[float]] = {True: [], False: []}
+    same = True
+    try:
+        for rep in range(repeats):
+            mems = []
+            for shortcut in (True, False):
+                StateMemory.knn = lambda self, st, k, _s=shortcut: knn(self, st, k, shortcut=_s)
+                agent = NNQL(classes, 10, NNQL_PRESETS["nnql-paper"])
+                t0 = time.perf_counter()
+                agent.learn(
+                    ActiveLocalizationEnv(map_table, route), episodes, np.random.default_rng(rep), progress=False
+                )
+                times[shortcut].append(time.perf_counter() - t0)
+                mems.append(agent.memory)
+            a, b = mems
+            same &= a.n == b.n and all(
+                np.array_equal(getattr(a, f)[: a.n], getattr(b, f)[: b.n]) for f in "x q act".split()
+            )
+    finally:
+        StateMemory.knn = knn
+    on, off = np.median(times[True]), np.median(times[False])
+    print(
+        f"NNQL training, C={classes}, {episodes} episodes (paper preset): {on:.2f} s with the kNN shortcut, "
+        f"{off:.2f} s without: {off / on:.2f} times; same stored states: {same}"
+    )
+
+
 def compare_policies(train_env, test_env, classes: int, episodes: int, seed: int, n_eval: int = 1000) -> None:
     """Train every :data:`NNQL_VARIANTS` entry on ``train_env``; evaluate them and the passive steps."""
     rows = [("Random", RandomStep(np.random.default_rng(seed)))] + [(f"Fixed {m} m", FixedStep(m)) for m in (1, 5, 10)]
@@ -203,6 +242,7 @@ def main() -> None:
     bench_filter(args.classes)
     bench_nnql(args.classes, args.states)
     bench_nnql(64, args.states)
+    bench_nnql_training(args.classes)
     bench_policies(args.classes, args.episodes, args.seed)
 
 
