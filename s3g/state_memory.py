@@ -17,11 +17,12 @@ all ``n``. When the bound is too weak (more than a quarter of the rows would be
 read) it falls back to one brute-force pass. Distances use
 ``|x|^2 - 2 x.s + |s|^2`` in float32 with cached ``|x|^2``.
 
-The search can stop only once it has read ``min(k, count)`` states of every action,
-and the groups' action counts are kept, so a query whose groups before the fallback
-point cannot hold that many goes to the brute-force pass at once: the same result
-as reading those groups first (in the demo's NNQL training, 99 % of the queries,
-which then take a third of the time).
+The loop's stopping test is monotone in the groups read, so whether it ends in the
+fallback is decided by the test at the last group before the fallback point:
+:meth:`StateMemory.knn` checks that once, on the same distances (and on the groups'
+kept action counts), and goes to the brute-force pass at once when the loop would
+have (in the demo's NNQL training, most queries): the same result as reading the
+groups first, without the per-group merges.
 """
 
 from __future__ import annotations
@@ -189,7 +190,7 @@ class StateMemory:
             lb[c] = own
         order = np.argsort(lb, kind="stable")
         need = np.minimum(self.counts, k)
-        if shortcut and self._must_fall_back(order, lb, need):
+        if shortcut and self._must_fall_back(order, lb, need, state, ss):
             return self._brute(state, ss, k)
         found = np.zeros(self.num_actions, dtype=np.int64)
         read = 0
@@ -214,12 +215,16 @@ class StateMemory:
                 break
         return idx, dd
 
-    def _must_fall_back(self, order: np.ndarray, lb: np.ndarray, need: np.ndarray) -> bool:
+    def _must_fall_back(self, order: np.ndarray, lb: np.ndarray, need: np.ndarray, state, ss: float) -> bool:
         """Whether :meth:`knn`'s group loop over ``order`` surely ends in its brute-force fallback.
 
-        The loop falls back before reading the first group at which more than ``n // 4`` (and fewer
-        than ``n``) rows would have been read, and it can stop earlier only after a group where
-        every action has ``need`` states among the groups read (its stopping test asks for that).
+        The loop falls back before reading group ``order[J]``, the first at which more than ``n // 4``
+        (and fewer than ``n``) rows would have been read. Its stopping test after group ``j`` holds for
+        every action with all its states read, or with ``need`` of them read and its ``need``-th
+        distance at most the next group's bound; the counts read grow with ``j``, the ``need``-th
+        distance shrinks and the next bound grows, so the test holds at some ``j < J`` exactly when it
+        holds at ``J - 1``. That is checked on the same float32 distances the loop computes (a group's
+        rows times the query, as the loop does), without the loop's per-group merges.
         """
         sizes = self.gsize[order]
         read = np.cumsum(sizes)
@@ -227,11 +232,23 @@ class StateMemory:
         late = (read > self.n // 4) & (read < self.n) & np.logical_and.accumulate(live)
         if not late.any():
             return False
-        j = int(np.argmax(late))  # the fallback point: groups order[:j] are read before it
+        j = int(np.argmax(late))  # the fallback point J: groups order[:J] are read before it
         if j == 0:
             return True
-        found = np.cumsum(self.gact[order[:j]], axis=0)
-        return not bool(np.all(found >= need, axis=1).any())
+        found = self.gact[order[:j]].sum(axis=0)
+        if not np.all(found >= need):
+            return True
+        groups = order[:j]
+        d2 = np.concatenate(
+            [self.gsq[p][: self.gsize[p]] - 2.0 * (self.gx[p][: self.gsize[p]] @ state) + ss for p in groups]
+        )
+        acts = np.concatenate([self.act[self.groups[p].view()] for p in groups])
+        by = np.lexsort((d2, acts))  # by action, then distance
+        starts = np.cumsum(found) - found
+        pos = np.minimum(starts + np.maximum(need - 1, 0), d2.size - 1)  # clipped where need is 0 (kth unused)
+        kth = np.where(need > 0, d2[by][pos].astype(np.float64), -np.inf)
+        nxt = lb[order[j]]
+        return not bool(np.all((found == self.counts) | (kth <= nxt)))
 
     def _brute(self, state: np.ndarray, ss: float, k: int) -> tuple[np.ndarray, np.ndarray]:
         d2_all = self.sq[: self.n] - 2.0 * (self.x[: self.n] @ state) + ss

@@ -189,23 +189,25 @@ def test_grouped_knn_is_exact(classes):
         assert (rows[3] >= 0).sum() == 1
 
 
-def test_knn_shortcut_is_taken_only_when_the_group_loop_falls_back(monkeypatch):
+def test_knn_shortcut_is_taken_exactly_when_the_group_loop_falls_back(monkeypatch):
     """The shortcut's prediction against what the group loop actually does, query by query."""
     from s3g.ranking import reciprocal_rank
     from s3g.state_memory import StateMemory
 
     rng = np.random.default_rng(7)
-    n, classes = 300, 60  # as in NNQL's per-step memories: a few states per group, ~n / 10 per action
-    mem = StateMemory(classes, 10)
-    logits = rng.normal(0, 1, (n, classes)) + 2 * np.eye(classes)[rng.integers(classes, size=n)]
-    for row in reciprocal_rank(logits):
-        mem.add(row, int(rng.integers(0, 10)), 0.0)
+    n, classes, actions = 600, 60, 3
+    mem = StateMemory(classes, actions)
+    base = rng.normal(0, 1, (classes, classes))  # states cluster around one RR pattern per class
+    states = reciprocal_rank(base[rng.integers(classes, size=n)] + 0.3 * rng.normal(0, 1, (n, classes)))
+    for row in states:
+        mem.add(row, int(rng.integers(0, actions)), 0.0)
     fell_back = []
     brute = mem._brute
     monkeypatch.setattr(mem, "_brute", lambda *a: (fell_back.append(True), brute(*a))[1])
+    queries = reciprocal_rank(base[rng.integers(classes, size=100)] + 0.3 * rng.normal(0, 1, (100, classes)))
     taken = {True: 0, False: 0}
-    for s in reciprocal_rank(rng.normal(0, 1, (200, classes)) * 3).astype(np.float32):
-        for k in (1, 4, 8):
+    for s in np.concatenate([queries, states[:50]]).astype(np.float32):
+        for k in (1, 4):
             fell_back.clear()
             mem.knn(s, k, shortcut=False)
             loop_fell_back = bool(fell_back)
@@ -214,10 +216,11 @@ def test_knn_shortcut_is_taken_only_when_the_group_loop_falls_back(monkeypatch):
             m_s = float(np.diff(np.partition(s, classes - 2)[-2:])[0])
             bound = np.maximum(lb * lb, 0.5 * (mem.min_margin + m_s) ** 2)
             bound[c] = (lb * lb)[c]
-            pred = mem._must_fall_back(np.argsort(bound, kind="stable"), bound, np.minimum(mem.counts, k))
-            assert not pred or loop_fell_back  # never a shortcut where the loop would have stopped early
+            need = np.minimum(mem.counts, k)
+            pred = mem._must_fall_back(np.argsort(bound, kind="stable"), bound, need, s, float(np.dot(s, s)))
+            assert pred == loop_fell_back  # a shortcut exactly where the loop falls back
             taken[pred] += 1
-    assert taken[True] > 0 and taken[False] > 0
+    assert taken[True] > 20 and taken[False] > 20  # both outcomes are exercised
 
 
 def test_novelty_radius_merges_near_duplicates():
