@@ -60,7 +60,7 @@ from experiments.cli.segment import DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE
 from experiments.run.config import ExperimentConfig
 from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs, training_frames
 from s3g.label_io import read_label_png
-from s3g.segment_eval import PREDICT_BATCH, confusion, evaluate_session, iou_scores
+from s3g.segment_eval import PREDICT_BATCH, confusion, evaluate_session, frames_per_pass, iou_scores
 from s3g.segment_loss import lovasz_categories, lovasz_float_sort
 from s3g.segment_train import load_training_frames, split_frames, train_segnet
 from s3g.segmenter import SegmenterConfig, SegNet, predict_batch, predict_train_ids
@@ -338,7 +338,7 @@ def main() -> None:
                 + ", ".join(f"{fps[b]:.1f} ({fps[b] / fps[1]:.2f} times)" for b in (2, 4, 8))
             )
         print(
-            f"  apply, eval and the demo run {max(1, PREDICT_BATCH // (2 if mc.flip_average else 1))} frame(s) "
+            f"  apply, eval and the demo run {frames_per_pass(net)} frame(s) "
             f"per forward pass (PREDICT_BATCH {PREDICT_BATCH} images, mirror images included)"
         )
     print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")

@@ -37,6 +37,7 @@ __all__ = [
     "read_rgb",
     "session_images",
     "PREDICT_BATCH",
+    "frames_per_pass",
     "predict_images",
     "evaluate_session",
     "apply_session",
@@ -138,6 +139,11 @@ def read_rgb(path) -> np.ndarray:
     return np.ascontiguousarray(img[:, :, ::-1])
 
 
+def frames_per_pass(model) -> int:
+    """Frames per forward pass of :func:`predict_images` by default: :data:`PREDICT_BATCH` images, mirrors included."""
+    return max(1, PREDICT_BATCH // (2 if model.config.flip_average else 1))
+
+
 def predict_images(model, items, *, batch: int | None = None):
     """Segment a stream of frames ``batch`` at a time: for each ``(rgb, out_hw, tag)`` of ``items``, ``(tag, ids)``.
 
@@ -147,7 +153,7 @@ def predict_images(model, items, *, batch: int | None = None):
     Consecutive frames of the same image and output size share a forward pass.
     """
     if batch is None:
-        batch = max(1, PREDICT_BATCH // (2 if model.config.flip_average else 1))
+        batch = frames_per_pass(model)
     if batch < 1:
         raise ValueError(f"predict_images: batch must be >= 1, got {batch}")
     buf: list = []

@@ -180,14 +180,7 @@ class StateMemory:
             than k states, and (A, k) float64 squared L2 distances, inf there.
         """
         ss = float(np.dot(state, state))
-        gap = np.maximum(self.lo - state, 0.0) + np.maximum(state - self.hi, 0.0)
-        lb = gap * gap  # inf for empty groups
-        if self.dim > 1:
-            c = int(np.argmax(state))
-            m_s = float(np.diff(np.partition(state, self.dim - 2)[-2:])[0])
-            own = lb[c]
-            lb = np.maximum(lb, 0.5 * (self.min_margin + m_s) ** 2)
-            lb[c] = own
+        lb = self._group_bounds(state)
         order = np.argsort(lb, kind="stable")
         need = np.minimum(self.counts, k)
         if shortcut and self._must_fall_back(order, lb, need, state, ss):
@@ -214,6 +207,18 @@ class StateMemory:
             if np.all((found == self.counts) | ((found >= need) & (kth <= nxt))):
                 break
         return idx, dd
+
+    def _group_bounds(self, state: np.ndarray) -> np.ndarray:
+        """(D,) lower bounds of the squared distance from ``state`` to each group's states (module docstring)."""
+        gap = np.maximum(self.lo - state, 0.0) + np.maximum(state - self.hi, 0.0)
+        lb = gap * gap  # inf for empty groups
+        if self.dim > 1:
+            c = int(np.argmax(state))
+            m_s = float(np.diff(np.partition(state, self.dim - 2)[-2:])[0])
+            own = lb[c]
+            lb = np.maximum(lb, 0.5 * (self.min_margin + m_s) ** 2)
+            lb[c] = own
+        return lb
 
     def _must_fall_back(self, order: np.ndarray, lb: np.ndarray, need: np.ndarray, state, ss: float) -> bool:
         """Whether :meth:`knn`'s group loop over ``order`` surely ends in its brute-force fallback.

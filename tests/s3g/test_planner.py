@@ -211,11 +211,7 @@ def test_knn_shortcut_is_taken_exactly_when_the_group_loop_falls_back(monkeypatc
             fell_back.clear()
             mem.knn(s, k, shortcut=False)
             loop_fell_back = bool(fell_back)
-            c = int(np.argmax(s))
-            lb = np.maximum(mem.lo - s, 0) + np.maximum(s - mem.hi, 0)
-            m_s = float(np.diff(np.partition(s, classes - 2)[-2:])[0])
-            bound = np.maximum(lb * lb, 0.5 * (mem.min_margin + m_s) ** 2)
-            bound[c] = (lb * lb)[c]
+            bound = mem._group_bounds(s)
             need = np.minimum(mem.counts, k)
             pred = mem._must_fall_back(np.argsort(bound, kind="stable"), bound, need, s, float(np.dot(s, s)))
             assert pred == loop_fell_back  # a shortcut exactly where the loop falls back
