@@ -2,7 +2,7 @@
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
-[--lovasz-stride K] [--train-threads T] [--lovasz-speed]``
+[--lovasz-stride K] [--train-threads T] [--dilation D16,D8,D4,D2] [--lovasz-speed]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -141,11 +141,14 @@ def _fmt(scores: dict) -> str:
     return " ".join(f"{k}={'-' if v is None else f'{v:.3f}'}" for k, v in scores.items())
 
 
-def _model_config(cfg: ExperimentConfig, full_size: bool, recipe: str = "demo", **train):
+def _model_config(cfg: ExperimentConfig, full_size: bool, recipe: str = "demo", dilation=None, **train):
     """A recipe's segmenter settings (module docstring); ``--full-size``: the demo's input at the label size.
 
-    ``train``: overrides of the training config; those that are ``None`` keep the recipe's value.
+    ``dilation``: the net's decoder dilation (``None``: the config's ``segment_dilation``). ``train``:
+    overrides of the training config; those that are ``None`` keep the recipe's value.
     """
+    if dilation is not None:
+        cfg = cfg.replace(segment_dilation=tuple(dilation))
     if recipe == "best":  # the demo's config with the fold input and the Lovasz term (ExperimentConfig docs)
         lovasz = dataclasses.replace(cfg.segment, lovasz=DEFAULT_LOVASZ, lovasz_stride=DEFAULT_LOVASZ_STRIDE)
         cfg = cfg.replace(segment_input="fold", segment=lovasz)
@@ -163,6 +166,7 @@ def bench_accuracy(
     recipe: str = "demo",
     seed: int = 0,
     frames: int | None = None,
+    dilation=None,
     **train,
 ) -> dict:
     """Train a recipe's segmenter on ``session``'s training split, score its held-out block and the other sessions.
@@ -172,7 +176,7 @@ def bench_accuracy(
     cfg = ExperimentConfig()
     if frames is not None:
         cfg = cfg.replace(segment_frames=frames)
-    mc, tc = _model_config(cfg, full_size, recipe, **train)
+    mc, tc = _model_config(cfg, full_size, recipe, dilation, **train)
     images, labels = load_training_frames(data, session, mc, progress=False)  # resized to the model input
     first = next(iter(sorted((data / "labels" / session).rglob("*.png"))), None)
     hw = None if first is None else read_label_png(first).shape
@@ -185,7 +189,8 @@ def bench_accuracy(
     print(
         f"{data} {session}: {len(images)} frames; training on {sel.size} of the {tr.size} outside the held-out "
         f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), recipe {recipe}: model input {mc.width}x{mc.height}, "
-        f"space-to-depth {mc.space_to_depth}, flip average {mc.flip_average}, Lovasz {tc.lovasz:g}, "
+        f"space-to-depth {mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}, "
+        f"Lovasz {tc.lovasz:g}, "
         f"{tc.epochs} epochs, seed {seed}"
     )
     before = torch.get_num_threads()
@@ -272,6 +277,12 @@ def main() -> None:
     ap.add_argument(
         "--train-threads", type=int, default=SEGMENTER_THREADS, help="training threads (default: the demo's)"
     )
+    ap.add_argument(
+        "--dilation",
+        type=lambda t: tuple(int(v) for v in t.split(",")),
+        default=None,
+        help="decoder dilation D16,D8,D4,D2 (default: the config's segment_dilation; 1,1,1,1: none)",
+    )
     args = ap.parse_args()
     result: dict[str, float] = {}
     if args.lovasz_speed:
@@ -287,7 +298,7 @@ def main() -> None:
     if args.speed_only:
         with torch.random.fork_rng():
             torch.manual_seed(0)
-            model = SegNet(_model_config(ExperimentConfig(), args.full_size, args.recipe)[0]).fused()
+            model = SegNet(_model_config(ExperimentConfig(), args.full_size, args.recipe, args.dilation)[0]).fused()
     else:
         with tempfile.TemporaryDirectory(prefix="bench-segment-") as tmp:
             data = args.data
@@ -306,6 +317,7 @@ def main() -> None:
                 args.recipe,
                 args.seed,
                 args.frames,
+                args.dilation,
                 epochs=args.epochs,
                 jitter=args.jitter,
                 patch=args.patch,
@@ -333,7 +345,8 @@ def main() -> None:
                 result[f"infer_fps_{th}threads_batch{b}{tag}"] = fps[b]
             print(
                 f"inference 308x404 frames, model input {mc.width}x{mc.height} (space-to-depth "
-                f"{mc.space_to_depth}, flip average {mc.flip_average}), {th} thread(s): {fps[1]:6.1f} frames/s "
+                f"{mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}), {th} thread(s): "
+                f"{fps[1]:6.1f} frames/s "
                 f"one at a time; in batches of 2, 4, 8: "
                 + ", ".join(f"{fps[b]:.1f} ({fps[b] / fps[1]:.2f} times)" for b in (2, 4, 8))
             )

@@ -2,7 +2,9 @@
 
 :class:`SegNet` is a compact encoder-decoder for the CPU: a strided 3x3 stem, three
 stages of depthwise-separable convolutions (each halves the resolution), and a
-decoder that upsamples bilinearly and fuses the encoder's skip connections. A
+decoder that upsamples bilinearly and fuses the encoder's skip connections (its depthwise
+convolutions dilated by :attr:`SegmenterConfig.dilation`, so that each level sees past a thin
+object's edges into its inside). A
 full-resolution detail branch (a stride-1 3x3 convolution of the input, fused with
 the upsampled decoder output) gives the logits the input's resolution, so that thin
 classes (poles, signs a few pixels wide) survive. Its input is RGB in [0, 1]; it
@@ -47,12 +49,17 @@ __all__ = [
     "SegmenterConfig",
     "SegNet",
     "NUM_TRAIN_IDS",
+    "CONTEXT_DILATION",
     "to_input",
     "predict_train_ids",
     "predict_batch",
 ]
 
 NUM_TRAIN_IDS = 19
+#: :attr:`SegmenterConfig.dilation` of ``s3g segment train``'s net and the experiments' learned source: the
+#: decoder blocks at 1/16, 1/8, 1/4 and 1/2 of the net's resolution see 2, 2, 2 and 4 pixels out at each tap
+#: (``benchmarks/bench_segment.py --dilation``).
+CONTEXT_DILATION = (2, 2, 2, 4)
 #: ImageNet statistics: a conventional normalisation, no pretrained weights behind it.
 _MEAN, _STD = (0.485, 0.456, 0.406), (0.229, 0.224, 0.225)
 _MAX_SIDE, _MAX_CHANNELS = 4096, 512
@@ -74,6 +81,12 @@ class SegmenterConfig:
             but sees every input pixel and writes logits at the input's resolution.
         flip_average: :func:`predict_train_ids` takes the mean of the logits of the frame and of
             its mirror image, mirrored back (test-time flip: twice the inference cost).
+        dilation: dilation of the depthwise 3x3 convolution in the decoder blocks ``dec2``, ``dec1``,
+            ``dec0`` and ``fuse`` (at 1/16, 1/8, 1/4 and 1/2 of the net's resolution). Dilated, each block
+            sees a wider neighbourhood at its own resolution for the same weights: the inside of a pole
+            10 px wide is told from a flat wall or the sky by the pole's edges, which an undilated
+            block at 1/2 or 1/4 does not reach (:data:`CONTEXT_DILATION`; ``(1, 1, 1, 1)``: none, the
+            net of the model folders written before the field).
     """
 
     width: int = 308
@@ -83,9 +96,15 @@ class SegmenterConfig:
     num_classes: int = NUM_TRAIN_IDS
     space_to_depth: int = 1
     flip_average: bool = False
+    dilation: tuple[int, ...] = (1, 1, 1, 1)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "channels", tuple(int(c) for c in self.channels))
+        d = self.dilation
+        ints = isinstance(d, (list, tuple)) and all(isinstance(v, int) and not isinstance(v, bool) for v in d)
+        if not (ints and len(d) == 4 and all(1 <= v <= 16 for v in d)):
+            raise ValueError(f"SegmenterConfig.dilation: expected 4 integers in 1..16, got {d!r}")
+        object.__setattr__(self, "dilation", tuple(d))
         if not isinstance(self.flip_average, bool):
             raise ValueError(f"SegmenterConfig.flip_average: expected true or false, got {self.flip_average!r}")
         if not (8 <= int(self.width) <= _MAX_SIDE and 8 <= int(self.height) <= _MAX_SIDE):
@@ -108,6 +127,7 @@ class SegmenterConfig:
         """JSON-ready fields (channels as a list)."""
         d = asdict(self)
         d["channels"] = list(self.channels)
+        d["dilation"] = list(self.dilation)
         return d
 
 
@@ -130,13 +150,57 @@ def _depth_to_space(y: torch.Tensor, s: int) -> torch.Tensor:
     return z.permute(0, 3, 1, 2)
 
 
-def _conv_bn(cin: int, cout: int, k: int, stride: int = 1, groups: int = 1) -> list[nn.Module]:
-    return [nn.Conv2d(cin, cout, k, stride, k // 2, groups=groups, bias=False), nn.BatchNorm2d(cout), nn.ReLU()]
+class _DilatedDepthwiseFn(torch.autograd.Function):
+    """A depthwise 3x3 convolution of stride 1, padding and dilation ``d``, with a faster backward pass.
+
+    The forward pass is torch's (oneDNN's dilated depthwise kernel is fast); its backward is not (on 2 cores
+    a training step of the dilated net took 1.3 times the undilated one's, against 1.1 with this). The
+    input's gradient is the same convolution of the output's gradient with the kernel turned by 180
+    degrees (stride 1 and symmetric padding keep the sizes); the kernel's, one sum of products per tap.
+    """
+
+    @staticmethod
+    def forward(ctx, x, weight, bias, d):
+        ctx.save_for_backward(x, weight)
+        ctx.d, ctx.has_bias = d, bias is not None
+        return F.conv2d(x, weight, bias, 1, d, d, x.shape[1])
+
+    @staticmethod
+    def backward(ctx, g):
+        x, weight = ctx.saved_tensors
+        d, (h, w) = ctx.d, x.shape[-2:]
+        g = g.contiguous(memory_format=torch.channels_last)
+        gx = F.conv2d(g, weight.flip(-1, -2), None, 1, d, d, x.shape[1])
+        xp = F.pad(x, (d, d, d, d))
+        gw = torch.empty_like(weight)
+        for i in range(3):
+            for j in range(3):
+                gw[:, 0, i, j] = (xp[:, :, d * i : d * i + h, d * j : d * j + w] * g).sum((0, 2, 3))
+        return gx, gw, (g.sum((0, 2, 3)) if ctx.has_bias else None), None
 
 
-def _sep(cin: int, cout: int, stride: int = 1) -> nn.Sequential:
-    """A depthwise 3x3 (strided or not) then a pointwise 1x1, each with BatchNorm and ReLU."""
-    return nn.Sequential(*_conv_bn(cin, cin, 3, stride, groups=cin), *_conv_bn(cin, cout, 1))
+class _DilatedDepthwise(nn.Conv2d):
+    """``nn.Conv2d(c, c, 3, 1, d, dilation=d, groups=c)`` (the same parameters, so BatchNorm folds into it
+    alike), its gradients from :class:`_DilatedDepthwiseFn`."""
+
+    def __init__(self, channels: int, dilation: int) -> None:
+        super().__init__(channels, channels, 3, 1, dilation, dilation=dilation, groups=channels, bias=False)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return _DilatedDepthwiseFn.apply(x, self.weight, self.bias, self.dilation[0])
+
+
+def _conv_bn(cin: int, cout: int, k: int, stride: int = 1, groups: int = 1, dilation: int = 1) -> list[nn.Module]:
+    if dilation > 1 and k == 3 and stride == 1 and groups == cin == cout:
+        conv: nn.Conv2d = _DilatedDepthwise(cin, dilation)
+    else:
+        conv = nn.Conv2d(cin, cout, k, stride, dilation * (k // 2), dilation=dilation, groups=groups, bias=False)
+    return [conv, nn.BatchNorm2d(cout), nn.ReLU()]
+
+
+def _sep(cin: int, cout: int, stride: int = 1, dilation: int = 1) -> nn.Sequential:
+    """A depthwise 3x3 (strided or not, dilated or not) then a pointwise 1x1, each with BatchNorm and ReLU."""
+    return nn.Sequential(*_conv_bn(cin, cin, 3, stride, groups=cin, dilation=dilation), *_conv_bn(cin, cout, 1))
 
 
 class SegNet(nn.Module):
@@ -157,12 +221,13 @@ class SegNet(nn.Module):
         self.enc1 = nn.Sequential(_sep(c0, c1, 2), _sep(c1, c1))  # 1/4
         self.enc2 = nn.Sequential(_sep(c1, c2, 2), _sep(c2, c2))  # 1/8
         self.enc3 = nn.Sequential(_sep(c2, c3, 2), _sep(c3, c3))  # 1/16
-        self.dec2 = nn.Sequential(*_conv_bn(c3 + c2, c2, 1), _sep(c2, c2))
-        self.dec1 = nn.Sequential(*_conv_bn(c2 + c1, c1, 1), _sep(c1, c1))
-        self.dec0 = nn.Sequential(*_conv_bn(c1 + c0, c1, 1), _sep(c1, c1))
+        d2, d1, d0, df = config.dilation
+        self.dec2 = nn.Sequential(*_conv_bn(c3 + c2, c2, 1), _sep(c2, c2, dilation=d2))
+        self.dec1 = nn.Sequential(*_conv_bn(c2 + c1, c1, 1), _sep(c1, c1, dilation=d1))
+        self.dec0 = nn.Sequential(*_conv_bn(c1 + c0, c1, 1), _sep(c1, c1, dilation=d0))
         cd = config.detail_channels
         self.detail = nn.Sequential(*_conv_bn(cin, cd, 3))  # full resolution, stride 1
-        self.fuse = nn.Sequential(*_conv_bn(c1 + cd, 2 * cd, 1), _sep(2 * cd, 2 * cd))
+        self.fuse = nn.Sequential(*_conv_bn(c1 + cd, 2 * cd, 1), _sep(2 * cd, 2 * cd, dilation=df))
         self.head = nn.Conv2d(2 * cd, config.num_classes * fold * fold, 1)
         self.register_buffer("mean", torch.tensor(_MEAN).view(1, 3, 1, 1), persistent=False)
         self.register_buffer("std", torch.tensor(_STD).view(1, 3, 1, 1), persistent=False)

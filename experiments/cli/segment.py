@@ -25,7 +25,7 @@ from common.files import atomic_write_json, atomic_write_text
 from experiments.cli.render import parse_size
 from s3g.segment_eval import apply_session, evaluate_session, iou_scores
 from s3g.segment_train import CLASS_WEIGHTS, SegTrainConfig, load_training_frames, split_frames, train_segnet
-from s3g.segmenter import SegmenterConfig
+from s3g.segmenter import CONTEXT_DILATION, SegmenterConfig
 from s3g.segmenter_files import load_segnet, save_segnet
 
 __all__ = ["add_parser", "run_train", "run_apply", "run_eval"]
@@ -36,6 +36,17 @@ MAX_EPOCHS = 100_000
 #: The command's recipe (``benchmarks/bench_segment.py --recipe best``): the net at half the input's
 #: resolution with logits at the input's, the Lovasz term on every second pixel, and the flip average.
 DEFAULT_SPACE_TO_DEPTH, DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE = 2, 1.0, 2
+
+
+def _dilation(text: str) -> tuple[int, ...]:
+    """``"2,2,2,4"`` -> ``(2, 2, 2, 4)``, or a one-line ValueError naming the flag."""
+    try:
+        d = tuple(int(v) for v in text.split(","))
+    except ValueError:
+        d = ()
+    if len(d) != 4 or not all(1 <= v <= 16 for v in d):
+        raise ValueError(f"--dilation: expected four integers D16,D8,D4,D2 in 1..16, got {text}")
+    return d
 
 
 def add_parser(subparsers) -> None:
@@ -99,6 +110,12 @@ def add_parser(subparsers) -> None:
         dest="flip_average",
         action="store_false",
         help="predict from the frame alone, not the mean with its mirror image (half the inference cost)",
+    )
+    t.add_argument(
+        "--dilation",
+        default=",".join(map(str, CONTEXT_DILATION)),
+        help="dilation of the decoder blocks' depthwise 3x3 convolutions at 1/16, 1/8, 1/4 and 1/2 of the net's "
+        f"resolution, D16,D8,D4,D2 (1..16 each; default {','.join(map(str, CONTEXT_DILATION))}; 1,1,1,1: none)",
     )
     t.add_argument(
         "--val-every",
@@ -187,7 +204,11 @@ def run_train(args: argparse.Namespace) -> int:
     if not 1 <= args.val_every <= 1000:
         raise ValueError(f"--val-every: expected 1..1000, got {args.val_every}")
     mc = SegmenterConfig(
-        width=args.size[0], height=args.size[1], space_to_depth=args.space_to_depth, flip_average=args.flip_average
+        width=args.size[0],
+        height=args.size[1],
+        space_to_depth=args.space_to_depth,
+        flip_average=args.flip_average,
+        dilation=_dilation(args.dilation),
     )
     tc = SegTrainConfig(
         epochs=args.epochs,

@@ -8,8 +8,8 @@ section each, with the s3g field names: ``train`` (:class:`s3g.training.TrainCon
 (``[nnql]`` / ``{"nnql": {...}}``), :meth:`ExperimentConfig.replace` as dotted keys
 (``"nnql.k"``), nested dicts or whole objects.
 
-Every run writes the full config (``ExperimentConfig.to_dict``, nested) into
-``results.json``; its hash (:meth:`ExperimentConfig.stage_key`) keys the stage caches. Counts stop at ``MAX_COUNT``.
+Every run writes the full config (``ExperimentConfig.to_dict``, nested) into ``results.json``; its hash
+(:meth:`ExperimentConfig.stage_key`) keys the stage caches. Counts stop at ``MAX_COUNT``.
 
 Presets:
     - ``quick``: the ``tiny`` world at 64×80, few frames and episodes; the CI smoke run.
@@ -20,8 +20,8 @@ Example:
     >>> cfg = ExperimentConfig.preset("quick")
     >>> cfg.world_preset, cfg.render_size, cfg.env.horizon
     ('tiny', (64, 80), 5)
-    >>> ExperimentConfig.from_dict({"seed": 3, "nnql": {"k": 6}}).nnql.k
-    6
+    >>> ExperimentConfig.from_dict({"seed": 3, "nnql": {"k": 6}}).nnql.k, cfg.segment_dilation
+    (6, (2, 2, 2, 4))
     >>> cfg.replace(**{"filter.num_particles": 50}).filter.num_particles
     50
 """
@@ -46,6 +46,7 @@ from s3g.particle_filter import FilterConfig
 from s3g.places import MAX_GRID_CELLS
 from s3g.planner import NNQLConfig
 from s3g.segment_train import SegTrainConfig
+from s3g.segmenter import CONTEXT_DILATION
 from s3g.training import TrainConfig
 
 __all__ = ["ExperimentConfig", "ConfigError", "PRESETS", "SECTIONS", "load_config", "resolve_config", "MAX_COUNT"]
@@ -118,6 +119,7 @@ class ExperimentConfig:
             resized to the labels') or ``fold`` (the render size, each 2 x 2 block folded into channels,
             logits at the labels' size, the flip average at inference: ``s3g segment train``'s net; with
             ``[segment]`` ``lovasz = 1``, ``lovasz_stride = 2``, 200 epochs, ``bench_segment.py --recipe best``).
+        segment_dilation: its :attr:`~s3g.segmenter.SegmenterConfig.dilation` (``[1, 1, 1, 1]``: the demo's before).
         robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol
             (:mod:`experiments.run.cross_robot`); empty (the default): no cross-robot part,
             and ``to_dict`` leaves the field out.
@@ -155,6 +157,7 @@ class ExperimentConfig:
     segment: SegTrainConfig = SegTrainConfig(epochs=48)
     segment_frames: int = 120
     segment_input: str = "half"
+    segment_dilation: tuple[int, ...] = CONTEXT_DILATION
     robots: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
@@ -331,6 +334,8 @@ def _validate(c: ExperimentConfig) -> None:
         raise bad("workers", "must be >= 0")
     if c.render_step_m <= 0:
         raise bad("render_step_m", "must be > 0")
+    if len(c.segment_dilation) != 4 or not all(1 <= v <= 16 for v in c.segment_dilation):
+        raise bad("segment_dilation", "expected 4 integers in 1..16 (decoder blocks at 1/16, 1/8, 1/4, 1/2)")
     if c.segment_input not in ("half", "fold") or (c.segment_input == "fold" and max(c.render_size) > 4096):
         raise bad("segment_input", "expected 'half' or 'fold' ('fold': render_size sides up to 4096 px)")
     if c.passive not in ("random", "fixed"):

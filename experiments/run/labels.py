@@ -74,10 +74,10 @@ def segmenter_configs(cfg: ExperimentConfig):
     """
     from s3g.segmenter import SegmenterConfig
 
-    w, h = cfg.render_size
+    w, h, dil = *cfg.render_size, cfg.segment_dilation
     if cfg.segment_input == "fold":
-        return SegmenterConfig(width=w, height=h, space_to_depth=2, flip_average=True), cfg.segment
-    return SegmenterConfig(width=max(16, w // 2), height=max(16, h // 2)), cfg.segment
+        return SegmenterConfig(width=w, height=h, space_to_depth=2, flip_average=True, dilation=dil), cfg.segment
+    return SegmenterConfig(width=max(16, w // 2), height=max(16, h // 2), dilation=dil), cfg.segment
 
 
 @contextlib.contextmanager

@@ -14,7 +14,7 @@ from experiments.cli import main
 from s3g.datasets import load_session
 from s3g.label_io import read_label_png
 from s3g.segment_eval import confusion, iou_scores, read_rgb
-from s3g.segmenter import predict_train_ids
+from s3g.segmenter import CONTEXT_DILATION, predict_train_ids
 from s3g.segmenter_files import load_segnet
 
 torch.set_num_threads(1)
@@ -37,6 +37,7 @@ def test_train_writes_model_and_record(trained):
     assert [h["epoch"] for h in cfg["history"]] == [1, 2] and cfg["seed"] == 0
     # the command's recipe: folded 2 x 2, the flip average, the Lovasz term on every second pixel
     assert cfg["model"]["space_to_depth"] == 2 and cfg["model"]["flip_average"] is True
+    assert cfg["model"]["dilation"] == list(CONTEXT_DILATION) == [2, 2, 2, 4]  # the decoder's context
     assert cfg["hyperparameters"]["lovasz"] == 1.0 and cfg["hyperparameters"]["lovasz_stride"] == 2
     assert cfg["train"]["session"] == "WI" and cfg["train"]["train_frames"] + cfg["train"]["val_frames"] > 0
 
@@ -146,6 +147,9 @@ def test_corrupt_model_and_bad_train_args(trained, tmp_path, capsys):
         ("--space-to-depth", "5"),
         ("--lovasz", "-1"),
         ("--val-every", "0"),
+        ("--dilation", "0,1,1,1"),
+        ("--dilation", "2,2,2"),
+        ("--dilation", "2,x,2,2"),
     ):
         assert main(argv[:-2] + [flag, value]) == 2
         err = capsys.readouterr().err

@@ -81,6 +81,24 @@ def test_segment_input_half_by_default_fold_is_the_segment_commands_net(tmp_path
             ExperimentConfig.from_dict(bad, source="cfg.json")
 
 
+def test_segment_dilation_reaches_the_learned_sources_net_and_is_validated(tmp_path):
+    from experiments.cli.segment import _dilation
+    from experiments.run.labels import segmenter_configs
+    from s3g.segmenter import CONTEXT_DILATION
+
+    for cfg in (ExperimentConfig(), ExperimentConfig().replace(segment_input="fold")):
+        assert segmenter_configs(cfg)[0].dilation == CONTEXT_DILATION == _dilation("2,2,2,4")
+    p = tmp_path / "c.toml"
+    p.write_text("segment_dilation = [1, 1, 1, 1]\n")
+    cfg = load_config(p)
+    assert segmenter_configs(cfg)[0].dilation == (1, 1, 1, 1) and cfg.to_dict()["segment_dilation"] == [1, 1, 1, 1]
+    assert cfg.stage_key() != ExperimentConfig().stage_key()  # the learned source's cache follows the net
+    for bad in ([1, 1, 1], [0, 2, 2, 2], [2, 2, 2, 17], "2,2,2,4"):
+        with pytest.raises(ConfigError, match="^cfg.json: segment_dilation") as exc:
+            ExperimentConfig.from_dict({"segment_dilation": bad}, source="cfg.json")
+        assert "\n" not in str(exc.value)
+
+
 # --------------------------------------------------------------------------- label folders on a small render
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
