@@ -153,8 +153,9 @@ def _depth_to_space(y: torch.Tensor, s: int) -> torch.Tensor:
 class _DilatedDepthwiseFn(torch.autograd.Function):
     """A depthwise 3x3 convolution of stride 1, padding and dilation ``d``, with a faster backward pass.
 
-    The forward pass is torch's (oneDNN's dilated depthwise kernel is fast); its backward is not (on 2 cores
-    a training step of the dilated net took 1.3 times the undilated one's, against 1.1 with this). The
+    The forward pass is torch's (oneDNN's dilated depthwise kernel is fast); its backward is not (with it a
+    training step of the dilated net took 1.1-1.3 times the undilated one's; with this, within the 2-core
+    host's noise of it). The
     input's gradient is the same convolution of the output's gradient with the kernel turned by 180
     degrees (stride 1 and symmetric padding keep the sizes); the kernel's, one sum of products per tap.
     """
