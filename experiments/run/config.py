@@ -119,7 +119,7 @@ class ExperimentConfig:
             resized to the labels') or ``fold`` (the render size, each 2 x 2 block folded into channels,
             logits at the labels' size, the flip average at inference: ``s3g segment train``'s net; with
             ``[segment]`` ``lovasz = 1``, ``lovasz_stride = 2``, 200 epochs, ``bench_segment.py --recipe best``).
-        segment_dilation: its :attr:`~s3g.segmenter.SegmenterConfig.dilation` (``[1, 1, 1, 1]``: the demo's before).
+        segment_dilation: its :attr:`~s3g.segmenter.SegmenterConfig.dilation`; ``[1, 1, 1, 1]``: undilated, as before.
         robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol
             (:mod:`experiments.run.cross_robot`); empty (the default): no cross-robot part,
             and ``to_dict`` leaves the field out.
