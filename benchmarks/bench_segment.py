@@ -58,11 +58,11 @@ import torch
 
 from experiments.cli.segment import DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE
 from experiments.run.config import ExperimentConfig
-from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs, training_frames
+from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs
 from s3g.label_io import read_label_png
 from s3g.segment_eval import PREDICT_BATCH, confusion, evaluate_session, frames_per_pass, iou_scores
 from s3g.segment_loss import lovasz_categories, lovasz_float_sort
-from s3g.segment_train import load_training_frames, split_frames, train_segnet
+from s3g.segment_train import evenly_spaced, load_training_frames, split_frames, train_segnet
 from s3g.segmenter import SegmenterConfig, SegNet, predict_batch, predict_train_ids
 
 SESSIONS = ("EX", "WI", "SP", "SU", "AU")
@@ -185,7 +185,7 @@ def bench_accuracy(
     tr, va = split_frames(len(images), tc.val_fraction, tc.val_gap)
     if va.size == 0:
         raise SystemExit(f"{data}: session {session} has too few frames ({len(images)}) for a held-out block")
-    sel = tr[training_frames(tr.size, cfg.segment_frames)]
+    sel = tr[evenly_spaced(tr.size, cfg.segment_frames)]
     print(
         f"{data} {session}: {len(images)} frames; training on {sel.size} of the {tr.size} outside the held-out "
         f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), recipe {recipe}: model input {mc.width}x{mc.height}, "

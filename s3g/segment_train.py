@@ -62,6 +62,7 @@ __all__ = [
     "resize_labels",
     "augment",
     "split_frames",
+    "evenly_spaced",
     "train_segnet",
     "lovasz_categories",
 ]
@@ -223,6 +224,18 @@ def split_frames(n: int, fraction: float, gap: int) -> tuple[np.ndarray, np.ndar
     return idx[keep], idx[a : a + m]
 
 
+def evenly_spaced(n: int, k: int) -> np.ndarray:
+    """Indices of ``k`` of ``n`` time-ordered frames, evenly spaced (all of them for ``k`` 0 or >= ``n``).
+
+    Example:
+        >>> evenly_spaced(10, 4).tolist(), evenly_spaced(3, 0).tolist()
+        ([0, 3, 6, 9], [0, 1, 2])
+    """
+    if k <= 0 or k >= n:
+        return np.arange(n)
+    return np.unique(np.round(np.linspace(0, n - 1, k)).astype(np.int64))
+
+
 @contextlib.contextmanager
 def _deterministic():
     before = torch.are_deterministic_algorithms_enabled()
@@ -249,6 +262,7 @@ def train_segnet(
     train_config: SegTrainConfig = SegTrainConfig(),
     *,
     seed: int,
+    train_frames: int = 0,
     progress: bool = True,
 ) -> tuple[SegNet, list[dict]]:
     """Train a segmenter; returns ``(model in eval mode, per-epoch records)``.
@@ -259,6 +273,10 @@ def train_segnet(
         model_config: architecture and input size.
         train_config: optimizer, schedule, split and augmentation.
         seed: seeds weights, shuffling and augmentation.
+        train_frames: train on that many frames of the training split, evenly spaced in time (0, or more
+            than the split holds: all of them); the held-out block stays the same. At a fixed budget of
+            ``epochs * train_frames`` patches, more frames scored better on held-out EX
+            (``benchmarks/bench_segment.py --frames``).
         progress: a bar over epochs with loss, the latest held-out mIoU, rate and ETA.
 
     Raises:
@@ -271,6 +289,9 @@ def train_segnet(
     if len(images) == 0:
         raise DatasetError("train_segnet: no training frames")
     tr, va = split_frames(len(images), tc.val_fraction, tc.val_gap)
+    if isinstance(train_frames, bool) or not isinstance(train_frames, int) or train_frames < 0:
+        raise ValueError(f"train_segnet: train_frames must be a non-negative integer, got {train_frames!r}")
+    tr = tr[evenly_spaced(tr.size, train_frames)]
     rng = factor_rng(int(seed), "segment", "augment")
     with torch.random.fork_rng():
         torch.manual_seed(int(seed))

@@ -24,7 +24,14 @@ import torch
 from common.files import atomic_write_json, atomic_write_text
 from experiments.cli.render import parse_size
 from s3g.segment_eval import apply_session, evaluate_session, iou_scores
-from s3g.segment_train import CLASS_WEIGHTS, SegTrainConfig, load_training_frames, split_frames, train_segnet
+from s3g.segment_train import (
+    CLASS_WEIGHTS,
+    SegTrainConfig,
+    evenly_spaced,
+    load_training_frames,
+    split_frames,
+    train_segnet,
+)
 from s3g.segmenter import CONTEXT_DILATION, SegmenterConfig
 from s3g.segmenter_files import load_segnet, save_segnet
 
@@ -63,6 +70,12 @@ def add_parser(subparsers) -> None:
         help=f"model input WIDTHxHEIGHT (default {_MC.width}x{_MC.height})",
     )
     t.add_argument("--epochs", type=int, default=_TC.epochs, help="training epochs")
+    t.add_argument(
+        "--frames",
+        type=int,
+        default=0,
+        help="train on N frames outside the held-out block, evenly spaced in time (default 0: all of them)",
+    )
     t.add_argument("--seed", type=int, default=0, help="seed of weights, shuffling and augmentation")
     t.add_argument("--batch", type=int, default=_TC.batch_size, help="frames per batch")
     t.add_argument("--lr", type=float, default=_TC.lr, help="peak Adam learning rate (one-cycle schedule)")
@@ -195,6 +208,8 @@ def run_train(args: argparse.Namespace) -> int:
         raise ValueError(f"--jitter: expected a number in [0, 1), got {args.jitter}")
     if args.seed < 0:
         raise ValueError(f"--seed: expected a non-negative integer, got {args.seed}")
+    if args.frames < 0:
+        raise ValueError(f"--frames: expected a non-negative integer (0: all), got {args.frames}")
     _threads(args.threads)
     torch.manual_seed(args.seed)  # the one global seed; training also forks its own
     if not 1 <= args.space_to_depth <= 4:
@@ -228,17 +243,23 @@ def run_train(args: argparse.Namespace) -> int:
         args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress
     )
     t0 = time.perf_counter()
-    model, history = train_segnet(images, labels, mc, tc, seed=args.seed, progress=args.progress)
+    model, history = train_segnet(
+        images, labels, mc, tc, seed=args.seed, train_frames=args.frames, progress=args.progress
+    )
     seconds = time.perf_counter() - t0
     tr, va = split_frames(len(images), tc.val_fraction, tc.val_gap)
-    train = {"data": str(args.data), "session": args.session, "frames": len(images), "train_frames": int(tr.size)}
+    used = evenly_spaced(tr.size, args.frames).size
+    train = {"data": str(args.data), "session": args.session, "frames": len(images), "train_frames": int(used)}
     train.update(val_frames=int(va.size), threads=torch.get_num_threads(), seconds=round(seconds, 1))
     extra = {"seed": args.seed, "train": train, "hyperparameters": asdict(tc), "history": history}
     out = save_segnet(args.out, model, extra)
     last = history[-1]
     val = "" if "val_miou" not in last else f", held-out mIoU {last['val_miou']:.3f} (categories "
     val += "" if "val_miou" not in last else f"{last['val_category_miou']:.3f})"
-    print(f"trained segmenter on {args.session}: {len(images)} frames, {len(history)} epochs in {seconds:.0f} s{val}")
+    print(
+        f"trained segmenter on {args.session}: {used} of {len(images)} frames, {len(history)} epochs "
+        f"in {seconds:.0f} s{val}"
+    )
     print(f"-> {out}")
     return 0
 

@@ -112,18 +112,6 @@ def _folders(src: DataSource, folder: str) -> tuple[Path, Path]:
     return src.root / "images" / folder / CAMERA_SUBDIR, gt / folder / CAMERA_SUBDIR
 
 
-def training_frames(n: int, k: int) -> np.ndarray:
-    """Indices of ``k`` of ``n`` time-ordered frames, evenly spaced (all of them for ``k`` 0 or >= ``n``).
-
-    Example:
-        >>> training_frames(10, 4).tolist(), training_frames(3, 0).tolist()
-        ([0, 3, 6, 9], [0, 1, 2])
-    """
-    if k <= 0 or k >= n:
-        return np.arange(n)
-    return np.unique(np.round(np.linspace(0, n - 1, k)).astype(np.int64))
-
-
 def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> Path:
     """The learned segmenter of ``cfg`` trained on the training session (a cached ``segmenter`` stage).
 
@@ -157,12 +145,12 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
 
     def build(out: Path) -> None:
         from common.seeds import derive_seed
-        from s3g.segment_train import load_training_frames, train_segnet
+        from s3g.segment_train import evenly_spaced, load_training_frames, train_segnet
         from s3g.segmenter_files import save_segnet
 
         seed = derive_seed(cfg.seed, "segmenter", bits=32)
         images, labels = load_training_frames(src.root, folder, mc, labels_root=src.labels_root, progress=pipe.progress)
-        keep = training_frames(len(images), cfg.segment_frames)
+        keep = evenly_spaced(len(images), cfg.segment_frames)
         images, labels = images[keep], labels[keep]
         with torch_threads(SEGMENTER_THREADS):
             model, history = train_segnet(images, labels, mc, tc, seed=seed, progress=pipe.progress)

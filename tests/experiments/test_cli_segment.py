@@ -42,6 +42,17 @@ def test_train_writes_model_and_record(trained):
     assert cfg["train"]["session"] == "WI" and cfg["train"]["train_frames"] + cfg["train"]["val_frames"] > 0
 
 
+def test_frames_trains_on_that_many_frames_outside_the_same_held_out_block(trained, tmp_path, capsys):
+    _, data, model = trained
+    full = json.loads((model / "config.json").read_text())["train"]
+    argv = ["segment", "train", "--data", str(data), "--session", "WI", "--out", str(tmp_path / "m"), "--frames", "2"]
+    assert main(argv + ["--size", "40x52", "--epochs", "1", "--batch", "2", "--threads", "1", "--no-progress"]) == 0
+    assert "2 of " in capsys.readouterr().out
+    sub = json.loads((tmp_path / "m" / "config.json").read_text())["train"]
+    assert full["train_frames"] > 2 and sub["train_frames"] == 2
+    assert sub["val_frames"] == full["val_frames"] and sub["frames"] == full["frames"]
+
+
 def test_apply_mirrors_images(trained):
     base, data, model = trained
     out = base / "LABELS"
@@ -147,6 +158,7 @@ def test_corrupt_model_and_bad_train_args(trained, tmp_path, capsys):
         ("--space-to-depth", "5"),
         ("--lovasz", "-1"),
         ("--val-every", "0"),
+        ("--frames", "-1"),
         ("--dilation", "0,1,1,1"),
         ("--dilation", "2,2,2"),
         ("--dilation", "2,x,2,2"),
