@@ -2,7 +2,7 @@
 
 Example::
 
-    s3g segment train --data DATA --session EX --out models/seg --size 308x404 --epochs 200
+    s3g segment train --data DATA --session EX --out models/seg --size 308x404 --frames 240 --epochs 100
     s3g segment apply --model models/seg --data DATA --session WI --out LABELS
     s3g segment eval --model models/seg --data DATA --sessions EX,WI,SP,SU,AU --out reports/seg
 
