@@ -216,21 +216,36 @@ class ActiveLocalizationEnv(gym.Env):
         self.filter.maybe_resample(rng)
         return self._observe()
 
-    def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """Move ``action + 1`` units forward and measure the view there."""
+    def _advance(self, action) -> None:
+        """The state change of :meth:`step`: move, then the filter's motion, measurement and resampling."""
         if not self._started:
             raise RuntimeError("step: no episode yet; call reset() before step()")
-        if not self.action_space.contains(action):
+        # A plain int in range is the common case; anything else goes through the space's own check.
+        if not (type(action) is int and 0 <= action < self.action_space.n) and not self.action_space.contains(action):
             raise ValueError(f"step: action {action!r} not in {self.action_space}")
         if self._t >= self.horizon:
             raise RuntimeError("step: episode is over; call reset()")
-        rng = self.np_random
         target = min(self._pos + (int(action) + 1) * self.step_m, float(self.table.along_m[-1]))
         travelled = target - self._pos
         self._pos = target
         self._frame = self.table.nearest(target)
         self._t += 1
-        self.filter.step(travelled, self._meas[self._frame], rng)
+        self.filter.step(travelled, self._meas[self._frame], self.np_random)
+
+    def lookahead(self, action) -> tuple[bool, float]:
+        """:meth:`step` without the observation: ``(top-1 class is the true one, belief in the true class)``.
+
+        The env's state and random stream move exactly as :meth:`step` moves them (the oracles of
+        :mod:`s3g.oracles` step through candidate actions and restore a snapshot).
+        """
+        self._advance(action)
+        belief = self.filter.belief()
+        true_place = int(self.table.place[self._frame])
+        return bool(int(np.argmax(belief)) == true_place), float(belief[true_place])
+
+    def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Move ``action + 1`` units forward and measure the view there."""
+        self._advance(action)
         obs, info = self._observe()
         terminated = self._t >= self.horizon
         if self.reward_mode == "every":

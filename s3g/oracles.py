@@ -46,14 +46,9 @@ class EnvSnapshot:
 
 
 def _outcome(env, action: int) -> tuple[bool, float]:
-    """Step ``env`` (obs computation switched to the cheap RR mode) and score the new viewpoint."""
-    mode = env.obs_mode
-    env.obs_mode = "rr"
-    try:
-        _, _, _, _, info = env.step(int(action))
-    finally:
-        env.obs_mode = mode
-    return bool(info["top1"] == info["true_place"]), float(info["belief"][info["true_place"]])
+    """Step ``env`` (its state exactly as :meth:`~s3g.env.ActiveLocalizationEnv.step` leaves it, no observation
+    computed) and score the new viewpoint: whether it is classified right, and the true class's belief."""
+    return env.lookahead(int(action))
 
 
 class GreedyOracle:

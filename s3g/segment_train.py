@@ -119,18 +119,25 @@ class SegTrainConfig:
 
 
 def load_training_frames(
-    root, session: str, config: SegmenterConfig, *, labels_root=None, progress: bool = True
+    root, session: str, config: SegmenterConfig, *, labels_root=None, frames: int = 0, progress: bool = True
 ) -> tuple[np.ndarray, np.ndarray]:
     """A session's frames at the model's input size: ``(N, h, w, 3)`` uint8 RGB and ``(N, h, w)`` uint8 trainIds.
 
+    ``frames`` > 0 reads only the :func:`evenly_spaced` ``frames`` of the session's frames (the arrays that
+    loading every frame and indexing with ``evenly_spaced(N, frames)`` gives); 0 reads them all.
+
     Raises:
         DatasetError: the session is missing, or a labelled frame has no RGB image.
+        ValueError: ``frames`` < 0.
     """
+    if isinstance(frames, bool) or not isinstance(frames, int) or frames < 0:
+        raise ValueError(f"load_training_frames: frames must be a non-negative integer, got {frames!r}")
     data = load_session(root, session, labels_root=labels_root, require_images=True)
+    chosen = [data.frames[int(i)] for i in evenly_spaced(len(data), frames)]
     size = (config.width, config.height)
-    images = np.empty((len(data), config.height, config.width, 3), dtype=np.uint8)
-    labels = np.empty((len(data), config.height, config.width), dtype=np.uint8)
-    bar = progress_bar(data.frames, desc=f"load {session}", unit="frame", disable=not progress, leave=False)
+    images = np.empty((len(chosen), config.height, config.width, 3), dtype=np.uint8)
+    labels = np.empty((len(chosen), config.height, config.width), dtype=np.uint8)
+    bar = progress_bar(chosen, desc=f"load {session}", unit="frame", disable=not progress, leave=False)
     for i, f in enumerate(bar):
         images[i] = cv2.resize(read_rgb(f.image_path), size, interpolation=cv2.INTER_AREA)
         labels[i] = resize_labels(read_label_png(f.label_path), size)

@@ -23,6 +23,7 @@ __all__ = [
     "single_threaded",
     "SCHEDULER_HELP",
     "WORKER_ENV",
+    "UNTRIMMED_ENV",
 ]
 
 SCHEDULER_HELP = (
@@ -42,6 +43,11 @@ WORKER_ENV = {
     "OPENBLAS_NUM_THREADS": "1",
     "MALLOC_TRIM_THRESHOLD_": "65536",
 }
+#: :data:`WORKER_ENV` without the malloc trimming, for workers that allocate and free large arrays per task
+#: (a fixed trim threshold also turns off glibc's adaptive mmap threshold, so every large array is mapped and
+#: unmapped afresh): the experiments' scene-graph builds of the demo's render took 22 s with it, 16-19 s
+#: without (serial: 29 s), and the demo's segmenter ran 4.5 times slower per frame with it.
+UNTRIMMED_ENV = {k: v for k, v in WORKER_ENV.items() if k != "MALLOC_TRIM_THRESHOLD_"}
 
 
 @contextlib.contextmanager
@@ -131,7 +137,7 @@ class LocalProcessExecutor(_Base):
 
     The pool is created on first use and kept until :meth:`close`, so the workers'
     caches (a loaded scene) carry over between calls. Workers start with the
-    environment a Dask nanny gives its workers (:data:`WORKER_ENV`). A worker that dies (OOM
+    environment a Dask nanny gives its workers (:data:`WORKER_ENV`; ``env`` to change it). A worker that dies (OOM
     killer, ``kill -9``) breaks the pool: it is restarted and the unfinished tasks
     run again, at most ``max_restarts`` times per call (``restarts`` counts them).
 
@@ -140,6 +146,8 @@ class LocalProcessExecutor(_Base):
         initializer: run once in each worker before its first task.
         start_method: ``spawn`` or ``forkserver`` (``fork`` would copy pybullet clients).
         max_restarts: pool restarts per :meth:`map_unordered` call before giving up.
+        env: the variables new workers get where the user has not set them: :data:`WORKER_ENV` (the
+            default, a Dask worker's) or :data:`UNTRIMMED_ENV`.
     """
 
     def __init__(
@@ -149,6 +157,7 @@ class LocalProcessExecutor(_Base):
         initializer: Callable[[], None] | None = single_threaded,
         start_method: str = "spawn",
         max_restarts: int = 3,
+        env: dict[str, str] | None = None,
     ) -> None:
         n = (os.cpu_count() or 1) if workers is None else int(workers)
         if n < 1:
@@ -156,6 +165,7 @@ class LocalProcessExecutor(_Base):
         if start_method not in ("spawn", "forkserver"):
             raise ExecutorError(f"start_method: expected spawn or forkserver, got {start_method!r}")
         self.workers, self._init, self._method, self.max_restarts = n, initializer, start_method, max_restarts
+        self._env = dict(WORKER_ENV if env is None else env)
         self._pool: cf.ProcessPoolExecutor | None = None
         self.restarts = 0  # pool restarts after a dead worker, over the executor's life
 
@@ -186,7 +196,7 @@ class LocalProcessExecutor(_Base):
                 while queue and len(running) < 2 * self.workers:
                     i = queue.popleft()
                     try:
-                        with _spawn_env(WORKER_ENV):  # submit() starts the pool's processes on demand
+                        with _spawn_env(self._env):  # submit() starts the pool's processes on demand
                             running[pool.submit(_call, fn, self._init, tasks[i])] = i
                     except BrokenProcessPool:  # a worker died since the last wait
                         queue.appendleft(i)

@@ -40,6 +40,7 @@ from experiments.run.jobs import (
     _gcn_job,
     _nnql_job,
     _write_files,
+    graph_executor,
     parallel_map,
     score_key,
 )
@@ -116,16 +117,18 @@ class Experiment:
         cache = self.pipe.cache_root / "graphs"
         if self.pipe.fresh and cache.exists():
             shutil.rmtree(cache)
-        for season in self.seasons:
-            for merge in (True, False):
-                self.datasets[(season, merge)] = build_graph_dataset(
-                    self.src.root,
-                    self.src.sessions[season],
-                    merge=merge,
-                    labels_root=self.src.labels_root,
-                    cache_dir=cache,
-                    progress=self.pipe.progress,
-                )
+        with graph_executor(self.cfg, self.src, self.seasons) as executor:
+            for season in self.seasons:
+                for merge in (True, False):
+                    self.datasets[(season, merge)] = build_graph_dataset(
+                        self.src.root,
+                        self.src.sessions[season],
+                        merge=merge,
+                        labels_root=self.src.labels_root,
+                        cache_dir=cache,
+                        progress=self.pipe.progress,
+                        executor=executor,
+                    )
         ex = self.datasets[(self.cfg.train_session, True)]
         self.grid = PlaceGrid.from_poses(ex.poses[:, :2], nx=self.cfg.grid[0], ny=self.cfg.grid[1])
         for season in self.seasons:

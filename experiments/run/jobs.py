@@ -7,6 +7,7 @@ write its result into the stage cache in the parent.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing as mp
 import os
 import tempfile
@@ -29,7 +30,11 @@ from s3g.episodes import EpisodeStats
 from s3g.planner import NNQL, NNQLConfig
 from s3g.training import save_model, train_gcn
 
-__all__ = ["score_key", "parallel_map"]
+__all__ = ["score_key", "parallel_map", "graph_executor", "GRAPH_PARALLEL_FRAMES"]
+
+#: Frames (over every session) from which :func:`graph_executor` builds the scene graphs on worker processes:
+#: starting them takes about a second, a serial build about 3 ms per frame and merge setting.
+GRAPH_PARALLEL_FRAMES = 1000
 
 
 def score_key(method: str, feature: str, merge: bool, edges: bool, db: str, query: str) -> str:
@@ -108,3 +113,22 @@ def parallel_map(fn, jobs: list, workers: int) -> Iterator:
                 ) from None
 
     return results()
+
+
+def graph_executor(cfg: ExperimentConfig, src, seasons) -> contextlib.AbstractContextManager:
+    """The executor of the runner's scene-graph builds (:func:`s3g.graph_dataset.build_graph_dataset`).
+
+    ``cfg.workers`` (0: one per core) local processes when the sessions hold :data:`GRAPH_PARALLEL_FRAMES`
+    frames or more, else None (in-process). One pool serves every session, started on the first build
+    the cache does not hold; the graphs and cache files are those of a serial build. On the demo's render
+    the ten builds took 16-19 s on 2 workers against 29 s serial.
+    """
+    from experiments.executors.local import UNTRIMMED_ENV, LocalProcessExecutor
+    from s3g.datasets import load_session
+
+    n = cfg.workers or os.cpu_count() or 1
+    if n > 1:
+        frames = sum(len(load_session(src.root, src.sessions[s], labels_root=src.labels_root).frames) for s in seasons)
+        if frames >= GRAPH_PARALLEL_FRAMES:
+            return LocalProcessExecutor(n, env=UNTRIMMED_ENV)
+    return contextlib.nullcontext()

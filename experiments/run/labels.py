@@ -94,10 +94,14 @@ def torch_threads(n: int):
 
 
 def _files_digest(*folders: Path) -> str:
-    """Names, sizes and modification times of every file in ``folders`` (a re-render changes it)."""
+    """Names, sizes and modification times of every file in ``folders`` (a re-render changes it).
+
+    The folders count by their absolute paths: a cache given as ``results/demo/cache`` and as its full path
+    are the same entries.
+    """
     h = hashlib.sha256()
     for folder in folders:
-        h.update(str(folder).encode())
+        h.update(str(Path(folder).resolve()).encode())
         if folder.is_dir():
             for p in sorted(folder.iterdir()):
                 st = p.stat()
@@ -145,13 +149,13 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
 
     def build(out: Path) -> None:
         from common.seeds import derive_seed
-        from s3g.segment_train import evenly_spaced, load_training_frames, train_segnet
+        from s3g.segment_train import load_training_frames, train_segnet
         from s3g.segmenter_files import save_segnet
 
         seed = derive_seed(cfg.seed, "segmenter", bits=32)
-        images, labels = load_training_frames(src.root, folder, mc, labels_root=src.labels_root, progress=pipe.progress)
-        keep = evenly_spaced(len(images), cfg.segment_frames)
-        images, labels = images[keep], labels[keep]
+        images, labels = load_training_frames(
+            src.root, folder, mc, labels_root=src.labels_root, frames=cfg.segment_frames, progress=pipe.progress
+        )
         with torch_threads(SEGMENTER_THREADS):
             model, history = train_segnet(images, labels, mc, tc, seed=seed, progress=pipe.progress)
         train = {"session": folder, "frames": len(images), "threads": SEGMENTER_THREADS}

@@ -97,6 +97,17 @@ def test_workers_get_one_thread_blas_and_malloc_trim(backend, request):
     assert dict(os.environ) == before  # the client's environment is left as it was
 
 
+def test_untrimmed_workers_get_the_worker_env_less_malloc_trim(monkeypatch):
+    from experiments.executors.local import UNTRIMMED_ENV
+
+    assert UNTRIMMED_ENV == {k: v for k, v in WORKER_ENV.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    with LocalProcessExecutor(1, env=UNTRIMMED_ENV) as ex:
+        ((_, env),) = ex.map_unordered(tasks.environ, [tuple(WORKER_ENV)])
+    assert env["MALLOC_TRIM_THRESHOLD_"] is None
+    assert {k: env[k] for k in UNTRIMMED_ENV} == {k: os.environ.get(k, v) for k, v in UNTRIMMED_ENV.items()}
+
+
 def test_stopping_early_leaves_the_executor_usable(executor):
     it = executor.map_unordered(tasks.digest, range(12))
     next(it)

@@ -191,3 +191,38 @@ def test_results_json_records_the_source(tmp_path):
     res["protocol"] |= {"ci_method": "bootstrap", "passive_desc": "random"}
     assert "Labels: `learned`" in table_a_markdown(res)
     json.dumps(res)
+
+
+def test_label_folder_digest_is_the_same_for_a_relative_and_an_absolute_path(small, monkeypatch):
+    from experiments.run.labels import _files_digest
+
+    _, _, src = small
+    folder = src.root / "images" / sorted(src.sessions)[0] / CAMERA_SUBDIR
+    monkeypatch.chdir(src.root)
+    rel = folder.relative_to(src.root)
+    assert not rel.is_absolute() and _files_digest(rel) == _files_digest(folder)
+    assert _files_digest(folder) != _files_digest(folder.parent)
+
+
+def test_graph_builds_on_workers_are_the_serial_builds(small, monkeypatch):
+    import contextlib
+
+    import experiments.run.jobs as jobs
+    from experiments.executors import LocalProcessExecutor
+    from s3g.graph_dataset import build_graph_dataset
+
+    cfg, _, src = small
+    seasons = list(cfg.sessions)
+    assert isinstance(jobs.graph_executor(cfg, src, seasons), contextlib.nullcontext)  # workers = 1
+    two = cfg.replace(workers=2)
+    assert isinstance(jobs.graph_executor(two, src, seasons), contextlib.nullcontext)  # too few frames to pay
+    monkeypatch.setattr(jobs, "GRAPH_PARALLEL_FRAMES", 1)
+    session = src.sessions[seasons[0]]
+    with jobs.graph_executor(two, src, seasons) as ex:
+        assert isinstance(ex, LocalProcessExecutor) and ex.workers == 2
+        par = build_graph_dataset(src.root, session, merge=True, use_cache=False, progress=False, executor=ex)
+    ser = build_graph_dataset(src.root, session, merge=True, use_cache=False, progress=False)
+    assert len(par.items) == len(ser.items) > 5
+    for a, b in zip(par.items, ser.items, strict=True):
+        assert a.utime == b.utime and np.array_equal(a.pose, b.pose) and np.array_equal(a.regions, b.regions)
+        assert np.array_equal(a.graph.code, b.graph.code) and np.array_equal(a.graph.edge_attr, b.graph.edge_attr)

@@ -72,3 +72,29 @@ def test_bad_train_frames_is_one_line(bad):
             progress=False,
         )
     assert "\n" not in str(e.value)
+
+
+def test_load_training_frames_reads_only_the_chosen_frames(tmp_path):
+    """``frames=k`` gives the arrays of loading every frame and keeping ``evenly_spaced(N, k)``."""
+    import cv2
+    from place_sessions import write_session
+
+    from s3g.segment_train import load_training_frames
+
+    labels_dir = write_session(tmp_path, "S1")  # 18 frames
+    images_dir = tmp_path / "images" / "S1" / "lb3" / "Cam5"
+    images_dir.mkdir(parents=True)
+    for p in sorted(labels_dir.glob("*.png")):
+        ids = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
+        cv2.imwrite(str(images_dir / p.name), np.stack([ids * 9, ids * 5 + 7, 255 - ids * 11], -1).astype(np.uint8))
+    mc = SegmenterConfig(width=40, height=32)
+    all_images, all_labels = load_training_frames(tmp_path, "S1", mc, progress=False)
+    assert all_images.shape == (18, 32, 40, 3) and all_labels.shape == (18, 32, 40)
+    for k in (1, 5, 18, 40):
+        images, labels = load_training_frames(tmp_path, "S1", mc, frames=k, progress=False)
+        keep = evenly_spaced(18, k)
+        assert np.array_equal(images, all_images[keep]) and np.array_equal(labels, all_labels[keep])
+    assert len(load_training_frames(tmp_path, "S1", mc, frames=5, progress=False)[0]) == 5
+    for bad in (-1, 2.5, True):
+        with pytest.raises(ValueError, match="frames must be a non-negative integer"):
+            load_training_frames(tmp_path, "S1", mc, frames=bad, progress=False)
