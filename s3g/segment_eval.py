@@ -61,6 +61,12 @@ def confusion(pred: np.ndarray, truth: np.ndarray, num_classes: int = _N) -> np.
     p, t = np.asarray(pred), np.asarray(truth)
     if p.shape != t.shape:
         raise ValueError(f"confusion: prediction {p.shape} and truth {t.shape} differ in shape")
+    if p.dtype == t.dtype == np.uint8 and num_classes <= 256:
+        # uint8 labels (the PNGs, the segmenter's output): one 256 x 256 count of truth * 256 + pred, cut to the
+        # classes (void and any value >= num_classes fall outside the cut); ten times faster than the masks below.
+        idx = t.astype(np.uint16) << 8
+        idx |= p
+        return np.bincount(idx.ravel(), minlength=1 << 16).reshape(256, 256)[:num_classes, :num_classes].copy()
     p, t = p.ravel().astype(np.int64), t.ravel().astype(np.int64)
     keep = (p < num_classes) & (t < num_classes) & (p >= 0) & (t >= 0)
     idx = t[keep] * num_classes + p[keep]

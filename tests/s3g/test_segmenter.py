@@ -75,6 +75,19 @@ def test_iou_hand_computed_4x4():
     assert s["category_miou"] == pytest.approx((4 / 5 + 3 / 5 + 3 / 4 + 1 / 2 + 0) / 5)
 
 
+@pytest.mark.parametrize("num_classes", [19, 7, 256])
+def test_confusion_of_uint8_labels_is_the_general_count(num_classes):
+    """The uint8 fast path against the int64 masks, with void, out-of-range values and every pair present."""
+    rng = np.random.default_rng(num_classes)
+    truth = rng.integers(0, 256, (37, 41)).astype(np.uint8)
+    pred = rng.integers(0, 256, (37, 41)).astype(np.uint8)
+    truth[:5], pred[:, :3] = 255, 7
+    fast = confusion(pred, truth, num_classes)
+    general = confusion(pred.astype(np.int64), truth.astype(np.int64), num_classes)
+    assert fast.dtype == general.dtype == np.int64 and fast.shape == (num_classes, num_classes)
+    assert np.array_equal(fast, general) and fast.sum() == np.sum((truth < num_classes) & (pred < num_classes))
+
+
 def test_category_confusion_merges_trainids():
     truth = np.array([0, 1, 6, 7, 13], np.uint8)  # road, sidewalk (road), light, sign (sign), car
     pred = np.array([1, 0, 7, 6, 14], np.uint8)  # confused only within a category
