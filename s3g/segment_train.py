@@ -130,8 +130,7 @@ def load_training_frames(
         DatasetError: the session is missing, or a labelled frame has no RGB image.
         ValueError: ``frames`` < 0.
     """
-    if isinstance(frames, bool) or not isinstance(frames, int) or frames < 0:
-        raise ValueError(f"load_training_frames: frames must be a non-negative integer, got {frames!r}")
+    _check_count("load_training_frames: frames", frames)
     data = load_session(root, session, labels_root=labels_root, require_images=True)
     chosen = [data.frames[int(i)] for i in evenly_spaced(len(data), frames)]
     size = (config.width, config.height)
@@ -231,6 +230,12 @@ def split_frames(n: int, fraction: float, gap: int) -> tuple[np.ndarray, np.ndar
     return idx[keep], idx[a : a + m]
 
 
+def _check_count(what: str, value) -> None:
+    """Raise a one-line ValueError unless ``value`` is a non-negative int (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ValueError(f"{what} must be a non-negative integer, got {value!r}")
+
+
 def evenly_spaced(n: int, k: int) -> np.ndarray:
     """Indices of ``k`` of ``n`` time-ordered frames, evenly spaced (all of them for ``k`` 0 or >= ``n``).
 
@@ -296,8 +301,7 @@ def train_segnet(
     if len(images) == 0:
         raise DatasetError("train_segnet: no training frames")
     tr, va = split_frames(len(images), tc.val_fraction, tc.val_gap)
-    if isinstance(train_frames, bool) or not isinstance(train_frames, int) or train_frames < 0:
-        raise ValueError(f"train_segnet: train_frames must be a non-negative integer, got {train_frames!r}")
+    _check_count("train_segnet: train_frames", train_frames)
     tr = tr[evenly_spaced(tr.size, train_frames)]
     rng = factor_rng(int(seed), "segment", "augment")
     with torch.random.fork_rng():
