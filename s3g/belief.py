@@ -24,11 +24,13 @@ Example:
     >>> route = RouteMap(np.arange(20.0), np.array([0] * 10 + [1] * 10), 2)
     >>> pf = ParticleFilter(route, FilterConfig(num_particles=2, motion_noise_std=0.0, motion_noise_frac=0.0))
     >>> pf.x[:] = [2.0, 8.0]; pf.place[:] = route.place_at(pf.x)
-    >>> predicted_class_mass(pf, np.array([1.0, 3.0])).tolist()
+    >>> predicted_class_mass(pf, np.array([1.0, 3.0])).round(12).tolist()
     [1.0, 0.5]
 """
 
 from __future__ import annotations
+
+import weakref
 
 import numpy as np
 
@@ -68,18 +70,46 @@ def predicted_class_mass(pf: ParticleFilter, distances_m: np.ndarray) -> np.ndar
         quadrature, positions clamped to the route as :meth:`ParticleFilter.move` does.
     """
     d = np.asarray(distances_m, dtype=np.float64).reshape(-1)
-    cfg = pf.config
-    lo, hi = float(pf.route.along_m[0]), float(pf.route.along_m[-1])
-    c = pf.route.num_classes
+    cfg, route = pf.config, pf.route
+    lo, hi = float(route.along_m[0]), float(route.along_m[-1])
+    c = route.num_classes
     sigma = cfg.motion_noise_std + cfg.motion_noise_frac * np.abs(d)
-    # One (A, 3, N) array of moved positions, one class lookup and one bincount for all.
+    # One (A, 3, N) array of moved positions, one class lookup and one bincount for all, in
+    # buffers kept per filter: fresh arrays of this size cost more in page faults than in work.
     shift = d[:, None] + sigma[:, None] * _GH_NODES[None, :]
-    pos = np.clip(pf.x[None, None, :] + shift[:, :, None], lo, hi)
-    place = pf.route.place_at(pos.reshape(-1)).reshape(pos.shape)
-    weights = _GH_WEIGHTS[None, :, None] * pf.w[None, None, :] / pf.w.sum()
-    rows = (np.arange(d.size)[:, None, None] * c + place).reshape(-1)
-    mass = np.bincount(rows, weights=np.broadcast_to(weights, pos.shape).reshape(-1), minlength=d.size * c)
+    pos, cells, rows, weights, offsets = _workspace(pf, d.size)
+    np.add(pf.x[None, None, :], shift[:, :, None], out=pos)
+    np.clip(pos, lo, hi, out=pos)
+    route.place_at_into(pos, cells, rows)
+    rows += offsets
+    np.copyto(weights, _GH_WEIGHTS[None, :, None] * pf.w[None, None, :] / pf.w.sum())
+    mass = np.bincount(rows.reshape(-1), weights=weights.reshape(-1), minlength=d.size * c)
     return mass.reshape(d.size, c).max(axis=1)
+
+
+_WORKSPACES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _workspace(pf: ParticleFilter, num_actions: int) -> tuple[np.ndarray, ...]:
+    """Scratch arrays of :func:`predicted_class_mass` for ``pf`` and A actions, reused between calls.
+
+    ``(positions (A, 3, N) float64, cells (A, 3, N) int64, place rows (A, 3, N) int64,
+    weights (A, 3, N) float64, row offsets (A, 1, 1) int64)``; they hold nothing between calls.
+    """
+    n = pf.x.shape[0]
+    ws = _WORKSPACES.get(pf)
+    if ws is None or ws[0].shape != (num_actions, 3, n):
+        shape = (num_actions, 3, n)
+        offsets = (np.arange(num_actions, dtype=np.int64) * pf.route.num_classes)[:, None, None]
+        ws = (
+            np.empty(shape),
+            np.empty(shape, dtype=np.int64),
+            np.empty(shape, dtype=np.int64),
+            np.empty(shape),
+            offsets,
+        )
+        _WORKSPACES[pf] = ws
+    return ws
 
 
 def belief_entropy(belief: np.ndarray) -> float:

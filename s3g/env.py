@@ -225,23 +225,19 @@ class ActiveLocalizationEnv(gym.Env):
             raise ValueError(f"step: action {action!r} not in {self.action_space}")
         if self._t >= self.horizon:
             raise RuntimeError("step: episode is over; call reset()")
-        target = min(self._pos + (int(action) + 1) * self.step_m, float(self.table.along_m[-1]))
-        travelled = target - self._pos
-        self._pos = target
-        self._frame = self.table.nearest(target)
+        target, travelled, frame = self.move_target(int(action))
+        self._pos, self._frame = target, frame
         self._t += 1
-        self.filter.step(travelled, self._meas[self._frame], self.np_random)
+        self.filter.step(travelled, self._meas[frame], self.np_random)
 
-    def lookahead(self, action) -> tuple[bool, float]:
-        """:meth:`step` without the observation: ``(top-1 class is the true one, belief in the true class)``.
+    def move_target(self, action: int) -> tuple[float, float, int]:
+        """Where action ``action`` takes the robot from here: ``(position, metres travelled, frame there)``.
 
-        The env's state and random stream move exactly as :meth:`step` moves them (the oracles of
-        :mod:`s3g.oracles` step through candidate actions and restore a snapshot).
+        The position is along the test route, metres, stopped at its end; the frame is the nearest
+        one there, whose view the filter measures.
         """
-        self._advance(action)
-        belief = self.filter.belief()
-        true_place = int(self.table.place[self._frame])
-        return bool(int(np.argmax(belief)) == true_place), float(belief[true_place])
+        target = min(self._pos + (action + 1) * self.step_m, float(self.table.along_m[-1]))
+        return target, target - self._pos, self.table.nearest(target)
 
     def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Move ``action + 1`` units forward and measure the view there."""

@@ -24,8 +24,8 @@ Example:
     >>> from s3g.graph import build_scene_graph
     >>> g = build_scene_graph(np.full((30, 40), 10, dtype=np.uint8))
     >>> m = decode_map(encode_map([g], np.array([5]), np.zeros((1, 6))))
-    >>> m.utimes.tolist(), m.graphs[0].code.tolist()
-    ([5], [4])
+    >>> m.utimes.tolist(), m.graphs[0].code.tolist() == g.code.tolist()
+    ([5], True)
 """
 
 from __future__ import annotations

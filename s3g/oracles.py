@@ -1,11 +1,12 @@
 """Oracle planners that know the true position: upper bounds for reports, never deployable.
 
-Both look ahead through the env itself: they snapshot the env's state (robot
-position, particle filter, ``np_random``'s bit-generator state), run
-:meth:`~s3g.env.ActiveLocalizationEnv.step` for candidate actions, and restore
-the snapshot. The look-ahead therefore sees exactly the odometry noise and
-resampling draws the real step will use, and the true class of each candidate
-viewpoint: it is the exact filter update, not a model of it.
+Both look ahead through the env itself: from the env's state (robot position,
+particle filter, ``np_random``'s bit-generator state) they expand every candidate
+action at once with :func:`s3g.filter_branches.branch`, which gives
+bit for bit the state :meth:`~s3g.env.ActiveLocalizationEnv.step` would leave. The
+look-ahead therefore sees exactly the odometry noise and resampling draws the real
+step will use, and the true class of each candidate viewpoint: it is the exact
+filter update, not a model of it.
 
 - :class:`GreedyOracle`: one step ahead; picks the action whose next viewpoint
   is classified right (then the largest belief in the true class).
@@ -22,6 +23,8 @@ like any policy; they read the env they were built with, not ``obs``.
 from __future__ import annotations
 
 import numpy as np
+
+from s3g.filter_branches import branch
 
 __all__ = ["EnvSnapshot", "GreedyOracle", "BeamOracle"]
 
@@ -45,10 +48,36 @@ class EnvSnapshot:
         env._pos, env._frame, env._t = self.pos, self.frame, self.t
 
 
-def _outcome(env, action: int) -> tuple[bool, float]:
-    """Step ``env`` (its state exactly as :meth:`~s3g.env.ActiveLocalizationEnv.step` leaves it, no observation
-    computed) and score the new viewpoint: whether it is classified right, and the true class's belief."""
-    return env.lookahead(int(action))
+class _Branch:
+    """The env's state after one action of :func:`_children`; its particles are gathered on restore."""
+
+    def __init__(self, branches, row: int, pos: float, frame: int, t: int) -> None:
+        self.branches, self.row, self.pos, self.frame, self.t = branches, row, pos, frame, t
+
+    def restore(self, env) -> None:
+        """Put ``env`` into this state."""
+        pf = env.filter
+        pf.x[:], pf.w[:], pf.place[:] = self.branches.state(self.row)
+        env.np_random.bit_generator.state = self.branches.rng_states[self.row]
+        env._pos, env._frame, env._t = self.pos, self.frame, self.t
+
+
+def _children(env) -> list[tuple[tuple[bool, float], _Branch]]:
+    """Every action from the env's current state, in action order: ``((top-1 right, belief in the true
+    class), the state after it)``, each as :meth:`~s3g.env.ActiveLocalizationEnv.step` would leave it.
+    The env itself does not change."""
+    if env._t >= env.horizon:
+        raise RuntimeError("step: episode is over; call reset()")
+    moves = [env.move_target(a) for a in range(int(env.action_space.n))]
+    frames = [f for _, _, f in moves]
+    br = branch(env.filter, np.array([d for _, d, _ in moves]), env._meas[frames], env.np_random)
+    out = []
+    for a, (pos, _, frame) in enumerate(moves):
+        belief = br.belief(a)
+        true_place = int(env.table.place[frame])
+        key = (bool(int(np.argmax(belief)) == true_place), float(belief[true_place]))
+        out.append((key, _Branch(br, a, pos, frame, env._t + 1)))
+    return out
 
 
 class GreedyOracle:
@@ -63,12 +92,8 @@ class GreedyOracle:
 
     def predict(self, obs: np.ndarray) -> int:
         """Best next action for the env's current state (smallest action on ties)."""
-        env = self.env
-        snap = EnvSnapshot(env)
         best, best_key = 0, (-1.0, -1.0)
-        for a in range(int(env.action_space.n)):
-            key = _outcome(env, a)
-            snap.restore(env)
+        for a, (key, _) in enumerate(_children(self.env)):
             if key > best_key:
                 best, best_key = a, key
         return best
@@ -98,17 +123,16 @@ class BeamOracle:
         """Actions for the rest of the episode from the env's current state."""
         env = self.env
         root = EnvSnapshot(env)
-        # A node: (key, actions so far, hits so far, snapshot after them).
-        beam: list[tuple[tuple[float, float], list[int], int, EnvSnapshot]] = [((0.0, 0.0), [], 0, root)]
+        # A node: (key, actions so far, hits so far, the state after them).
+        beam: list[tuple[tuple[float, float], list[int], int, EnvSnapshot | _Branch]] = [((0.0, 0.0), [], 0, root)]
         for _ in range(env.horizon - env._t):
             children = []
             for _, acts, hits, snap in beam:
-                for a in range(int(env.action_space.n)):
-                    snap.restore(env)
-                    correct, p_true = _outcome(env, a)
+                snap.restore(env)
+                for a, ((correct, p_true), child) in enumerate(_children(env)):
                     h = hits + int(correct)
                     key = (float(h) if self.objective == "every" else float(correct), p_true)
-                    children.append((key, acts + [a], h, EnvSnapshot(env)))
+                    children.append((key, acts + [a], h, child))
             # Stable sort on the key, descending: ties keep the smaller actions first.
             children.sort(key=lambda node: node[0], reverse=True)
             beam = children[: self.beam_width]

@@ -104,6 +104,19 @@ class RouteMap:
         cell = ((np.asarray(x, dtype=np.float64) - self.along_m[0]) * self._inv_res).astype(np.int64)
         return np.take(self._lut, cell, mode="clip", out=out)
 
+    def place_at_into(self, x: np.ndarray, cells: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """:meth:`place_at` with no temporary arrays, for hot loops over large ``x``.
+
+        Args:
+            x: float64 distances, metres; overwritten (it holds the scaled distances afterwards).
+            cells: int64 scratch of ``x``'s shape.
+            out: int64 array of ``x``'s shape that receives the place classes.
+        """
+        np.subtract(x, self.along_m[0], out=x)
+        np.multiply(x, self._inv_res, out=x)
+        np.copyto(cells, x, casting="unsafe")  # truncation toward zero, as astype in place_at
+        return np.take(self._lut, cells, mode="clip", out=out)
+
 
 @dataclass(frozen=True)
 class FilterConfig:

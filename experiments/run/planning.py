@@ -32,6 +32,7 @@ import numpy as np
 import s3g.belief
 import s3g.env
 import s3g.episodes
+import s3g.filter_branches
 import s3g.fitted_q
 import s3g.oracles
 import s3g.particle_filter
@@ -180,7 +181,16 @@ def run_planning(exp) -> PlanningRun:
         "planning_seeds",
         "planning_curve",
     )
-    src = source_digest(s3g.belief, s3g.env, s3g.episodes, s3g.fitted_q, s3g.oracles, s3g.particle_filter, s3g.planner)
+    src = source_digest(
+        s3g.belief,
+        s3g.env,
+        s3g.episodes,
+        s3g.filter_branches,
+        s3g.fitted_q,
+        s3g.oracles,
+        s3g.particle_filter,
+        s3g.planner,
+    )
     key = digest_arrays(*arrays, extra=proto + src + json.dumps(PLANNING_CELL) + f"beam={BEAM_WIDTH}")
     cd = cfg.to_dict()
     curve_pair = pairs[0]

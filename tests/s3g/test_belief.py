@@ -70,3 +70,40 @@ def test_mass_rule():
     assert rule.predict(state) == 1  # last decision: the largest predicted mass
     with pytest.raises(ValueError, match="length 7"):
         rule.predict(state[:7])
+
+
+def _mass_by_loops(pf, distances):
+    """predicted_class_mass the slow way: every action, quadrature node and particle on its own."""
+    cfg, route = pf.config, pf.route
+    nodes, weights = (0.0, -np.sqrt(3.0), np.sqrt(3.0)), (2 / 3, 1 / 6, 1 / 6)
+    out = []
+    for d in distances:
+        sigma = cfg.motion_noise_std + cfg.motion_noise_frac * abs(d)
+        mass = np.zeros(route.num_classes)
+        for node, g in zip(nodes, weights, strict=True):
+            for x, w in zip(pf.x, pf.w / pf.w.sum(), strict=True):
+                pos = min(max(x + d + sigma * node, route.along_m[0]), route.along_m[-1])
+                mass[route.place_at(np.array([pos]))[0]] += g * w
+        out.append(mass.max())
+    return np.array(out)
+
+
+def test_predicted_mass_keeps_nothing_between_filters_and_action_counts():
+    rng = np.random.default_rng(4)
+    filters = []
+    for n, c in ((40, 5), (7, 3)):
+        route = RouteMap(np.arange(60.0), np.arange(60) // 7 % c, c)
+        pf = ParticleFilter(route, FilterConfig(num_particles=n, motion_noise_std=0.4, motion_noise_frac=0.2))
+        pf.x[:] = rng.uniform(-3.0, 63.0, n)
+        pf.w[:] = rng.random(n)
+        filters.append(pf)
+    first = {}
+    for rnd in range(2):  # interleaved: each call finds the other filter's or size's buffers last used
+        for i, pf in enumerate(filters):
+            for dist in (np.array([1.0, 4.0, 9.5]), np.arange(1.0, 11.0), np.array([2.0])):
+                got = predicted_class_mass(pf, dist)
+                np.testing.assert_allclose(got, _mass_by_loops(pf, dist), rtol=1e-12)
+                key = (i, dist.size)
+                if rnd == 0:
+                    first[key] = got.tobytes()
+                assert got.tobytes() == first[key]

@@ -305,27 +305,9 @@ def test_step_before_reset_is_a_clear_error():
     env.step(0)  # fine once an episode exists
 
 
-def test_lookahead_moves_the_state_exactly_as_step_does():
-    """The oracles' look-ahead: the same filter, position and random stream as step(), and step()'s score."""
-    table, route = _tables()
-    a_env, b_env = (ActiveLocalizationEnv(table, route, filter_config=FilterConfig(num_particles=300)) for _ in "ab")
-    a_env.reset(seed=5)
-    b_env.reset(seed=5)
-    for action in [3, 0, 9, np.int64(4), 7]:
-        _, _, _, _, info = a_env.step(action)
-        correct, p_true = b_env.lookahead(action)
-        assert correct == (info["top1"] == info["true_place"])
-        assert p_true == float(info["belief"][info["true_place"]])
-        for name in ("x", "w", "place"):
-            assert np.array_equal(getattr(a_env.filter, name), getattr(b_env.filter, name))
-        assert (a_env._pos, a_env._frame, a_env._t) == (b_env._pos, b_env._frame, b_env._t)
-        assert a_env.np_random.bit_generator.state == b_env.np_random.bit_generator.state
-
-
 @pytest.mark.parametrize("action", [10, -1, 2.0, "3", None])
-def test_step_and_lookahead_refuse_actions_outside_the_space(env, action):
+def test_step_refuses_actions_outside_the_space(env, action):
     env.reset(seed=0)
-    for call in (env.step, env.lookahead):
-        with pytest.raises(ValueError, match="not in Discrete"):
-            call(action)
+    with pytest.raises(ValueError, match="not in Discrete"):
+        env.step(action)
     assert env._t == 0  # nothing moved

@@ -79,6 +79,11 @@ def test_place_at_is_nearest_frame(gaps, xs):
     srt = np.sort(near, axis=1)
     clear = (srt[:, 1] - srt[:, 0] > 0.03) if s.size > 1 else np.ones(x.size, bool)
     np.testing.assert_array_equal(got[clear], expected[clear])
+    # The no-temporaries variant gives the same classes and leaves its scratch as it says.
+    into, cells = np.zeros(x.size, np.int64), np.zeros(x.size, np.int64)
+    scratch = x.copy()
+    assert route.place_at_into(scratch, cells, into) is into
+    np.testing.assert_array_equal(into, got)
 
 
 def test_systematic_resampling_is_unbiased():

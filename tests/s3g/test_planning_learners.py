@@ -96,3 +96,29 @@ def test_oracles_beat_random_steps():
     assert every.top1 >= rand.top1
     with pytest.raises(ValueError, match="objective"):
         BeamOracle(env, objective="mean")
+
+
+@pytest.mark.parametrize("noise", [0.5, 0.0])
+def test_the_oracles_look_ahead_is_what_step_gives(noise):
+    """Every action's key and state from the batched look-ahead equal a real step's, up to the route's end."""
+    from s3g.oracles import _children
+
+    env = _toy()
+    env.filter.config = FilterConfig(num_particles=200, motion_noise_std=noise)
+    env.reset(seed=2)
+    env._pos = float(env.table.along_m[-1]) - 4.5  # the last actions stop at the end: zero or short moves
+    for _ in range(6):  # the fourth look-ahead starts at the route's end, where no action moves
+        kids = _children(env)
+        snap = EnvSnapshot(env)
+        for a, ((correct, p_true), child) in enumerate(kids):
+            _, _, _, _, info = env.step(a)
+            assert correct == (info["top1"] == info["true_place"]) and p_true == info["belief"][info["true_place"]]
+            stepped = EnvSnapshot(env)
+            child.restore(env)
+            for name in ("x", "w", "place"):
+                assert getattr(env.filter, name).tobytes() == getattr(stepped, name).tobytes()
+            assert env.np_random.bit_generator.state == stepped.rng_state
+            assert (env._pos, env._frame, env._t) == (stepped.pos, stepped.frame, stepped.t)
+            snap.restore(env)
+        kids[1][1].restore(env)
+    assert env._pos == float(env.table.along_m[-1])
