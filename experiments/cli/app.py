@@ -17,6 +17,8 @@ import shutil
 import sys
 from pathlib import Path
 
+from common.malloc import keep_freed_memory
+
 __all__ = ["main", "build_parser", "HelpFormatter"]
 
 # Order shown in --help; a module that is not there (yet) is skipped.
@@ -104,6 +106,7 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     if argv is None:
         argv = sys.argv[1:]
+    keep_freed_memory()  # before the first large allocation and before any worker starts
     parser = build_parser(argv)
     args = parser.parse_args(argv)
     if args.verbose:
