@@ -2,7 +2,7 @@
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
-[--lovasz-stride K] [--train-threads T] [--dilation D16,D8,D4,D2] [--lovasz-speed]``
+[--lovasz-stride K] [--train-threads T] [--dilation D16,D8,D4,D2] [--lovasz-speed] [--malloc kept|glibc]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -33,8 +33,9 @@ one command reproduces the figures. Inference is the whole per-frame path of
 ``s3g segment apply``: a 308x404 (WxH) RGB frame resized to the model's input size, the
 forward pass of the fused net (BatchNorm folded into the convolutions, as ``load_segnet`` gives it),
 logits at 308x404, argmax; one frame at a time and in batches of 2, 4 and 8, interleaved (``s3g segment
-apply/eval`` and the demo's labelling run :data:`s3g.segment_eval.PREDICT_BATCH` images per pass). The last
-line is machine-readable::
+apply/eval`` and the demo's labelling run :data:`s3g.segment_eval.PREDICT_BATCH` images per pass), with freed
+heap memory kept mapped as the ``s3g`` CLI runs (:mod:`common.malloc`; ``--malloc glibc``: glibc's own heap
+trimming), and its page faults per frame. The last line is machine-readable::
 
     RESULT heldout_ex_miou7=<f> heldout_ex_miou19=<f> train_s=<f> train_cpu_s=<f> infer_fps_2threads=<f> ...
 
@@ -47,6 +48,7 @@ import argparse
 import copy
 import dataclasses
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -56,6 +58,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from common.malloc import keep_freed_memory
 from experiments.cli.segment import DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE
 from experiments.run.config import ExperimentConfig
 from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs
@@ -69,11 +72,16 @@ SESSIONS = ("EX", "WI", "SP", "SU", "AU")
 _FRAME_HW = (404, 308)
 
 
-def bench_inference(model: SegNet, threads: int, batches=(1,), frames: int = 40, blocks: int = 4) -> dict[int, float]:
+def bench_inference(
+    model: SegNet, threads: int, batches=(1,), frames: int = 40, blocks: int = 4
+) -> tuple[dict[int, float], int]:
     """Frames/s of :func:`predict_batch` on 308x404 frames with ``threads`` torch threads, per batch size.
 
     Batch 1 is :func:`predict_train_ids` (``frames`` frames); each batch size runs ``frames`` frames per
     block, the sizes interleaved over ``blocks`` blocks, and the median block is given.
+
+    Returns:
+        ``(frames/s by batch size, frames run in all, the warm-up included)``.
     """
     before = torch.get_num_threads()
     torch.set_num_threads(threads)
@@ -81,6 +89,7 @@ def bench_inference(model: SegNet, threads: int, batches=(1,), frames: int = 40,
         rgb = np.random.default_rng(0).integers(0, 256, (*_FRAME_HW, 3), dtype=np.uint8)
         for b in batches:
             predict_batch(model, [rgb] * b, _FRAME_HW)
+        total = sum(batches)
         fps: dict[int, list[float]] = {b: [] for b in batches}
         for _ in range(blocks):
             for b in batches:
@@ -88,7 +97,8 @@ def bench_inference(model: SegNet, threads: int, batches=(1,), frames: int = 40,
                 for _ in range(max(1, frames // b)):
                     predict_batch(model, [rgb] * b, _FRAME_HW)
                 fps[b].append(max(1, frames // b) * b / (time.perf_counter() - t))
-        return {b: float(np.median(v)) for b, v in fps.items()}
+                total += max(1, frames // b) * b
+        return {b: float(np.median(v)) for b, v in fps.items()}, total
     finally:
         torch.set_num_threads(before)
 
@@ -263,6 +273,12 @@ def main() -> None:
     ap.add_argument("--step", type=float, default=4.0, help="frame spacing of the render made without --data, m")
     ap.add_argument("--speed-only", action="store_true", help="inference frames/s of an untrained net only")
     ap.add_argument(
+        "--malloc",
+        choices=("kept", "glibc"),
+        default="kept",
+        help="freed heap memory kept mapped, as the s3g CLI runs (common.malloc), or glibc's own trimming",
+    )
+    ap.add_argument(
         "--lovasz-speed", action="store_true", help="only the Lovasz term's ms per batch against the float-sort form"
     )
     ap.add_argument("--recipe", choices=("demo", "best"), default="demo", help="segmenter settings (see above)")
@@ -284,6 +300,7 @@ def main() -> None:
         help="decoder dilation D16,D8,D4,D2 (default: the config's segment_dilation; 1,1,1,1: none)",
     )
     args = ap.parse_args()
+    tuned = args.malloc == "kept" and keep_freed_memory()  # as the s3g CLI does, before the first large allocation
     result: dict[str, float] = {}
     if args.lovasz_speed:
         ours, ref = bench_lovasz(SEGMENTER_THREADS)
@@ -336,19 +353,23 @@ def main() -> None:
             result[f"{s.lower()}_miou7"] = sc["category_miou"]
     plain = _without_flip(model)
     nets = [(model, "")] + ([] if plain is model else [(plain, "_noflip")])
+    heap = "freed memory kept mapped, as the s3g CLI runs" if tuned else "malloc as the environment leaves it"
     for net, tag in nets:
         mc = net.config
         for th in args.threads:
-            fps = bench_inference(net, th, (1, 2, 4, 8))
+            faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+            fps, frames = bench_inference(net, th, (1, 2, 4, 8))
+            faults = (resource.getrusage(resource.RUSAGE_SELF).ru_minflt - faults) / frames
             result[f"infer_fps_{th}threads{tag}"] = fps[1]
+            result[f"infer_faults_per_frame_{th}threads{tag}"] = faults
             for b in (2, 4, 8):
                 result[f"infer_fps_{th}threads_batch{b}{tag}"] = fps[b]
             print(
                 f"inference 308x404 frames, model input {mc.width}x{mc.height} (space-to-depth "
-                f"{mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}), {th} thread(s): "
-                f"{fps[1]:6.1f} frames/s "
-                f"one at a time; in batches of 2, 4, 8: "
+                f"{mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}), {th} thread(s), "
+                f"{heap}: {fps[1]:6.1f} frames/s one at a time; in batches of 2, 4, 8: "
                 + ", ".join(f"{fps[b]:.1f} ({fps[b] / fps[1]:.2f} times)" for b in (2, 4, 8))
+                + f"; {faults:.0f} page faults per frame"
             )
         print(
             f"  apply, eval and the demo run {frames_per_pass(net)} frame(s) "

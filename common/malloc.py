@@ -1,20 +1,22 @@
-"""Keep freed heap memory mapped in the testbed's processes (glibc's ``M_TOP_PAD``).
+"""Keep freed heap memory mapped in the testbed's processes (glibc's mmap and trim thresholds).
 
-glibc hands the top of its heap back to the kernel whenever more than ``M_TRIM_THRESHOLD``
-(128 KiB, growing with the largest freed block) lies free there, and maps blocks above
-``M_MMAP_THRESHOLD`` afresh for each allocation. Code that allocates and frees arrays of
-megabytes in a loop (a segmenter's logits at the label size, particle clouds times actions)
-then touches new pages on every pass, and each first touch is a page fault: on the project's
-virtual machines, where a fault is dear, they were the larger part of labelling a session
-(``benchmarks/bench_segment.py --malloc`` measures the frame rate and the faults both ways).
+By default glibc maps every block above ``M_MMAP_THRESHOLD`` (128 KiB, raised to the largest
+block freed so far) afresh for each allocation, and hands the top of its heap back to the
+kernel whenever more than ``M_TRIM_THRESHOLD`` (twice that) lies free there. Code that
+allocates and frees arrays of megabytes in a loop (a segmenter's activations and logits,
+particle clouds times actions) then touches new pages on every pass, and each first touch is a
+page fault. On the project's virtual machines, where a fault is dear, faults were the larger
+part of labelling a session (``benchmarks/bench_segment.py --malloc glibc`` measures the frame
+rate and the faults per frame without this).
 
-:func:`keep_freed_memory` sets ``M_TOP_PAD``, the free space glibc keeps at the heap's top when
-it trims: up to that much freed memory stays mapped and is reused without faults. Unlike
-``M_TRIM_THRESHOLD`` or ``M_MMAP_THRESHOLD`` it leaves glibc's adaptive thresholds on. It also
-exports ``MALLOC_TOP_PAD_``, so that worker processes started afterwards begin with it. A
-setting the user made (any ``MALLOC_*`` tunable in the environment) is left alone, as is any C
-library but glibc. The cost is resident memory: up to the pad more per process, on top of what
-the process has freed.
+:func:`keep_freed_memory` serves blocks up to :data:`MMAP_THRESHOLD_BYTES` from the heap and
+keeps up to :data:`TRIM_THRESHOLD_BYTES` of freed memory mapped at its top, so that such loops
+reuse their pages. It also exports glibc's environment variables for both, so that worker
+processes started afterwards begin with them. A setting the user made (any ``MALLOC_*``
+tunable in the environment, or ``GLIBC_TUNABLES``) is left alone, as is any C library but
+glibc. The cost is resident memory: up to the trim threshold more per process, on top of what
+the process has freed. (``M_TOP_PAD`` alone is no substitute: setting it also freezes the mmap
+threshold at 128 KiB, and torch's training then maps most of its tensors afresh.)
 """
 
 from __future__ import annotations
@@ -23,33 +25,39 @@ import ctypes
 import os
 import platform
 
-__all__ = ["TOP_PAD_BYTES", "ENV_VAR", "keep_freed_memory"]
+__all__ = ["MMAP_THRESHOLD_BYTES", "TRIM_THRESHOLD_BYTES", "ENV_VARS", "keep_freed_memory"]
 
-#: Free memory kept mapped at the heap's top, bytes.
-TOP_PAD_BYTES = 256 << 20
-#: The environment variable glibc reads at a process's start-up for the same setting.
-ENV_VAR = "MALLOC_TOP_PAD_"
-_M_TOP_PAD = -2  # <malloc.h>
+#: Largest block served from the heap (glibc's documented maximum on 64-bit systems), bytes.
+MMAP_THRESHOLD_BYTES = 32 << 20
+#: Free memory at the heap's top that stays mapped, bytes.
+TRIM_THRESHOLD_BYTES = 512 << 20
+#: The environment variables glibc reads at a process's start-up for the same settings.
+ENV_VARS = {"MALLOC_MMAP_THRESHOLD_": MMAP_THRESHOLD_BYTES, "MALLOC_TRIM_THRESHOLD_": TRIM_THRESHOLD_BYTES}
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # <malloc.h>
 _USER_TUNABLES = ("MALLOC_TOP_PAD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_", "GLIBC_TUNABLES")
 
 
-def keep_freed_memory(top_pad: int = TOP_PAD_BYTES) -> bool:
-    """Set glibc's ``M_TOP_PAD`` to ``top_pad`` bytes here and in processes started later.
+def keep_freed_memory() -> bool:
+    """Set glibc's mmap and trim thresholds (see the module docstring) here and in processes started later.
+
+    Call it before the process's first large allocation: blocks mapped before it are unmapped
+    when freed, as before.
 
     Returns:
-        Whether this call set it: False on a C library other than glibc, or where the
-        environment already holds a malloc tunable (the user's, or a parent process's pad,
-        which glibc applied when this process started).
+        Whether this call set them: False on a C library other than glibc, or where the
+        environment already holds a malloc tunable (the user's, or a parent process's, which
+        glibc applied when this process started).
     """
-    if top_pad < 0:
-        raise ValueError(f"keep_freed_memory: top_pad must be >= 0 bytes, got {top_pad}")
     if any(name in os.environ for name in _USER_TUNABLES) or platform.libc_ver()[0] != "glibc":
         return False
     try:
-        ok = ctypes.CDLL("libc.so.6").mallopt(_M_TOP_PAD, ctypes.c_int(int(top_pad)))
+        mallopt = ctypes.CDLL("libc.so.6").mallopt
     except (OSError, AttributeError):
         return False
-    if not ok:
+    if not (
+        mallopt(_M_MMAP_THRESHOLD, ctypes.c_int(MMAP_THRESHOLD_BYTES))
+        and mallopt(_M_TRIM_THRESHOLD, ctypes.c_int(TRIM_THRESHOLD_BYTES))
+    ):
         return False
-    os.environ[ENV_VAR] = str(int(top_pad))
+    os.environ.update({name: str(value) for name, value in ENV_VARS.items()})
     return True

@@ -30,5 +30,4 @@ def test_docstring_examples_pass(package):
         if result.failed:
             failed[name] = result.failed
     assert not failed, f"failing doctest examples (run pytest --doctest-modules on them): {failed}"
-    if package == "s3g":
-        assert tried > 0  # the stack's modules carry examples; finding none means the collection broke
+    assert tried > 0, f"no examples found in {package}: the module collection broke"

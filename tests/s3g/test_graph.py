@@ -307,12 +307,3 @@ def test_absorb_matches_pixel_reference(seed) -> None:
     img = speckled(np.random.default_rng(seed))
     g = build_scene_graph(img, merge="absorb")
     assert_matches_reference(g, reference_graph(reference_absorb(img), merge=False))
-
-
-@pytest.mark.parametrize("module", ["s3g.graph", "s3g.codec", "s3g.labels", "s3g.encodings"])
-def test_docstring_examples(module) -> None:
-    import doctest
-    import importlib
-
-    result = doctest.testmod(importlib.import_module(module))
-    assert result.failed == 0 and result.attempted > 0
