@@ -74,14 +74,14 @@ _FRAME_HW = (404, 308)
 
 def bench_inference(
     model: SegNet, threads: int, batches=(1,), frames: int = 40, blocks: int = 4
-) -> tuple[dict[int, float], int]:
+) -> tuple[dict[int, float], dict[int, float]]:
     """Frames/s of :func:`predict_batch` on 308x404 frames with ``threads`` torch threads, per batch size.
 
     Batch 1 is :func:`predict_train_ids` (``frames`` frames); each batch size runs ``frames`` frames per
     block, the sizes interleaved over ``blocks`` blocks, and the median block is given.
 
     Returns:
-        ``(frames/s by batch size, frames run in all, the warm-up included)``.
+        ``(frames/s, page faults per frame)``, each by batch size.
     """
     before = torch.get_num_threads()
     torch.set_num_threads(threads)
@@ -89,16 +89,17 @@ def bench_inference(
         rgb = np.random.default_rng(0).integers(0, 256, (*_FRAME_HW, 3), dtype=np.uint8)
         for b in batches:
             predict_batch(model, [rgb] * b, _FRAME_HW)
-        total = sum(batches)
         fps: dict[int, list[float]] = {b: [] for b in batches}
+        faults = dict.fromkeys(batches, 0)
         for _ in range(blocks):
             for b in batches:
-                t = time.perf_counter()
+                f, t = resource.getrusage(resource.RUSAGE_SELF).ru_minflt, time.perf_counter()
                 for _ in range(max(1, frames // b)):
                     predict_batch(model, [rgb] * b, _FRAME_HW)
                 fps[b].append(max(1, frames // b) * b / (time.perf_counter() - t))
-                total += max(1, frames // b) * b
-        return {b: float(np.median(v)) for b, v in fps.items()}, total
+                faults[b] += resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f
+        per = {b: faults[b] / (blocks * max(1, frames // b) * b) for b in batches}
+        return {b: float(np.median(v)) for b, v in fps.items()}, per
     finally:
         torch.set_num_threads(before)
 
@@ -357,11 +358,9 @@ def main() -> None:
     for net, tag in nets:
         mc = net.config
         for th in args.threads:
-            faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
-            fps, frames = bench_inference(net, th, (1, 2, 4, 8))
-            faults = (resource.getrusage(resource.RUSAGE_SELF).ru_minflt - faults) / frames
+            fps, faults = bench_inference(net, th, (1, 2, 4, 8))
             result[f"infer_fps_{th}threads{tag}"] = fps[1]
-            result[f"infer_faults_per_frame_{th}threads{tag}"] = faults
+            result[f"infer_faults_per_frame_{th}threads{tag}"] = faults[1]
             for b in (2, 4, 8):
                 result[f"infer_fps_{th}threads_batch{b}{tag}"] = fps[b]
             print(
@@ -369,7 +368,8 @@ def main() -> None:
                 f"{mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}), {th} thread(s), "
                 f"{heap}: {fps[1]:6.1f} frames/s one at a time; in batches of 2, 4, 8: "
                 + ", ".join(f"{fps[b]:.1f} ({fps[b] / fps[1]:.2f} times)" for b in (2, 4, 8))
-                + f"; {faults:.0f} page faults per frame"
+                + "; page faults per frame "
+                + ", ".join(f"{faults[b]:.0f}" for b in (1, 2, 4, 8))
             )
         print(
             f"  apply, eval and the demo run {frames_per_pass(net)} frame(s) "

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from common.malloc import ENV_VARS, keep_freed_memory
+from common.malloc import ENV_VARS
 
 glibc = pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="glibc's mallopt")
 _TUNABLES = ("MALLOC_TOP_PAD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_", "GLIBC_TUNABLES")
@@ -68,3 +68,13 @@ def test_workers_inherit_the_settings_and_a_users_setting_wins():
     # A user's (or a parent's) tunable: nothing is set, nothing exported.
     assert run({"MALLOC_TRIM_THRESHOLD_": "65536"}) == ["False", "None", "65536"]
     assert run({"GLIBC_TUNABLES": "glibc.malloc.arena_max=2"}) == ["False", "None", "None"]
+
+
+@glibc
+def test_the_s3g_command_sets_them_before_it_parses():
+    probe = (
+        "import os\nfrom experiments.cli.app import main\ntry:\n    main(['no-such-command'])\n"
+        "except SystemExit:\n    pass\nprint(os.environ.get('MALLOC_MMAP_THRESHOLD_'))"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], env=_clean_env(), capture_output=True, text=True)
+    assert out.stdout.split()[-1] == str(ENV_VARS["MALLOC_MMAP_THRESHOLD_"]), out.stderr
