@@ -66,6 +66,8 @@ def _children(env) -> list[tuple[tuple[bool, float], _Branch]]:
     """Every action from the env's current state, in action order: ``((top-1 right, belief in the true
     class), the state after it)``, each as :meth:`~s3g.env.ActiveLocalizationEnv.step` would leave it.
     The env itself does not change."""
+    if not env._started:
+        raise RuntimeError("step: no episode yet; call reset() before step()")
     if env._t >= env.horizon:
         raise RuntimeError("step: episode is over; call reset()")
     moves = [env.move_target(a) for a in range(int(env.action_space.n))]

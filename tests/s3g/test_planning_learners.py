@@ -105,6 +105,8 @@ def test_the_oracles_look_ahead_is_what_step_gives(noise):
 
     env = _toy()
     env.filter.config = FilterConfig(num_particles=200, motion_noise_std=noise)
+    with pytest.raises(RuntimeError, match=r"call reset\(\) before step\(\)"):
+        _children(env)
     env.reset(seed=2)
     env._pos = float(env.table.along_m[-1]) - 4.5  # the last actions stop at the end: zero or short moves
     for _ in range(6):  # the fourth look-ahead starts at the route's end, where no action moves
@@ -122,3 +124,6 @@ def test_the_oracles_look_ahead_is_what_step_gives(noise):
             snap.restore(env)
         kids[1][1].restore(env)
     assert env._pos == float(env.table.along_m[-1])
+    env._t = env.horizon
+    with pytest.raises(RuntimeError, match="episode is over"):
+        _children(env)
