@@ -136,7 +136,7 @@ def branch(pf: ParticleFilter, distances: np.ndarray, measurements: np.ndarray, 
     moved = rng.bit_generator.state
     states, draws = [moved] * d.size, [None] * d.size
     if any(due):
-        pointers = np.arange(n, dtype=np.float64) / n + rng.random() / n
+        pointers = pf._grid + rng.random() / n  # maybe_resample's pointers
         resampled = rng.bit_generator.state
         rng.bit_generator.state = start
         if pointers[-1] >= 1.0:  # past the last particle: let step() meet it as it would

@@ -101,20 +101,20 @@ class RouteMap:
 
     def place_at(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Place class (N,) int64 of the map frame nearest each distance in ``x`` (N,) metres."""
-        cell = ((np.asarray(x, dtype=np.float64) - self.along_m[0]) * self._inv_res).astype(np.int64)
-        return np.take(self._lut, cell, mode="clip", out=out)
+        scaled = np.array(x, dtype=np.float64)  # a copy: place_at_into overwrites its input
+        return self.place_at_into(scaled, np.empty(scaled.shape, dtype=np.int64), out)
 
-    def place_at_into(self, x: np.ndarray, cells: np.ndarray, out: np.ndarray) -> np.ndarray:
+    def place_at_into(self, x: np.ndarray, cells: np.ndarray, out: np.ndarray | None) -> np.ndarray:
         """:meth:`place_at` with no temporary arrays, for hot loops over large ``x``.
 
         Args:
             x: float64 distances, metres; overwritten (it holds the scaled distances afterwards).
             cells: int64 scratch of ``x``'s shape.
-            out: int64 array of ``x``'s shape that receives the place classes.
+            out: int64 array of ``x``'s shape that receives the place classes (None: a new one).
         """
         np.subtract(x, self.along_m[0], out=x)
         np.multiply(x, self._inv_res, out=x)
-        np.copyto(cells, x, casting="unsafe")  # truncation toward zero, as astype in place_at
+        np.copyto(cells, x, casting="unsafe")  # truncation toward zero
         return np.take(self._lut, cells, mode="clip", out=out)
 
 
