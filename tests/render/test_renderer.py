@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pybullet as pb
@@ -136,3 +137,15 @@ def test_texture_and_season_change_rgb_not_labels():
     assert np.abs(fa.rgb[tree].astype(int) - fb.rgb[tree].astype(int)).mean() > 20
     building = fa.train_id == 2
     assert len(np.unique(fa.rgb[building], axis=0)) > 1  # the stripe texture shows
+
+
+def test_temporary_files_are_gone_once_loaded():
+    """A renderer that is never closed (a pool worker ends by os._exit) leaves no folder behind; textures still show."""
+    r = SceneRenderer(make_scene("summer"), CAM)
+    try:
+        assert not Path(r._tmp.name).exists()
+        f = r.render(CameraPose(0.0, 2.0, 1.5, 0.3))
+        assert len(np.unique(f.rgb[f.train_id == 2], axis=0)) > 1  # the stripe texture, read before the folder went
+    finally:
+        r.close()
+    r.close()  # idempotent
