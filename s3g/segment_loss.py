@@ -12,7 +12,15 @@ from torch.nn import functional as F
 
 from s3g.labels import NUM_CATEGORIES, TRAIN_ID_TO_CATEGORY, VOID, to_categories
 
-__all__ = ["CLASS_WEIGHTS", "LOVASZ_EPS", "class_weights", "lovasz_categories", "lovasz_float_sort", "pixel_loss"]
+__all__ = [
+    "CLASS_WEIGHTS",
+    "LOVASZ_EPS",
+    "class_weights",
+    "lovasz_categories",
+    "lovasz_float_sort",
+    "pixel_loss",
+    "pixel_rows",
+]
 
 CLASS_WEIGHTS = ("none", "inverse-sqrt-freq")
 
@@ -45,21 +53,49 @@ def class_weights(labels: np.ndarray, mode: str = "inverse-sqrt-freq", clip: flo
     return np.clip(w, 0.0, clip).astype(np.float32)
 
 
+def pixel_rows(
+    logits: torch.Tensor, y: torch.Tensor, fold: int = 1, stride: int = 1
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """``(P, 19)`` logit rows and ``(P,)`` labels of the same pixels: every pixel, or one of each ``stride`` square.
+
+    ``fold`` 1: ``logits`` are ``(B, 19, H, W)`` and the rows are in ``(B, y, x)`` order. ``fold`` ``s`` > 1:
+    ``logits`` are a fold-``s`` net's :meth:`~s3g.segmenter.SegNet.folded_logits` ``(B, s s 19, h, w)`` and ``y``
+    is at the input's resolution ``(B, H, W)``, ``H <= s h``; the rows come in ``(B, y, x, i, j)`` order, pixel
+    ``(s y + i, s x + j)``: channels-last logits give them as a view, with no unfold copy (the unfold, the crop
+    and their gradients took a fifth of a training step of ``s3g segment train``'s net), and the labels are folded
+    instead (the padding void). Both losses sum over the pixels, so the order changes only float rounding.
+    """
+    if fold == 1:
+        if stride > 1:
+            logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
+        return logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1]), y.reshape(-1)
+    b, c, h, w = logits.shape
+    rows = logits.permute(0, 2, 3, 1).reshape(-1, c // (fold * fold))
+    y = F.pad(y, (0, fold * w - y.shape[-1], 0, fold * h - y.shape[-2]), value=VOID)
+    labels = y.reshape(b, h, fold, w, fold).permute(0, 1, 3, 2, 4).reshape(-1)
+    if stride > 1:
+        ys, xs = torch.arange(fold * h) % stride == 0, torch.arange(fold * w) % stride == 0
+        keep = (ys[:, None] & xs[None, :]).reshape(h, fold, w, fold).permute(0, 2, 1, 3).reshape(-1)
+        idx = (torch.arange(b)[:, None] * keep.numel() + torch.nonzero(keep).flatten()).flatten()
+        rows, labels = rows[idx], labels[idx]
+    return rows, labels
+
+
 def pixel_loss(
-    logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, hard_fraction: float
+    logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, hard_fraction: float, fold: int = 1
 ) -> torch.Tensor:
     """Class-weighted cross-entropy, void ignored, plus (``hard_fraction`` < 1) its mean over the hardest pixels.
 
     The hardest pixels are the ``hard_fraction`` of the scored pixels with the largest weighted
     loss; both means are weighted as ``F.cross_entropy``'s (divided by the sum of the pixels'
     class weights). The plain mean over every pixel keeps the class prior in place, so that
-    the hard term (thin classes, boundaries) cannot buy recall with false positives.
+    the hard term (thin classes, boundaries) cannot buy recall with false positives. ``fold``: ``logits`` are
+    a fold-``fold`` net's folded logits (:func:`pixel_rows`).
     """
     # (B, C, H, W) logits as (B H W, C) rows: a view of the channels-last logits (no copy) and a log-softmax over
     # contiguous rows. The 4-d loss made three NCHW copies of the logits a step (a step of the earlier, narrower
     # net 51 -> 42 ms on 1 thread; on 2 threads the gain was within the machine's noise).
-    logits = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1])
-    y = y.reshape(-1)
+    logits, y = pixel_rows(logits, y, fold)
     full = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
     if hard_fraction >= 1.0:
         return full
@@ -80,7 +116,7 @@ for _t, _c in TRAIN_ID_TO_CATEGORY.items():
 _INT32_MAX = torch.iinfo(torch.int32).max
 
 
-def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1) -> torch.Tensor:
+def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1, fold: int = 1) -> torch.Tensor:
     """The Lovasz-softmax loss (Berman et al., 2018) over the 7 S2G categories, void ignored.
 
     The softmax over the 19 trainIds is summed into category probabilities ``p_c``; for each
@@ -94,17 +130,17 @@ def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1) ->
     and (sub)gradient as sorting the errors with autograd, and the backward pass is elementwise. The
     sort is of the errors' float32 bit patterns as int32 keys (for non-negative floats the integer
     order is the float order), which torch sorts by radix, ten times faster than a float sort; only
-    the prefix of errors over :data:`LOVASZ_EPS` is used.
+    the prefix of errors over :data:`LOVASZ_EPS` is used. ``stride`` > 1: one pixel of each ``stride`` x ``stride``
+    block, ``1 / stride^2`` of the pixels to sort; ``fold``: ``logits`` are folded logits (:func:`pixel_rows`).
     """
-    if stride > 1:  # one pixel of each stride x stride block: 1 / stride^2 of the pixels to sort
-        logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
-    prob = logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1]).softmax(-1) @ _TO_CATEGORY
-    cat = torch.from_numpy(to_categories(y.reshape(-1).numpy().astype(np.uint8), check=False).astype(np.int64))
+    rows, y = pixel_rows(logits, y, fold, stride)
+    prob = rows.softmax(-1) @ _TO_CATEGORY
+    cat = torch.from_numpy(to_categories(y.numpy().astype(np.uint8), check=False).astype(np.int64))
     scored = cat != VOID
     counts = torch.bincount(cat[scored], minlength=NUM_CATEGORIES)
     present = torch.nonzero(counts).flatten().tolist()
     if not present:
-        return logits.sum() * 0.0
+        return rows.sum() * 0.0
     fg = (cat[:, None] == torch.tensor(present)).float()  # (N, present categories)
     err = torch.where(scored[:, None], (fg - prob[:, present]).abs(), 0.0)  # void pixels: no error, never sorted
     g = torch.zeros_like(err)

@@ -313,6 +313,7 @@ def train_segnet(
     steps = tc.epochs * -(-tr.size // tc.batch_size)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=tc.lr, total_steps=steps, pct_start=0.15)
     history: list[dict] = []
+    fold = model_config.space_to_depth
     bar = progress_bar(range(1, tc.epochs + 1), desc="segment train", unit="ep", disable=not progress)
     with _deterministic():
         for epoch in bar:
@@ -325,10 +326,10 @@ def train_segnet(
                 y = torch.from_numpy(np.stack([p[1] for p in pairs]).astype(np.int64))
                 if bool((y == VOID).all()):
                     continue
-                logits = model(x)
-                loss = _loss(logits, y, weight, tc.hard_fraction)
+                logits = model.folded_logits(x)  # fold 1: model(x); else the losses read the folded logits' rows
+                loss = _loss(logits, y, weight, tc.hard_fraction, fold)
                 if tc.lovasz > 0:
-                    loss = loss + tc.lovasz * lovasz_categories(logits, y, tc.lovasz_stride)
+                    loss = loss + tc.lovasz * lovasz_categories(logits, y, tc.lovasz_stride, fold)
                 opt.zero_grad()
                 loss.backward()
                 opt.step()
