@@ -2,7 +2,8 @@
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
-[--lovasz-stride K] [--train-threads T] [--dilation D16,D8,D4,D2] [--lovasz-speed] [--malloc kept|glibc]``
+[--lovasz-stride K] [--lr LR] [--class-uniform U] [--train-threads T] [--dilation D16,D8,D4,D2] [--lovasz-speed]
+[--malloc kept|glibc]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -291,6 +292,10 @@ def main() -> None:
     ap.add_argument("--patch", type=float, default=None, help="training patch, a fraction of each side (recipe's)")
     ap.add_argument("--batch-size", type=int, default=None, help="training batch (default: the recipe's)")
     ap.add_argument("--lovasz-stride", type=int, default=None, help="Lovasz pixel stride (default: the recipe's)")
+    ap.add_argument("--lr", type=float, default=None, help="peak learning rate (default: the recipe's)")
+    ap.add_argument(
+        "--class-uniform", type=float, default=None, help="share of class-centred patches (default: the recipe's)"
+    )
     ap.add_argument(
         "--train-threads", type=int, default=SEGMENTER_THREADS, help="training threads (default: the demo's)"
     )
@@ -341,6 +346,8 @@ def main() -> None:
                 patch=args.patch,
                 batch_size=args.batch_size,
                 lovasz_stride=args.lovasz_stride,
+                lr=args.lr,
+                class_uniform=args.class_uniform,
             )
         model = acc["model"]
         result["heldout_ex_miou7"] = acc["held"]["category_miou"]
