@@ -8,10 +8,12 @@ left as it was. New files get the usual permissions (``0o666`` less the umask,
 
 Example:
     >>> import pathlib, tempfile
-    >>> p = pathlib.Path(tempfile.mkdtemp()) / "a" / "x.json"
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> p = pathlib.Path(tmp.name) / "a" / "x.json"
     >>> _ = atomic_write_json(p, {"b": 1, "a": [1.5]})
     >>> p.read_text()
     '{\\n  "a": [\\n    1.5\\n  ],\\n  "b": 1\\n}\\n'
+    >>> tmp.cleanup()
 """
 
 from __future__ import annotations

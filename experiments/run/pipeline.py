@@ -12,11 +12,12 @@ only when complete, so a killed run never leaves a half entry that looks done.
 
 Example:
     >>> import tempfile, pathlib
-    >>> root = pathlib.Path(tempfile.mkdtemp())
-    >>> p = Pipeline(root, progress=False)
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> p = Pipeline(pathlib.Path(tmp.name), progress=False)
     >>> d = p.stage("demo", "k1", lambda out: (out / "x.txt").write_text("hi"))
     >>> (d / "x.txt").read_text(), p.stage("demo", "k1", lambda out: 1 / 0) == d
     ('hi', True)
+    >>> tmp.cleanup()
 """
 
 from __future__ import annotations
