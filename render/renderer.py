@@ -165,10 +165,7 @@ class SceneRenderer:
         except BaseException:
             self.close()
             raise
-        # pybullet has read every mesh and texture file by now (it keeps them in memory, cached by name): the
-        # folder goes at once, so that a process that never calls close() (a pool worker ends by os._exit,
-        # which skips finalizers) leaves nothing behind in the temp folder.
-        self._tmp.cleanup()
+        self._tmp.cleanup()  # pybullet has read the files: a worker that ends by os._exit (no close()) leaves none
         self._proj = self.camera.projection_matrix(tiny_renderer=not egl)
         self._ambient, self._diffuse = float(lit.ambient), float(lit.diffuse)
         self._tone = None if tone is None else np.ascontiguousarray(np.hstack([tone, tone[:, :1]])[None])
