@@ -65,6 +65,9 @@ def pixel_rows(
     and their gradients took a fifth of a training step of ``s3g segment train``'s net), and the labels are folded
     instead (the padding void). Both losses sum over the pixels, so the order changes only float rounding.
     """
+    # (B, C, H, W) logits as (B H W, C) rows: a view of the channels-last logits (no copy), and the losses'
+    # softmax over contiguous rows. The 4-d loss made three NCHW copies of the logits a step (a step of the
+    # earlier, narrower net 51 -> 42 ms on 1 thread; on 2 threads the gain was within the machine's noise).
     if fold == 1:
         if stride > 1:
             logits, y = logits[..., ::stride, ::stride], y[..., ::stride, ::stride]
@@ -92,9 +95,6 @@ def pixel_loss(
     the hard term (thin classes, boundaries) cannot buy recall with false positives. ``fold``: ``logits`` are
     a fold-``fold`` net's folded logits (:func:`pixel_rows`).
     """
-    # (B, C, H, W) logits as (B H W, C) rows: a view of the channels-last logits (no copy) and a log-softmax over
-    # contiguous rows. The 4-d loss made three NCHW copies of the logits a step (a step of the earlier, narrower
-    # net 51 -> 42 ms on 1 thread; on 2 threads the gain was within the machine's noise).
     logits, y = pixel_rows(logits, y, fold)
     full = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
     if hard_fraction >= 1.0:
