@@ -2,8 +2,8 @@
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
-[--lovasz-stride K] [--lr LR] [--class-uniform U] [--train-threads T] [--dilation D16,D8,D4,D2] [--lovasz-speed]
-[--malloc kept|glibc]``
+[--lovasz-stride K] [--lr LR] [--class-uniform U] [--jitter-fraction F] [--train-threads T] [--dilation D16,D8,D4,D2]
+[--local-contrast] [--lovasz-speed] [--malloc kept|glibc]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -153,14 +153,19 @@ def _fmt(scores: dict) -> str:
     return " ".join(f"{k}={'-' if v is None else f'{v:.3f}'}" for k, v in scores.items())
 
 
-def _model_config(cfg: ExperimentConfig, full_size: bool, recipe: str = "demo", dilation=None, **train):
+def _model_config(
+    cfg: ExperimentConfig, full_size: bool, recipe: str = "demo", dilation=None, local_contrast=False, **train
+):
     """A recipe's segmenter settings (module docstring); ``--full-size``: the demo's input at the label size.
 
-    ``dilation``: the net's decoder dilation (``None``: the config's ``segment_dilation``). ``train``:
+    ``dilation``: the net's decoder dilation (``None``: the config's ``segment_dilation``); ``local_contrast``: the
+    config's ``segment_local_contrast`` on (the net's 3x3 local-contrast input channels). ``train``:
     overrides of the training config; those that are ``None`` keep the recipe's value.
     """
     if dilation is not None:
         cfg = cfg.replace(segment_dilation=tuple(dilation))
+    if local_contrast:
+        cfg = cfg.replace(segment_local_contrast=True)
     if recipe == "best":  # the demo's config with the fold input and the Lovasz term (ExperimentConfig docs)
         lovasz = dataclasses.replace(cfg.segment, lovasz=DEFAULT_LOVASZ, lovasz_stride=DEFAULT_LOVASZ_STRIDE)
         cfg = cfg.replace(segment_input="fold", segment=lovasz)
@@ -179,6 +184,7 @@ def bench_accuracy(
     seed: int = 0,
     frames: int | None = None,
     dilation=None,
+    local_contrast: bool = False,
     **train,
 ) -> dict:
     """Train a recipe's segmenter on ``session``'s training split, score its held-out block and the other sessions.
@@ -188,7 +194,7 @@ def bench_accuracy(
     cfg = ExperimentConfig()
     if frames is not None:
         cfg = cfg.replace(segment_frames=frames)
-    mc, tc = _model_config(cfg, full_size, recipe, dilation, **train)
+    mc, tc = _model_config(cfg, full_size, recipe, dilation, local_contrast, **train)
     images, labels = load_training_frames(data, session, mc, progress=False)  # resized to the model input
     first = next(iter(sorted((data / "labels" / session).rglob("*.png"))), None)
     hw = None if first is None else read_label_png(first).shape
@@ -202,7 +208,7 @@ def bench_accuracy(
         f"{data} {session}: {len(images)} frames; training on {sel.size} of the {tr.size} outside the held-out "
         f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), recipe {recipe}: model input {mc.width}x{mc.height}, "
         f"space-to-depth {mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}, "
-        f"Lovasz {tc.lovasz:g}, "
+        f"local contrast {mc.local_contrast}, Lovasz {tc.lovasz:g}, jitter fraction {tc.jitter_fraction:g}, "
         f"{tc.epochs} epochs, seed {seed}"
     )
     before = torch.get_num_threads()
@@ -305,6 +311,14 @@ def main() -> None:
         default=None,
         help="decoder dilation D16,D8,D4,D2 (default: the config's segment_dilation; 1,1,1,1: none)",
     )
+    ap.add_argument(
+        "--local-contrast",
+        action="store_true",
+        help="three more input channels, the 3x3 local standard deviation of each RGB channel (SegmenterConfig)",
+    )
+    ap.add_argument(
+        "--jitter-fraction", type=float, default=None, help="share of colour-jittered patches (default: the recipe's)"
+    )
     args = ap.parse_args()
     tuned = args.malloc == "kept" and keep_freed_memory()  # as the s3g CLI does, before the first large allocation
     result: dict[str, float] = {}
@@ -321,7 +335,9 @@ def main() -> None:
     if args.speed_only:
         with torch.random.fork_rng():
             torch.manual_seed(0)
-            model = SegNet(_model_config(ExperimentConfig(), args.full_size, args.recipe, args.dilation)[0]).fused()
+            cfg = ExperimentConfig()
+            mc = _model_config(cfg, args.full_size, args.recipe, args.dilation, args.local_contrast)[0]
+            model = SegNet(mc).fused()
     else:
         with tempfile.TemporaryDirectory(prefix="bench-segment-") as tmp:
             data = args.data
@@ -341,6 +357,7 @@ def main() -> None:
                 args.seed,
                 args.frames,
                 args.dilation,
+                args.local_contrast,
                 epochs=args.epochs,
                 jitter=args.jitter,
                 patch=args.patch,
@@ -348,6 +365,7 @@ def main() -> None:
                 lovasz_stride=args.lovasz_stride,
                 lr=args.lr,
                 class_uniform=args.class_uniform,
+                jitter_fraction=args.jitter_fraction,
             )
         model = acc["model"]
         result["heldout_ex_miou7"] = acc["held"]["category_miou"]
@@ -372,7 +390,8 @@ def main() -> None:
                 result[f"infer_fps_{th}threads_batch{b}{tag}"] = fps[b]
             print(
                 f"inference 308x404 frames, model input {mc.width}x{mc.height} (space-to-depth "
-                f"{mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}), {th} thread(s), "
+                f"{mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}, "
+                f"local contrast {mc.local_contrast}), {th} thread(s), "
                 f"{heap}: {fps[1]:6.1f} frames/s one at a time; in batches of 2, 4, 8: "
                 + ", ".join(f"{fps[b]:.1f} ({fps[b] / fps[1]:.2f} times)" for b in (2, 4, 8))
                 + "; page faults per frame "

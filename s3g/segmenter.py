@@ -50,6 +50,7 @@ __all__ = [
     "SegNet",
     "NUM_TRAIN_IDS",
     "CONTEXT_DILATION",
+    "local_contrast",
     "to_input",
     "predict_train_ids",
     "predict_batch",
@@ -87,6 +88,9 @@ class SegmenterConfig:
             10 px wide is told from a flat wall or the sky by the pole's edges, which an undilated
             block at 1/2 or 1/4 does not reach (:data:`CONTEXT_DILATION`; ``(1, 1, 1, 1)``: none, the
             net of the model folders written before the field).
+        local_contrast: three more input channels, :func:`local_contrast` of the normalised RGB: a flat
+            face (a sign, a pole) reads apart from brick or foliage from the first layer on (``False``:
+            RGB alone, the net of the model folders written before the field).
     """
 
     width: int = 308
@@ -97,6 +101,7 @@ class SegmenterConfig:
     space_to_depth: int = 1
     flip_average: bool = False
     dilation: tuple[int, ...] = (1, 1, 1, 1)
+    local_contrast: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "channels", tuple(int(c) for c in self.channels))
@@ -105,8 +110,9 @@ class SegmenterConfig:
         if not (ints and len(d) == 4 and all(1 <= v <= 16 for v in d)):
             raise ValueError(f"SegmenterConfig.dilation: expected 4 integers in 1..16, got {d!r}")
         object.__setattr__(self, "dilation", tuple(d))
-        if not isinstance(self.flip_average, bool):
-            raise ValueError(f"SegmenterConfig.flip_average: expected true or false, got {self.flip_average!r}")
+        for name in ("flip_average", "local_contrast"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"SegmenterConfig.{name}: expected true or false, got {getattr(self, name)!r}")
         if not (8 <= int(self.width) <= _MAX_SIDE and 8 <= int(self.height) <= _MAX_SIDE):
             raise ValueError(
                 f"SegmenterConfig: width and height must be in 8..{_MAX_SIDE}, got {self.width}x{self.height}"
@@ -129,6 +135,17 @@ class SegmenterConfig:
         d["channels"] = list(self.channels)
         d["dilation"] = list(self.dilation)
         return d
+
+
+def local_contrast(x: torch.Tensor) -> torch.Tensor:
+    """4 x the standard deviation of each channel of ``(B, C, H, W)`` over each pixel's 3 x 3 neighbourhood.
+
+    At the border, over the neighbours inside the image; ``1e-4`` is added to the variance, so that the
+    gradient stays finite on flat ground. Symmetric, so a mirror image's channels are these mirrored.
+    """
+    m = F.avg_pool2d(x, 3, 1, 1, count_include_pad=False)
+    m2 = F.avg_pool2d(x * x, 3, 1, 1, count_include_pad=False)
+    return (m2 - m * m).clamp_min(0).add(1e-4).sqrt() * 4
 
 
 def _space_to_depth(x: torch.Tensor, s: int) -> torch.Tensor:
@@ -217,7 +234,7 @@ class SegNet(nn.Module):
         self.config = config
         c0, c1, c2, c3 = config.channels
         fold = config.space_to_depth
-        cin = 3 * fold * fold
+        cin = (6 if config.local_contrast else 3) * fold * fold
         self.stem = nn.Sequential(*_conv_bn(cin, c0, 3, 2))  # 1/2
         self.enc1 = nn.Sequential(_sep(c0, c1, 2), _sep(c1, c1))  # 1/4
         self.enc2 = nn.Sequential(_sep(c1, c2, 2), _sep(c2, c2))  # 1/8
@@ -299,6 +316,8 @@ class SegNet(nn.Module):
         order); the input is padded by replication to multiples of ``s``. With fold 1 this is :meth:`forward`.
         """
         x = (x - self.mean) / self.std
+        if self.config.local_contrast:
+            x = torch.cat([x, local_contrast(x)], 1)
         fold = self.config.space_to_depth
         h, w = x.shape[-2:]
         if fold > 1:

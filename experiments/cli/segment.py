@@ -131,6 +131,11 @@ def add_parser(subparsers) -> None:
         f"resolution, D16,D8,D4,D2 (1..16 each; default {','.join(map(str, CONTEXT_DILATION))}; 1,1,1,1: none)",
     )
     t.add_argument(
+        "--local-contrast",
+        action="store_true",
+        help="three more input channels: each RGB channel's standard deviation over the pixel's 3x3 neighbourhood",
+    )
+    t.add_argument(
         "--val-every",
         type=int,
         default=_TC.val_every,
@@ -224,6 +229,7 @@ def run_train(args: argparse.Namespace) -> int:
         space_to_depth=args.space_to_depth,
         flip_average=args.flip_average,
         dilation=_dilation(args.dilation),
+        local_contrast=args.local_contrast,
     )
     tc = SegTrainConfig(
         epochs=args.epochs,

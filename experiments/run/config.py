@@ -120,6 +120,8 @@ class ExperimentConfig:
             logits at the labels' size, the flip average at inference: ``s3g segment train``'s net; with
             ``[segment]`` ``lovasz = 1``, ``lovasz_stride = 2``, 200 epochs, ``bench_segment.py --recipe best``).
         segment_dilation: its :attr:`~s3g.segmenter.SegmenterConfig.dilation`; ``[1, 1, 1, 1]``: undilated, as before.
+        segment_local_contrast: its :attr:`~s3g.segmenter.SegmenterConfig.local_contrast` input channels (``false``,
+            the default, leaves the field out of ``to_dict``, so configs written before it stay as they were).
         robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol
             (:mod:`experiments.run.cross_robot`); empty (the default): no cross-robot part,
             and ``to_dict`` leaves the field out.
@@ -158,6 +160,7 @@ class ExperimentConfig:
     segment_frames: int = 120
     segment_input: str = "half"
     segment_dilation: tuple[int, ...] = CONTEXT_DILATION
+    segment_local_contrast: bool = False
     robots: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
@@ -192,6 +195,8 @@ class ExperimentConfig:
             del d["robots"]
         if d["segment_input"] == "half":  # likewise: the configs written before the field stay as they were
             del d["segment_input"]
+        if not d["segment_local_contrast"]:
+            del d["segment_local_contrast"]
         return json.loads(json.dumps(d))
 
     @classmethod

@@ -70,14 +70,16 @@ def segmenter_configs(cfg: ExperimentConfig):
     size, not full: at the budget of ``make demo`` the full-size input gave no better held-out mIoU and
     cost four times the inference time (``benchmarks/bench_segment.py --full-size``). ``fold``: input at
     the render size folded 2 x 2 into channels (the net runs at half resolution, its logits at full)
-    and the flip average at inference, the net of ``s3g segment train``.
+    and the flip average at inference, the net of ``s3g segment train``. Either takes ``cfg.segment_dilation``
+    and ``cfg.segment_local_contrast``.
     """
     from s3g.segmenter import SegmenterConfig
 
-    w, h, dil = *cfg.render_size, cfg.segment_dilation
+    w, h = cfg.render_size
+    net = {"dilation": cfg.segment_dilation, "local_contrast": cfg.segment_local_contrast}
     if cfg.segment_input == "fold":
-        return SegmenterConfig(width=w, height=h, space_to_depth=2, flip_average=True, dilation=dil), cfg.segment
-    return SegmenterConfig(width=max(16, w // 2), height=max(16, h // 2), dilation=dil), cfg.segment
+        return SegmenterConfig(width=w, height=h, space_to_depth=2, flip_average=True, **net), cfg.segment
+    return SegmenterConfig(width=max(16, w // 2), height=max(16, h // 2), **net), cfg.segment
 
 
 @contextlib.contextmanager

@@ -53,6 +53,23 @@ def test_frames_trains_on_that_many_frames_outside_the_same_held_out_block(train
     assert sub["val_frames"] == full["val_frames"] and sub["frames"] == full["frames"]
 
 
+def test_local_contrast_trains_a_net_that_apply_reads_back(trained, tmp_path):
+    _, data, model = trained
+    assert json.loads((model / "config.json").read_text())["model"]["local_contrast"] is False  # off by default
+    out = tmp_path / "m"
+    argv = ["segment", "train", "--data", str(data), "--session", "WI", "--out", str(out), "--local-contrast"]
+    assert main(argv + ["--size", "40x52", "--epochs", "1", "--batch", "4", "--threads", "1", "--no-progress"]) == 0
+    assert json.loads((out / "config.json").read_text())["model"]["local_contrast"] is True
+    net, _ = load_segnet(out)
+    assert net.config.local_contrast and net.stem[0].in_channels == 24  # 6 channels a pixel, folded 2 x 2
+    labels = tmp_path / "labels"
+    argv = ["segment", "apply", "--model", str(out), "--data", str(data), "--session", "SP", "--out", str(labels)]
+    assert main(argv + ["--threads", "1", "--no-progress"]) == 0
+    written = sorted((labels / "SP").rglob("*.png"))
+    assert [p.stem for p in written] == [f.image_path.stem for f in load_session(data, "SP").frames]
+    assert read_label_png(written[0]).shape == read_label_png(load_session(data, "SP").frames[0].label_path).shape
+
+
 def test_apply_mirrors_images(trained):
     base, data, model = trained
     out = base / "LABELS"

@@ -81,6 +81,25 @@ def test_segment_input_half_by_default_fold_is_the_segment_commands_net(tmp_path
             ExperimentConfig.from_dict(bad, source="cfg.json")
 
 
+def test_segment_local_contrast_reaches_the_learned_sources_net_and_is_validated(tmp_path):
+    from experiments.run.labels import segmenter_configs
+
+    plain = ExperimentConfig()
+    assert "segment_local_contrast" not in plain.to_dict()  # configs written before the field: unchanged
+    assert not segmenter_configs(plain)[0].local_contrast
+    p = tmp_path / "c.toml"
+    p.write_text('segment_local_contrast = true\nsegment_input = "fold"\n')
+    cfg = load_config(p)
+    mc = segmenter_configs(cfg)[0]
+    assert mc.local_contrast and mc.space_to_depth == 2 and cfg.to_dict()["segment_local_contrast"] is True
+    assert segmenter_configs(cfg.replace(segment_input="half"))[0].local_contrast
+    assert cfg.stage_key() != cfg.replace(segment_local_contrast=False).stage_key()
+    for bad in (1, "true", None):
+        with pytest.raises(ConfigError, match="^cfg.json: segment_local_contrast") as exc:
+            ExperimentConfig.from_dict({"segment_local_contrast": bad}, source="cfg.json")
+        assert "\n" not in str(exc.value)
+
+
 def test_segment_dilation_reaches_the_learned_sources_net_and_is_validated(tmp_path):
     from experiments.cli.segment import _dilation
     from experiments.run.labels import segmenter_configs
