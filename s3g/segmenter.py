@@ -45,6 +45,8 @@ from torch import nn
 from torch.nn import functional as F
 from torch.nn.utils.fusion import fuse_conv_bn_eval
 
+from s3g.segment_features import local_contrast
+
 __all__ = [
     "SegmenterConfig",
     "SegNet",
@@ -135,17 +137,6 @@ class SegmenterConfig:
         d["channels"] = list(self.channels)
         d["dilation"] = list(self.dilation)
         return d
-
-
-def local_contrast(x: torch.Tensor) -> torch.Tensor:
-    """4 x the standard deviation of each channel of ``(B, C, H, W)`` over each pixel's 3 x 3 neighbourhood.
-
-    At the border, over the neighbours inside the image; ``1e-4`` is added to the variance, so that the
-    gradient stays finite on flat ground. Symmetric, so a mirror image's channels are these mirrored.
-    """
-    m = F.avg_pool2d(x, 3, 1, 1, count_include_pad=False)
-    m2 = F.avg_pool2d(x * x, 3, 1, 1, count_include_pad=False)
-    return (m2 - m * m).clamp_min(0).add(1e-4).sqrt() * 4
 
 
 def _space_to_depth(x: torch.Tensor, s: int) -> torch.Tensor:

@@ -109,22 +109,18 @@ class ExperimentConfig:
         speed_frames: frames timed for the ms-per-S2G figures.
         labels: label source of every session: ``gt``, ``learned``, ``segnoise:<severity>`` or
             ``user:<TorchScript file or module:function>`` (:mod:`experiments.run.labels`).
-        segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`);
-            48 epochs of half-frame patches (80 % of them centred on a pixel of a class drawn
-            uniformly, no zoom) by default (``s3g segment train``: 30), so that ``make demo`` stays
-            within its budget; ``benchmarks/bench_segment.py`` scores the choices on held-out EX.
-        segment_frames: training frames of that segmenter, evenly spaced in time over the training
-            session (0 = every frame).
-        segment_input: that segmenter's input: ``half`` (the default: half the render size, logits
-            resized to the labels') or ``fold`` (the render size, each 2 x 2 block folded into channels,
-            logits at the labels' size, the flip average at inference: ``s3g segment train``'s net; with
-            ``[segment]`` ``lovasz = 1``, ``lovasz_stride = 2``, 200 epochs, ``bench_segment.py --recipe best``).
+        segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`); 48
+            epochs of half-frame patches (80 % of them centred on a pixel of a class drawn uniformly, no zoom) by
+            default (``s3g segment train``: 30), so that ``make demo`` stays within its budget;
+            ``benchmarks/bench_segment.py`` scores the choices on held-out EX.
+        segment_frames: training frames of that segmenter, evenly spaced in time over the training session (0: all).
+        segment_input: that segmenter's input: ``half`` (the default: half the render size, logits resized to the
+            labels') or ``fold`` (the render size folded 2 x 2 into channels, logits at its size, the flip average:
+            ``s3g segment train``'s net; with ``lovasz = 1``, ``lovasz_stride = 2``: ``bench_segment.py --recipe best``)
         segment_dilation: its :attr:`~s3g.segmenter.SegmenterConfig.dilation`; ``[1, 1, 1, 1]``: undilated, as before.
-        segment_local_contrast: its :attr:`~s3g.segmenter.SegmenterConfig.local_contrast` input channels (``false``,
-            the default, leaves the field out of ``to_dict``, so configs written before it stay as they were).
-        robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol
-            (:mod:`experiments.run.cross_robot`); empty (the default): no cross-robot part,
-            and ``to_dict`` leaves the field out.
+        segment_local_contrast: its :attr:`~s3g.segmenter.SegmenterConfig.local_contrast` (``to_dict`` omits ``false``).
+        robots: rig names (``render.rigs.RIGS``) of the cross-robot protocol (:mod:`experiments.run.cross_robot`);
+            empty (the default): no cross-robot part, and ``to_dict`` leaves the field out.
     """
 
     name: str = "campus-small"
@@ -193,10 +189,9 @@ class ExperimentConfig:
             d[f.name] = val
         if not d["robots"]:  # no cross-robot part: the config (and results.json) of a run without one
             del d["robots"]
-        if d["segment_input"] == "half":  # likewise: the configs written before the field stay as they were
-            del d["segment_input"]
-        if not d["segment_local_contrast"]:
-            del d["segment_local_contrast"]
+        for name, off in (("segment_input", "half"), ("segment_local_contrast", False)):  # likewise, as before them
+            if d[name] == off:
+                del d[name]
         return json.loads(json.dumps(d))
 
     @classmethod

@@ -124,6 +124,7 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
     Returns:
         the model folder (``model.pt`` + ``config.json``, as ``s3g segment train`` writes).
     """
+    import s3g.segment_features
     import s3g.segment_loss
     import s3g.segment_train
     import s3g.segmenter
@@ -140,7 +141,9 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
             "frames": cfg.segment_frames,
             "session": folder,
             "files": _files_digest(*_folders(src, folder)),
-            "code": source_digest(s3g.segmenter, s3g.segmenter_files, s3g.segment_train, s3g.segment_loss),
+            "code": source_digest(
+                s3g.segmenter, s3g.segmenter_files, s3g.segment_train, s3g.segment_loss, s3g.segment_features
+            ),
             "threads": SEGMENTER_THREADS,
         },
         sort_keys=True,
