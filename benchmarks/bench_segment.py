@@ -335,8 +335,7 @@ def main() -> None:
     if args.speed_only:
         with torch.random.fork_rng():
             torch.manual_seed(0)
-            cfg = ExperimentConfig()
-            mc = _model_config(cfg, args.full_size, args.recipe, args.dilation, args.local_contrast)[0]
+            mc = _model_config(ExperimentConfig(), args.full_size, args.recipe, args.dilation, args.local_contrast)[0]
             model = SegNet(mc).fused()
     else:
         with tempfile.TemporaryDirectory(prefix="bench-segment-") as tmp:
