@@ -3,7 +3,7 @@
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
 [--lovasz-stride K] [--lr LR] [--class-uniform U] [--jitter-fraction F] [--train-threads T] [--dilation D16,D8,D4,D2]
-[--local-contrast] [--lovasz-speed] [--malloc kept|glibc]``
+[--local-contrast] [--loss-sample R] [--lovasz-speed] [--malloc kept|glibc]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -14,9 +14,10 @@ Accuracy: a recipe trained on the EX session's training split, on 2 threads, as 
 - ``--recipe best``: the demo's config with ``segment_input = "fold"`` (input at the render size
   folded 2 x 2 into channels: the net runs at half resolution, its logits at full; the flip
   average at inference) and the Lovasz term over the 7 categories beside the cross-entropy
-  (:data:`experiments.cli.segment.DEFAULT_LOVASZ` on every ``DEFAULT_LOVASZ_STRIDE``-th pixel):
-  the net and loss of ``s3g segment train``'s defaults, at the demo's epochs unless ``--epochs``
-  (200: 0.83-0.86 over seeds 0-2). The split is :func:`s3g.segment_train.split_frames`: the middle
+  (:data:`experiments.cli.segment.DEFAULT_LOVASZ` on every ``DEFAULT_LOVASZ_STRIDE``-th pixel), both read at
+  the label edges and a uniform draw of the other positions (``DEFAULT_LOSS_SAMPLE``, :mod:`s3g.segment_sample`;
+  ``--loss-sample 1``: every pixel, the recipe before it): the net and loss of ``s3g segment train``'s defaults,
+  at the demo's epochs unless ``--epochs``. The split is :func:`s3g.segment_train.split_frames`: the middle
 ``val_fraction`` of EX's frames in time order is held out, with ``val_gap`` frames on each
 side used for neither part (a gap along the route); the training frames are
 ``segment_frames`` evenly spaced frames of the rest. Printed: the training wall time (and
@@ -60,7 +61,7 @@ import numpy as np
 import torch
 
 from common.malloc import keep_freed_memory
-from experiments.cli.segment import DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE
+from experiments.cli.segment import DEFAULT_LOSS_SAMPLE, DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE
 from experiments.run.config import ExperimentConfig
 from experiments.run.labels import SEGMENTER_THREADS, segmenter_configs
 from s3g.label_io import read_label_png
@@ -166,8 +167,10 @@ def _model_config(
         cfg = cfg.replace(segment_dilation=tuple(dilation))
     if local_contrast:
         cfg = cfg.replace(segment_local_contrast=True)
-    if recipe == "best":  # the demo's config with the fold input and the Lovasz term (ExperimentConfig docs)
-        lovasz = dataclasses.replace(cfg.segment, lovasz=DEFAULT_LOVASZ, lovasz_stride=DEFAULT_LOVASZ_STRIDE)
+    if recipe == "best":  # the demo's config with the fold input, the Lovasz term and the edge-sampled losses
+        lovasz = dataclasses.replace(
+            cfg.segment, lovasz=DEFAULT_LOVASZ, lovasz_stride=DEFAULT_LOVASZ_STRIDE, loss_sample=DEFAULT_LOSS_SAMPLE
+        )
         cfg = cfg.replace(segment_input="fold", segment=lovasz)
     mc, tc = segmenter_configs(cfg)
     if full_size and recipe == "demo":
@@ -209,6 +212,7 @@ def bench_accuracy(
         f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), recipe {recipe}: model input {mc.width}x{mc.height}, "
         f"space-to-depth {mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}, "
         f"local contrast {mc.local_contrast}, Lovasz {tc.lovasz:g}, jitter fraction {tc.jitter_fraction:g}, "
+        f"loss sample {tc.loss_sample:g}, "
         f"{tc.epochs} epochs, seed {seed}"
     )
     before = torch.get_num_threads()
@@ -319,6 +323,13 @@ def main() -> None:
     ap.add_argument(
         "--jitter-fraction", type=float, default=None, help="share of colour-jittered patches (default: the recipe's)"
     )
+    ap.add_argument(
+        "--loss-sample",
+        type=float,
+        default=None,
+        help="share of the output positions the losses read, every label edge among them (1: every pixel; "
+        "default: the recipe's)",
+    )
     args = ap.parse_args()
     tuned = args.malloc == "kept" and keep_freed_memory()  # as the s3g CLI does, before the first large allocation
     result: dict[str, float] = {}
@@ -365,6 +376,7 @@ def main() -> None:
                 lr=args.lr,
                 class_uniform=args.class_uniform,
                 jitter_fraction=args.jitter_fraction,
+                loss_sample=args.loss_sample,
             )
         model = acc["model"]
         result["heldout_ex_miou7"] = acc["held"]["category_miou"]

@@ -1,7 +1,8 @@
 """The segmenter's losses: class weights, the weighted per-pixel cross-entropy, and the Lovasz-softmax term.
 
 :func:`pixel_loss` and :func:`lovasz_categories` take the net's ``(B, 19, H, W)`` logits and ``(B, H, W)``
-int64 trainIds (255 void); :mod:`s3g.segment_train` adds them as its config says.
+int64 trainIds (255 void), :func:`row_loss` and :func:`lovasz_rows` the same losses of logit rows (the pixels that
+:mod:`s3g.segment_sample` draws); :mod:`s3g.segment_train` adds them as its config says.
 """
 
 from __future__ import annotations
@@ -16,10 +17,13 @@ __all__ = [
     "CLASS_WEIGHTS",
     "LOVASZ_EPS",
     "class_weights",
+    "fold_labels",
     "lovasz_categories",
+    "lovasz_rows",
     "lovasz_float_sort",
     "pixel_loss",
     "pixel_rows",
+    "row_loss",
 ]
 
 CLASS_WEIGHTS = ("none", "inverse-sqrt-freq")
@@ -74,14 +78,27 @@ def pixel_rows(
         return logits.permute(0, 2, 3, 1).reshape(-1, logits.shape[1]), y.reshape(-1)
     b, c, h, w = logits.shape
     rows = logits.permute(0, 2, 3, 1).reshape(-1, c // (fold * fold))
-    y = F.pad(y, (0, fold * w - y.shape[-1], 0, fold * h - y.shape[-2]), value=VOID)
-    labels = y.reshape(b, h, fold, w, fold).permute(0, 1, 3, 2, 4).reshape(-1)
+    labels = fold_labels(y, fold, (h, w)).reshape(-1)
     if stride > 1:
         ys, xs = torch.arange(fold * h) % stride == 0, torch.arange(fold * w) % stride == 0
         keep = (ys[:, None] & xs[None, :]).reshape(h, fold, w, fold).permute(0, 2, 1, 3).reshape(-1)
         idx = (torch.arange(b)[:, None] * keep.numel() + torch.nonzero(keep).flatten()).flatten()
         rows, labels = rows[idx], labels[idx]
     return rows, labels
+
+
+def fold_labels(y: torch.Tensor, fold: int, size: tuple[int, int]) -> torch.Tensor:
+    """``(B, H, W)`` labels as ``(B h w, fold fold)``: row ``(b, y, x)`` holds pixels ``(fold y + i, fold x + j)``.
+
+    ``size`` is the folded ``(h, w)``, ``fold h >= H``; the padding is void.
+
+    Example:
+        >>> fold_labels(torch.arange(6).reshape(1, 2, 3), 2, (1, 2)).tolist()
+        [[0, 1, 3, 4], [2, 255, 5, 255]]
+    """
+    (b, hh, ww), (h, w) = y.shape, size
+    y = F.pad(y, (0, fold * w - ww, 0, fold * h - hh), value=VOID)
+    return y.reshape(b, h, fold, w, fold).permute(0, 1, 3, 2, 4).reshape(b * h * w, fold * fold)
 
 
 def pixel_loss(
@@ -95,7 +112,11 @@ def pixel_loss(
     the hard term (thin classes, boundaries) cannot buy recall with false positives. ``fold``: ``logits`` are
     a fold-``fold`` net's folded logits (:func:`pixel_rows`).
     """
-    logits, y = pixel_rows(logits, y, fold)
+    return row_loss(*pixel_rows(logits, y, fold), weight, hard_fraction)
+
+
+def row_loss(logits: torch.Tensor, y: torch.Tensor, weight: torch.Tensor | None, hard_fraction: float) -> torch.Tensor:
+    """:func:`pixel_loss` of ``(P, 19)`` logit rows and their ``(P,)`` labels (:func:`pixel_rows`)."""
     full = F.cross_entropy(logits, y, weight=weight, ignore_index=VOID)
     if hard_fraction >= 1.0:
         return full
@@ -133,7 +154,11 @@ def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1, fo
     the prefix of errors over :data:`LOVASZ_EPS` is used. ``stride`` > 1: one pixel of each ``stride`` x ``stride``
     block, ``1 / stride^2`` of the pixels to sort; ``fold``: ``logits`` are folded logits (:func:`pixel_rows`).
     """
-    rows, y = pixel_rows(logits, y, fold, stride)
+    return lovasz_rows(*pixel_rows(logits, y, fold, stride))
+
+
+def lovasz_rows(rows: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+    """:func:`lovasz_categories` of ``(P, 19)`` logit rows and their ``(P,)`` labels (:func:`pixel_rows`)."""
     prob = rows.softmax(-1) @ _TO_CATEGORY
     cat = torch.from_numpy(to_categories(y.numpy().astype(np.uint8), check=False).astype(np.int64))
     scored = cat != VOID

@@ -306,6 +306,10 @@ class SegNet(nn.Module):
         Channel ``(i s + j) 19 + k`` is logit ``k`` of input pixel ``(s y + i, s x + j)`` (:func:`_space_to_depth`'s
         order); the input is padded by replication to multiples of ``s``. With fold 1 this is :meth:`forward`.
         """
+        return self.head(self.features(x))
+
+    def features(self, x: torch.Tensor) -> torch.Tensor:
+        """What the 1x1 :attr:`head` reads: channels-last ``(B, 2 detail_channels, ceil(H / s), ceil(W / s))``."""
         x = (x - self.mean) / self.std
         if self.config.local_contrast:
             x = torch.cat([x, local_contrast(x)], 1)
@@ -321,8 +325,7 @@ class SegNet(nn.Module):
         y = self._merge(self.dec2, y, s2)
         y = self._merge(self.dec1, y, s1)
         y = self._merge(self.dec0, y, s0)
-        y = self._merge(self.fuse, y, self.detail(x))
-        return self.head(y)
+        return self._merge(self.fuse, y, self.detail(x))
 
 
 def to_input(rgb: np.ndarray, config: SegmenterConfig) -> np.ndarray:

@@ -43,6 +43,9 @@ MAX_EPOCHS = 100_000
 #: The command's recipe (``benchmarks/bench_segment.py --recipe best``): the net at half the input's
 #: resolution with logits at the input's, the Lovasz term on every second pixel, and the flip average.
 DEFAULT_SPACE_TO_DEPTH, DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE = 2, 1.0, 2
+#: ``--loss-sample``: the losses at the label edges and a uniform draw of the rest, a quarter of the positions in all
+#: (:mod:`s3g.segment_sample`).
+DEFAULT_LOSS_SAMPLE = 0.25
 
 
 def _dilation(text: str) -> tuple[int, ...]:
@@ -117,6 +120,13 @@ def add_parser(subparsers) -> None:
         default=DEFAULT_LOVASZ,
         help="weight of the Lovasz-softmax term over the 7 categories, 0 = cross-entropy only "
         f"(default {DEFAULT_LOVASZ:g})",
+    )
+    t.add_argument(
+        "--loss-sample",
+        type=float,
+        default=DEFAULT_LOSS_SAMPLE,
+        help="share (0, 1] of the net's output positions the losses read: every label edge, the rest drawn "
+        f"uniformly (1: every pixel; default {DEFAULT_LOSS_SAMPLE:g})",
     )
     t.add_argument(
         "--no-flip-average",
@@ -203,7 +213,7 @@ def run_train(args: argparse.Namespace) -> int:
             raise ValueError(f"--{name}: must be in 1..{MAX_EPOCHS}, got {getattr(args, name)}")
     if not (args.lr > 0 and args.lr < 10):
         raise ValueError(f"--lr: expected a number in (0, 10), got {args.lr}")
-    for name in ("patch", "hard_fraction"):
+    for name in ("patch", "hard_fraction", "loss_sample"):
         if not 0 < getattr(args, name) <= 1:
             raise ValueError(f"--{name.replace('_', '-')}: expected a number in (0, 1], got {getattr(args, name)}")
     for name in ("class_uniform", "jitter_fraction"):
@@ -244,6 +254,7 @@ def run_train(args: argparse.Namespace) -> int:
         lovasz=args.lovasz,
         lovasz_stride=DEFAULT_LOVASZ_STRIDE,
         val_every=args.val_every,
+        loss_sample=args.loss_sample,
     )
     images, labels = load_training_frames(
         args.data, args.session, mc, labels_root=args.labels_root, progress=args.progress

@@ -109,10 +109,9 @@ class ExperimentConfig:
         speed_frames: frames timed for the ms-per-S2G figures.
         labels: label source of every session: ``gt``, ``learned``, ``segnoise:<severity>`` or
             ``user:<TorchScript file or module:function>`` (:mod:`experiments.run.labels`).
-        segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`); 48
-            epochs of half-frame patches (80 % of them centred on a pixel of a class drawn uniformly, no zoom) by
-            default (``s3g segment train``: 30), so that ``make demo`` stays within its budget;
-            ``benchmarks/bench_segment.py`` scores the choices on held-out EX.
+        segment: training of the ``learned`` source's segmenter (:class:`s3g.segment_train.SegTrainConfig`, less
+            ``loss_sample`` 1 in ``to_dict``): 48 epochs of half-frame patches (80 % centred on a pixel of a class drawn
+            uniformly, no zoom) for ``make demo``'s budget (``s3g segment train``: 30); ``bench_segment.py`` scores it.
         segment_frames: training frames of that segmenter, evenly spaced in time over the training session (0: all).
         segment_input: that segmenter's input: ``half`` (the default: half the render size, logits resized to the
             labels') or ``fold`` (the render size folded 2 x 2 into channels, logits at its size, the flip average:
@@ -192,6 +191,7 @@ class ExperimentConfig:
         for name, off in (("segment_input", "half"), ("segment_local_contrast", False)):  # likewise, as before them
             if d[name] == off:
                 del d[name]
+        d["segment"] = {k: v for k, v in d["segment"].items() if (k, v) != ("loss_sample", 1.0)}  # as before it
         return json.loads(json.dumps(d))
 
     @classmethod

@@ -126,6 +126,7 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
     """
     import s3g.segment_features
     import s3g.segment_loss
+    import s3g.segment_sample
     import s3g.segment_train
     import s3g.segmenter
     import s3g.segmenter_files
@@ -142,7 +143,12 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
             "session": folder,
             "files": _files_digest(*_folders(src, folder)),
             "code": source_digest(
-                s3g.segmenter, s3g.segmenter_files, s3g.segment_train, s3g.segment_loss, s3g.segment_features
+                s3g.segmenter,
+                s3g.segmenter_files,
+                s3g.segment_train,
+                s3g.segment_loss,
+                s3g.segment_features,
+                s3g.segment_sample,
             ),
             "threads": SEGMENTER_THREADS,
         },

@@ -39,6 +39,7 @@ def test_train_writes_model_and_record(trained):
     assert cfg["model"]["space_to_depth"] == 2 and cfg["model"]["flip_average"] is True
     assert cfg["model"]["dilation"] == list(CONTEXT_DILATION) == [2, 2, 2, 4]  # the decoder's context
     assert cfg["hyperparameters"]["lovasz"] == 1.0 and cfg["hyperparameters"]["lovasz_stride"] == 2
+    assert cfg["hyperparameters"]["loss_sample"] == 0.25  # the losses at the label edges and a draw of the rest
     assert cfg["train"]["session"] == "WI" and cfg["train"]["train_frames"] + cfg["train"]["val_frames"] > 0
 
 
@@ -51,6 +52,15 @@ def test_frames_trains_on_that_many_frames_outside_the_same_held_out_block(train
     sub = json.loads((tmp_path / "m" / "config.json").read_text())["train"]
     assert full["train_frames"] > 2 and sub["train_frames"] == 2
     assert sub["val_frames"] == full["val_frames"] and sub["frames"] == full["frames"]
+
+
+def test_loss_sample_one_reads_every_pixel_and_trains_another_net(trained, tmp_path):
+    _, data, model = trained
+    out = tmp_path / "m"
+    argv = ["segment", "train", "--data", str(data), "--session", "WI", "--out", str(out), "--loss-sample", "1"]
+    assert main(argv + ["--size", "40x52", "--epochs", "2", "--batch", "4", "--threads", "1", "--no-progress"]) == 0
+    assert json.loads((out / "config.json").read_text())["hyperparameters"]["loss_sample"] == 1.0
+    assert not torch.equal(load_segnet(out)[0].head.weight, load_segnet(model)[0].head.weight)
 
 
 def test_local_contrast_trains_a_net_that_apply_reads_back(trained, tmp_path):
@@ -175,6 +185,8 @@ def test_corrupt_model_and_bad_train_args(trained, tmp_path, capsys):
         ("--space-to-depth", "5"),
         ("--lovasz", "-1"),
         ("--val-every", "0"),
+        ("--loss-sample", "0"),
+        ("--loss-sample", "1.5"),
         ("--frames", "-1"),
         ("--dilation", "0,1,1,1"),
         ("--dilation", "2,2,2"),

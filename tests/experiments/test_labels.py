@@ -100,6 +100,24 @@ def test_segment_local_contrast_reaches_the_learned_sources_net_and_is_validated
         assert "\n" not in str(exc.value)
 
 
+def test_segment_loss_sample_reaches_the_learned_sources_training_and_is_validated(tmp_path):
+    from experiments.run.labels import segmenter_configs
+
+    plain = ExperimentConfig()
+    assert "loss_sample" not in plain.to_dict()["segment"]  # every pixel: configs written before the field
+    assert segmenter_configs(plain)[1].loss_sample == 1.0
+    p = tmp_path / "c.toml"
+    p.write_text("[segment]\nloss_sample = 0.25\n")
+    cfg = load_config(p)
+    assert segmenter_configs(cfg)[1].loss_sample == 0.25 and cfg.to_dict()["segment"]["loss_sample"] == 0.25
+    assert ExperimentConfig.from_dict(cfg.to_dict()) == cfg
+    assert cfg.stage_key() != plain.stage_key()
+    for bad in (0, 1.5, True):
+        with pytest.raises(ConfigError, match="^cfg.json: segment.loss_sample") as exc:
+            ExperimentConfig.from_dict({"segment": {"loss_sample": bad}}, source="cfg.json")
+        assert "\n" not in str(exc.value)
+
+
 def test_segment_dilation_reaches_the_learned_sources_net_and_is_validated(tmp_path):
     from experiments.cli.segment import _dilation
     from experiments.run.labels import segmenter_configs
