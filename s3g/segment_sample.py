@@ -11,8 +11,9 @@ Why the edges: away from a boundary the net is right within a few epochs, and it
 and cost but little gradient; the errors left are at boundaries and on the thin classes (a pole or
 sign is nearly all edge). On the demo's render, 62 epochs of ``s3g segment train``'s net on 1 thread:
 drawing a quarter of the positions uniformly lost held-out mIoU (0.749 against 0.762-0.775 at every
-pixel); a quarter with every edge in it gained (0.797, pole 0.43 and traffic sign 0.39 against
-0.33 and 0.34) in three quarters of the time (``benchmarks/bench_segment.py --loss-sample``).
+pixel); a quarter with every edge in it gained (0.798, pole 0.46 and traffic sign 0.39 against
+0.33 and 0.34, and every other season's score no lower) in 174 s of CPU against 221; at 240 frames for
+100 epochs, 0.887 against 0.870-0.879 (``benchmarks/bench_segment.py --recipe best [--loss-sample 1]``).
 """
 
 from __future__ import annotations
