@@ -340,7 +340,8 @@ def train_segnet(
                 if tc.loss_sample < 1:  # the head and the losses at the label edges and a uniform draw of the rest
                     rows, lab = sampled_rows(model.features(x), model.head, y, fold, tc.loss_sample, rng)
                     loss = row_loss(rows, lab, weight, tc.hard_fraction)
-                    loss = loss + tc.lovasz * lovasz_rows(rows, lab) if tc.lovasz > 0 else loss
+                    if tc.lovasz > 0:
+                        loss = loss + tc.lovasz * lovasz_rows(rows, lab)
                 else:  # fold 1: model(x); else the losses read the folded logits' rows
                     logits = model.folded_logits(x)
                     loss = _loss(logits, y, weight, tc.hard_fraction, fold)

@@ -79,10 +79,10 @@ def test_a_share_keeps_every_edge_and_draws_the_rest_uniformly():
     edge = edge_positions(y, fold, (h, w)).numpy()
     n, share = edge.size, 0.3
     seen = np.zeros(n)
+    full_rows, full_lab = pixel_rows(head(feats), y, fold)
     for seed in range(200):
         rows, lab = sampled_rows(feats, head, y, fold, share, np.random.default_rng(seed))
         assert rows.shape == (round(share * n) * fold * fold, 19) and lab.shape == (rows.shape[0],)
-        full_rows, full_lab = pixel_rows(head(feats), y, fold)
         # each drawn position's rows are the full rows of that position, in order
         pos = torch.nonzero((full_rows[:: fold * fold, None] == rows[None, :: fold * fold]).all(-1))[:, 0].numpy()
         assert np.all(np.diff(pos) > 0)
