@@ -3,9 +3,13 @@
 Training reads the losses at every pixel by default. With :attr:`s3g.segment_train.SegTrainConfig.loss_sample`
 ``r`` < 1 they read a share ``r`` of the net's output positions (a fold-``s`` net's position holds
 ``s x s`` pixels): every position on a label edge (:func:`edge_positions`: about 7 % of a demo frame's
-positions at fold 2), the rest drawn uniformly from the others. The 1x1 head runs on the drawn positions
-only, so the head, the softmax and the losses cost about ``r`` of theirs, and the gradient reaches the
-features at those positions alone.
+positions at fold 2), the rest drawn uniformly from the others. The net's per-position tail (the layers after
+its last spatial convolution: BatchNorm, ReLU, a 1x1 convolution, BatchNorm, ReLU) and its 1x1 head run on the
+drawn positions' rows only (:meth:`~s3g.segmenter.SegNet.tail_rows`), so they, the softmax and the losses cost about
+``r`` of theirs, the tail's BatchNorm statistics are the drawn rows', and the gradient reaches the trunk at those
+positions alone. (Running the tail on every position and the head on the drawn ones, the first form, made a
+training step 1.2 times slower for no better held-out score: 0.823 and 0.823 at seeds 0 and 1 against 0.833 and
+0.825, 100 epochs on 1 thread.)
 
 Why the edges: away from a boundary the net is right within a few epochs, and its pixels add loss
 and cost but little gradient; the errors left are at boundaries and on the thin classes (a pole or
@@ -18,12 +22,15 @@ pixel); a quarter with every edge in it gained (0.798, pole 0.46 and traffic sig
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import torch
-from torch import nn
-from torch.nn import functional as F
 
 from s3g.segment_loss import fold_labels
+
+if TYPE_CHECKING:
+    from s3g.segmenter import SegNet
 
 __all__ = ["edge_positions", "sampled_rows"]
 
@@ -54,23 +61,26 @@ def edge_positions(y: torch.Tensor, fold: int, size: tuple[int, int]) -> torch.T
 
 
 def sampled_rows(
-    features: torch.Tensor, head: nn.Conv2d, y: torch.Tensor, fold: int, share: float, rng: np.random.Generator
+    model: SegNet, x: torch.Tensor, y: torch.Tensor, share: float, rng: np.random.Generator
 ) -> tuple[torch.Tensor, torch.Tensor]:
-    """The head's ``(P, 19)`` logit rows and ``(P,)`` labels at a share ``share`` of the positions, edges first.
+    """The net's ``(P, 19)`` logit rows and ``(P,)`` labels at a share ``share`` of its positions, edges first.
 
-    ``features``: :meth:`~s3g.segmenter.SegNet.features` ``(B, C, h, w)``; ``head``: the net's 1x1
-    head (``fold * fold * 19`` outputs); ``y``: ``(B, H, W)`` int64 trainIds at the input's resolution.
-    The positions are every :func:`edge_positions` one and, when those are fewer than
-    ``round(share * B h w)``, that many in all, the rest drawn uniformly without replacement from the others
-    by ``rng`` (nothing is drawn when the edges fill the share). Rows are in
-    :func:`~s3g.segment_loss.pixel_rows`' order restricted to the positions, so ``share`` 1 gives its rows.
+    ``x``: the ``(B, 3, H, W)`` input batch; ``y``: its ``(B, H, W)`` int64 trainIds. The positions are every
+    :func:`edge_positions` one and, when those are fewer than ``round(share * B h w)``, that many in all, the rest
+    drawn uniformly without replacement from the others by ``rng`` (nothing is drawn when the edges fill the share).
+    The net's :meth:`~s3g.segmenter.SegNet.trunk` runs on the whole batch, its per-position tail and head on the
+    drawn positions' rows only (:meth:`~s3g.segmenter.SegNet.tail_rows`: in training mode the tail's BatchNorm
+    statistics are the rows'). Rows are in :func:`~s3g.segment_loss.pixel_rows`' order restricted to the positions,
+    so ``share`` 1 gives its rows of the folded logits.
     """
-    b, c, h, w = features.shape
+    fold = model.config.space_to_depth
+    t = model.trunk(x)
+    b, c, h, w = t.shape
     edge = edge_positions(y, fold, (h, w)).numpy()
     want = int(round(share * edge.size))
     on, off = np.flatnonzero(edge), np.flatnonzero(~edge)
     more = min(max(want - on.size, 0), off.size)
     extra = rng.choice(off, more, replace=False) if more else off[:0]
     idx = torch.from_numpy(np.sort(np.concatenate([on, extra])))
-    rows = F.linear(features.permute(0, 2, 3, 1).reshape(-1, c)[idx], head.weight.flatten(1), head.bias)
-    return rows.reshape(-1, head.out_channels // (fold * fold)), fold_labels(y, fold, (h, w))[idx].reshape(-1)
+    rows = model.tail_rows(t.permute(0, 2, 3, 1).reshape(-1, c)[idx])
+    return rows.reshape(-1, rows.shape[1] // (fold * fold)), fold_labels(y, fold, (h, w))[idx].reshape(-1)

@@ -63,6 +63,7 @@ __all__ = [
     "load_training_frames",
     "resize_labels",
     "augment",
+    "class_row_counts",
     "split_frames",
     "evenly_spaced",
     "train_segnet",
@@ -77,9 +78,10 @@ class SegTrainConfig:
     ``val_every``: the held-out block is scored every ``val_every`` epochs and after the last
     (scoring does not touch the weights or the random streams, so the trained net is the same for
     any value; scoring every epoch took as long as the training steps of the folded net).
-    ``loss_sample`` < 1: the head and both losses read that share of the net's output positions, every
-    label edge among them (:mod:`s3g.segment_sample`; the positions are drawn by the augmentation
-    Generator, and ``lovasz_stride`` is not used); 1: every pixel, as before the field.
+    ``loss_sample`` < 1: the net's per-position tail, its head and both losses read that share of its output
+    positions, every label edge among them (:mod:`s3g.segment_sample`; the positions are drawn by the augmentation
+    Generator), the Lovasz term one row in ``lovasz_stride ** 2`` of them (at fold 2 and stride 2, each position's
+    first pixel); 1: every pixel, as before the field.
     """
 
     epochs: int = 30
@@ -174,7 +176,11 @@ def resize_labels(train_ids: np.ndarray, size: tuple[int, int]) -> np.ndarray:
 
 
 def augment(
-    rgb: np.ndarray, train_ids: np.ndarray, rng: np.random.Generator, config: SegTrainConfig = SegTrainConfig()
+    rgb: np.ndarray,
+    train_ids: np.ndarray,
+    rng: np.random.Generator,
+    config: SegTrainConfig = SegTrainConfig(),
+    row_counts: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """One random crop, flip and colour jitter of a frame; the labels follow the geometry exactly.
 
@@ -187,6 +193,8 @@ def augment(
         train_ids: (H, W) uint8.
         rng: the augmentation Generator.
         config: ``crop_min``, ``patch``, ``class_uniform``, ``jitter`` and ``jitter_fraction``.
+        row_counts: :func:`class_row_counts` of ``train_ids``, when the caller keeps them: the class-centred window
+            is then found from them and one row, not a scan of the frame (the same window).
 
     Returns:
         ``(rgb, train_ids)``: (h, w, 3) and (h, w) uint8 (new arrays), ``h, w`` the patch size
@@ -198,12 +206,16 @@ def augment(
     ch, cw = max(2, int(round(h * s))), max(2, int(round(w * s)))
     y0, x0 = int(rng.integers(0, fh - ch + 1)), int(rng.integers(0, fw - cw + 1))
     if config.class_uniform > 0 and rng.random() < config.class_uniform:
-        present = np.flatnonzero(np.bincount(train_ids.ravel(), minlength=256)[:VOID])
+        counts = class_row_counts(train_ids) if row_counts is None else row_counts
+        present = np.flatnonzero(counts.sum(0))
         if present.size:  # a class drawn uniformly among the frame's, the window centred on one of its pixels
-            ys, xs = np.nonzero(train_ids == present[int(rng.integers(present.size))])
-            k = int(rng.integers(ys.size))
-            y0 = int(np.clip(ys[k] - ch // 2, 0, fh - ch))
-            x0 = int(np.clip(xs[k] - cw // 2, 0, fw - cw))
+            c = present[int(rng.integers(present.size))]
+            k = int(rng.integers(counts[:, c].sum()))  # its k-th pixel in row-major order
+            upto = counts[:, c].cumsum()
+            y = int(np.searchsorted(upto, k, side="right"))
+            x = int(np.flatnonzero(train_ids[y] == c)[k - (upto[y - 1] if y else 0)])
+            y0 = int(np.clip(y - ch // 2, 0, fh - ch))
+            x0 = int(np.clip(x - cw // 2, 0, fw - cw))
     img = cv2.resize(rgb[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_LINEAR)
     # NEAREST_EXACT samples at pixel centres, as the bilinear RGB resize does (INTER_NEAREST is up to half a pixel off)
     lab = cv2.resize(train_ids[y0 : y0 + ch, x0 : x0 + cw], (w, h), interpolation=cv2.INTER_NEAREST_EXACT)
@@ -220,6 +232,18 @@ def augment(
     x = (x - grey) * rng.uniform(1 - j, 1 + j) + grey  # saturation
     x *= rng.uniform(1 - j / 3, 1 + j / 3, size=3).astype(np.float32)  # per-channel gains: hue, white balance
     return np.clip(x + 0.5, 0, 255).astype(np.uint8), np.ascontiguousarray(lab)
+
+
+def class_row_counts(train_ids: np.ndarray) -> np.ndarray:
+    """``(H, 19)`` int32: the pixels of each trainId in each row of an ``(H, W)`` uint8 label image (void not counted).
+
+    Example:
+        >>> class_row_counts(np.array([[1, 1, 255], [0, 1, 18]], np.uint8))[:, [0, 1, 18]].tolist()
+        [[0, 2, 0], [1, 1, 1]]
+    """
+    h = train_ids.shape[0]
+    bins = np.arange(h)[:, None] * 20 + np.minimum(train_ids, 19)  # 19: void (and no other value is a trainId)
+    return np.bincount(bins.ravel(), minlength=20 * h).reshape(h, 20)[:, :19].astype(np.int32)
 
 
 def split_frames(n: int, fraction: float, gap: int) -> tuple[np.ndarray, np.ndarray]:
@@ -325,6 +349,7 @@ def train_segnet(
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=tc.lr, total_steps=steps, pct_start=0.15)
     history: list[dict] = []
     fold = model_config.space_to_depth
+    counts = [class_row_counts(v) if tc.class_uniform > 0 else None for v in labels]  # for the class-centred windows
     bar = progress_bar(range(1, tc.epochs + 1), desc="segment train", unit="ep", disable=not progress)
     with _deterministic():
         for epoch in bar:
@@ -332,16 +357,17 @@ def train_segnet(
             order = tr[rng.permutation(tr.size)]
             tot, n = 0.0, 0
             for a in range(0, order.size, tc.batch_size):
-                pairs = [augment(images[i], labels[i], rng, tc) for i in order[a : a + tc.batch_size]]
+                pairs = [augment(images[i], labels[i], rng, tc, counts[i]) for i in order[a : a + tc.batch_size]]
                 x = torch.from_numpy(np.stack([p[0] for p in pairs]).transpose(0, 3, 1, 2).copy()).float() / 255.0
                 y = torch.from_numpy(np.stack([p[1] for p in pairs]).astype(np.int64))
                 if bool((y == VOID).all()):
                     continue
-                if tc.loss_sample < 1:  # the head and the losses at the label edges and a uniform draw of the rest
-                    rows, lab = sampled_rows(model.features(x), model.head, y, fold, tc.loss_sample, rng)
+                if tc.loss_sample < 1:  # the net's tail, head and losses at the label edges and a draw of the rest
+                    rows, lab = sampled_rows(model, x, y, tc.loss_sample, rng)
                     loss = row_loss(rows, lab, weight, tc.hard_fraction)
-                    if tc.lovasz > 0:
-                        loss = loss + tc.lovasz * lovasz_rows(rows, lab)
+                    if tc.lovasz > 0:  # one row in lovasz_stride ** 2: a fold-2 position's first pixel at stride 2
+                        k = tc.lovasz_stride**2
+                        loss = loss + tc.lovasz * lovasz_rows(rows[::k], lab[::k])
                 else:  # fold 1: model(x); else the losses read the folded logits' rows
                     logits = model.folded_logits(x)
                     loss = _loss(logits, y, weight, tc.hard_fraction, fold)

@@ -46,6 +46,7 @@ from torch.nn import functional as F
 from torch.nn.utils.fusion import fuse_conv_bn_eval
 
 from s3g.segment_features import local_contrast
+from s3g.segment_ops import _DilatedDepthwise, _DilatedDepthwiseFn  # noqa: F401 (the tests' import)
 
 __all__ = [
     "SegmenterConfig",
@@ -158,47 +159,6 @@ def _depth_to_space(y: torch.Tensor, s: int) -> torch.Tensor:
     return z.permute(0, 3, 1, 2)
 
 
-class _DilatedDepthwiseFn(torch.autograd.Function):
-    """A depthwise 3x3 convolution of stride 1, padding and dilation ``d``, with a faster backward pass.
-
-    The forward pass is torch's (oneDNN's dilated depthwise kernel is fast); its backward is not (with it a
-    training step of the dilated net took 1.1-1.3 times the undilated one's; with this, within the 2-core
-    host's noise of it). The
-    input's gradient is the same convolution of the output's gradient with the kernel turned by 180
-    degrees (stride 1 and symmetric padding keep the sizes); the kernel's, one sum of products per tap.
-    """
-
-    @staticmethod
-    def forward(ctx, x, weight, bias, d):
-        ctx.save_for_backward(x, weight)
-        ctx.d, ctx.has_bias = d, bias is not None
-        return F.conv2d(x, weight, bias, 1, d, d, x.shape[1])
-
-    @staticmethod
-    def backward(ctx, g):
-        x, weight = ctx.saved_tensors
-        d, (h, w) = ctx.d, x.shape[-2:]
-        g = g.contiguous(memory_format=torch.channels_last)
-        gx = F.conv2d(g, weight.flip(-1, -2), None, 1, d, d, x.shape[1])
-        xp = F.pad(x, (d, d, d, d))
-        gw = torch.empty_like(weight)
-        for i in range(3):
-            for j in range(3):
-                gw[:, 0, i, j] = (xp[:, :, d * i : d * i + h, d * j : d * j + w] * g).sum((0, 2, 3))
-        return gx, gw, (g.sum((0, 2, 3)) if ctx.has_bias else None), None
-
-
-class _DilatedDepthwise(nn.Conv2d):
-    """``nn.Conv2d(c, c, 3, 1, d, dilation=d, groups=c)`` (the same parameters, so BatchNorm folds into it
-    alike), its gradients from :class:`_DilatedDepthwiseFn`."""
-
-    def __init__(self, channels: int, dilation: int) -> None:
-        super().__init__(channels, channels, 3, 1, dilation, dilation=dilation, groups=channels, bias=False)
-
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return _DilatedDepthwiseFn.apply(x, self.weight, self.bias, self.dilation[0])
-
-
 def _conv_bn(cin: int, cout: int, k: int, stride: int = 1, groups: int = 1, dilation: int = 1) -> list[nn.Module]:
     if dilation > 1 and k == 3 and stride == 1 and groups == cin == cout:
         conv: nn.Conv2d = _DilatedDepthwise(cin, dilation)
@@ -309,7 +269,18 @@ class SegNet(nn.Module):
         return self.head(self.features(x))
 
     def features(self, x: torch.Tensor) -> torch.Tensor:
-        """What the 1x1 :attr:`head` reads: channels-last ``(B, 2 detail_channels, ceil(H / s), ceil(W / s))``."""
+        """What the 1x1 :attr:`head` reads: channels-last ``(B, 2 detail_channels, ceil(H / s), ceil(W / s))``.
+
+        :meth:`trunk`, then the fuse block's per-position tail (BatchNorm, ReLU, 1x1 convolution, BatchNorm, ReLU).
+        """
+        return self.fuse[3][1:](self.trunk(x))
+
+    def trunk(self, x: torch.Tensor) -> torch.Tensor:
+        """:meth:`features` up to its last spatial layer, the fuse block's depthwise convolution (same shape).
+
+        What follows it, and the head, act on each position alone: training runs them on the rows of the positions
+        that its losses read (:meth:`tail_rows`, :func:`s3g.segment_sample.sampled_rows`).
+        """
         x = (x - self.mean) / self.std
         if self.config.local_contrast:
             x = torch.cat([x, local_contrast(x)], 1)
@@ -325,7 +296,28 @@ class SegNet(nn.Module):
         y = self._merge(self.dec2, y, s2)
         y = self._merge(self.dec1, y, s1)
         y = self._merge(self.dec0, y, s0)
-        return self._merge(self.fuse, y, self.detail(x))
+        return self.fuse[3][0](self._merge(self.fuse[:3], y, self.detail(x)))
+
+    def tail_rows(self, rows: torch.Tensor) -> torch.Tensor:
+        """``(P, 2 detail_channels)`` rows of :meth:`trunk`'s output -> ``(P, s s 19)`` :meth:`folded_logits` rows.
+
+        The layers after :meth:`trunk` and the head, each on the rows alone: in eval mode the rows of the
+        positions' folded logits (to float rounding). In training mode the BatchNorm layers take their batch
+        statistics over the rows, and update their running statistics from them, as they would over a map of them.
+        """
+        for layer in (*self.fuse[3][1:], self.head):
+            if isinstance(layer, nn.BatchNorm2d):
+                if layer.training:
+                    layer.num_batches_tracked.add_(1)
+                rows = F.batch_norm(
+                    rows, layer.running_mean, layer.running_var, layer.weight, layer.bias,
+                    layer.training, layer.momentum, layer.eps,
+                )  # fmt: skip
+            elif isinstance(layer, nn.Conv2d):  # the 1x1 convolutions
+                rows = F.linear(rows, layer.weight.flatten(1), layer.bias)
+            else:  # ReLU, or a fused net's Identity
+                rows = layer(rows)
+        return rows
 
 
 def to_input(rgb: np.ndarray, config: SegmenterConfig) -> np.ndarray:

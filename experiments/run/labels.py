@@ -126,6 +126,7 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
     """
     import s3g.segment_features
     import s3g.segment_loss
+    import s3g.segment_ops
     import s3g.segment_sample
     import s3g.segment_train
     import s3g.segmenter
@@ -148,6 +149,7 @@ def train_segmenter(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> P
                 s3g.segment_train,
                 s3g.segment_loss,
                 s3g.segment_features,
+                s3g.segment_ops,
                 s3g.segment_sample,
             ),
             "threads": SEGMENTER_THREADS,

@@ -17,7 +17,7 @@ from s3g.errors import ModelError
 from s3g.segment_eval import category_confusion, confusion, iou_scores, predict_images
 from s3g.segment_loss import class_weights, lovasz_categories
 from s3g.segment_loss import pixel_loss as _loss
-from s3g.segment_train import SegTrainConfig, augment, split_frames, train_segnet
+from s3g.segment_train import SegTrainConfig, augment, class_row_counts, split_frames, train_segnet
 from s3g.segmenter import (
     SegmenterConfig,
     SegNet,
@@ -313,6 +313,31 @@ def test_class_uniform_windows_find_a_rare_class():
     assert augment(rgb, np.full_like(lab, 255), np.random.default_rng(1), SegTrainConfig(class_uniform=1.0))[1].shape
     with pytest.raises(ValueError, match="class_uniform"):
         SegTrainConfig(class_uniform=1.5)
+
+
+def test_class_centred_windows_from_row_counts_are_the_scans():
+    """The window found from kept row counts is the one a scan of the frame finds: the k-th pixel, row-major."""
+    g = np.random.default_rng(4)
+    lab = g.choice(np.array([0, 2, 5, 255], np.uint8), size=(30, 26), p=[0.5, 0.3, 0.05, 0.15])
+    rgb = g.integers(0, 256, (30, 26, 3), dtype=np.uint8)
+    counts = class_row_counts(lab)
+    assert counts.shape == (30, 19) and counts.sum() == int((lab != 255).sum())
+    assert np.array_equal(counts[:, 5], (lab == 5).sum(1))
+    cfg = SegTrainConfig(patch=0.3, class_uniform=1.0, jitter_fraction=0.0)  # 9 x 8 windows, no jitter
+    kept, scanned, ref = np.random.default_rng(9), np.random.default_rng(9), np.random.default_rng(9)
+    for _ in range(200):
+        a, b = augment(rgb, lab, kept, cfg, counts), augment(rgb, lab, scanned, cfg)
+        assert all(np.array_equal(u, v) for u, v in zip(a, b, strict=True))
+        # the scan by hand: the same draws, the window's centre on the drawn class's k-th pixel
+        ref.uniform(1.0, 1.0), ref.integers(0, 22), ref.integers(0, 19), ref.random()
+        c = np.array([0, 2, 5])[int(ref.integers(3))]
+        ys, xs = np.nonzero(lab == c)
+        k = int(ref.integers(ys.size))
+        y0, x0 = int(np.clip(ys[k] - 4, 0, 21)), int(np.clip(xs[k] - 4, 0, 18))
+        flip = -1 if ref.random() < 0.5 else 1
+        ref.random()  # the jitter draw (none jittered)
+        assert np.array_equal(b[1], lab[y0 : y0 + 9, x0 : x0 + 8][:, ::flip])
+        assert np.array_equal(b[0], rgb[y0 : y0 + 9, x0 : x0 + 8][:, ::flip])
 
 
 def test_resize_labels_votes_by_area():

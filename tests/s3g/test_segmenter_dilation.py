@@ -10,6 +10,7 @@ import torch
 from torch import nn
 
 from s3g.errors import ModelError
+from s3g.segment_ops import kernel_gradient
 from s3g.segment_train import SegTrainConfig, train_segnet
 from s3g.segmenter import CONTEXT_DILATION, SegmenterConfig, SegNet, _DilatedDepthwise, _DilatedDepthwiseFn
 from s3g.segmenter_files import load_segnet, save_segnet
@@ -105,3 +106,26 @@ def test_a_folder_written_before_the_field_loads_undilated_and_a_bad_one_is_refu
     with pytest.raises(ModelError, match="invalid segmenter config .*dilation") as exc:
         load_segnet(d)
     assert "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize("n", [1, 3, 8])
+def test_kernel_gradient_is_the_sum_of_shifted_products_whatever_the_thread_count(n):
+    """Each tap against a float64 sum of shifted products; the same bytes on 1, 2 or 4 threads."""
+    g = torch.Generator().manual_seed(n)
+    x = torch.randn(n, 5, 9, 7, generator=g).contiguous(memory_format=torch.channels_last)
+    gy = torch.randn(n, 5, 9, 7, generator=g)
+    d = 3
+    xp = torch.nn.functional.pad(x.double(), (d, d, d, d))
+    taps = [xp[:, :, d * i : d * i + 9, d * j : d * j + 7] for i in range(3) for j in range(3)]
+    want = torch.stack([(t * gy.double()).sum((0, 2, 3)) for t in taps], 1).reshape(5, 3, 3)
+    before = torch.get_num_threads()
+    try:
+        got = []
+        for t in (1, 2, 4):
+            torch.set_num_threads(t)
+            got.append(kernel_gradient(x, gy, d))
+    finally:
+        torch.set_num_threads(before)
+    assert got[0].dtype == torch.float64 and got[0].shape == (5, 3, 3)
+    assert torch.allclose(got[0], want, rtol=1e-6, atol=1e-6)
+    assert all(torch.equal(got[0], v) for v in got[1:])
