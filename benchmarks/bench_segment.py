@@ -2,7 +2,7 @@
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
-[--lovasz-stride K] [--lr LR] [--class-uniform U] [--jitter-fraction F] [--train-threads T] [--dilation D16,D8,D4,D2]
+[--lovasz W] [--lovasz-stride K] [--lr LR] [--class-uniform U] [--jitter-fraction F] [--train-threads T] [--dilation D16,D8,D4,D2]
 [--local-contrast] [--loss-sample R] [--lovasz-speed] [--malloc kept|glibc]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
@@ -301,6 +301,7 @@ def main() -> None:
     ap.add_argument("--frames", type=int, default=None, help="training frames, 0: all (default: the demo's)")
     ap.add_argument("--patch", type=float, default=None, help="training patch, a fraction of each side (recipe's)")
     ap.add_argument("--batch-size", type=int, default=None, help="training batch (default: the recipe's)")
+    ap.add_argument("--lovasz", type=float, default=None, help="Lovasz term's weight (default: the recipe's)")
     ap.add_argument("--lovasz-stride", type=int, default=None, help="Lovasz pixel stride (default: the recipe's)")
     ap.add_argument("--lr", type=float, default=None, help="peak learning rate (default: the recipe's)")
     ap.add_argument(
@@ -372,6 +373,7 @@ def main() -> None:
                 jitter=args.jitter,
                 patch=args.patch,
                 batch_size=args.batch_size,
+                lovasz=args.lovasz,
                 lovasz_stride=args.lovasz_stride,
                 lr=args.lr,
                 class_uniform=args.class_uniform,

@@ -41,8 +41,10 @@ _TC = SegTrainConfig()
 _MC = SegmenterConfig()
 MAX_EPOCHS = 100_000
 #: The command's recipe (``benchmarks/bench_segment.py --recipe best``): the net at half the input's
-#: resolution with logits at the input's, the Lovasz term on every second pixel, and the flip average.
-DEFAULT_SPACE_TO_DEPTH, DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE = 2, 1.0, 2
+#: resolution with logits at the input's, the Lovasz term (weight 2, on one pixel of each 2 x 2 square), and the
+#: flip average. Weight 2 against 1 with the edge-sampled losses, 100 epochs of 120 frames on 1 thread: 0.847 and
+#: 0.830 against 0.838 and 0.822 at seeds 0 and 1 (3: 0.833, 0.837).
+DEFAULT_SPACE_TO_DEPTH, DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE = 2, 2.0, 2
 #: ``--loss-sample``: the losses at the label edges and a uniform draw of the rest, a quarter of the positions in all
 #: (:mod:`s3g.segment_sample`).
 DEFAULT_LOSS_SAMPLE = 0.25

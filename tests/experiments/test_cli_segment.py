@@ -38,7 +38,7 @@ def test_train_writes_model_and_record(trained):
     # the command's recipe: folded 2 x 2, the flip average, the Lovasz term on every second pixel
     assert cfg["model"]["space_to_depth"] == 2 and cfg["model"]["flip_average"] is True
     assert cfg["model"]["dilation"] == list(CONTEXT_DILATION) == [2, 2, 2, 4]  # the decoder's context
-    assert cfg["hyperparameters"]["lovasz"] == 1.0 and cfg["hyperparameters"]["lovasz_stride"] == 2
+    assert cfg["hyperparameters"]["lovasz"] == 2.0 and cfg["hyperparameters"]["lovasz_stride"] == 2
     assert cfg["hyperparameters"]["loss_sample"] == 0.25  # the losses at the label edges and a draw of the rest
     assert cfg["train"]["session"] == "WI" and cfg["train"]["train_frames"] + cfg["train"]["val_frames"] > 0
 
