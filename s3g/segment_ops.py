@@ -6,7 +6,7 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
+import threading
 
 import numpy as np
 import torch
@@ -78,9 +78,6 @@ def _tap_sums(x, g, d, out, first, last):  # pragma: no cover - compiled; kernel
         out[b] = acc
 
 
-_POOL = ThreadPoolExecutor(max_workers=4, thread_name_prefix="s3g-dw")
-
-
 def kernel_gradient(x: torch.Tensor, g: torch.Tensor, d: int) -> torch.Tensor:
     """The kernel's gradient ``(C, 3, 3)`` of a depthwise 3x3 convolution of dilation and padding ``d``, stride 1.
 
@@ -97,7 +94,22 @@ def kernel_gradient(x: torch.Tensor, g: torch.Tensor, d: int) -> torch.Tensor:
     out = np.empty((n, 9, xs.shape[3]), np.float64)
     parts = min(n, max(1, torch.get_num_threads()), 4)
     cuts = [n * k // parts for k in range(parts + 1)]
-    jobs = [_POOL.submit(_tap_sums, xs, gs, int(d), out, a, b) for a, b in zip(cuts, cuts[1:], strict=False)]
-    for job in jobs:
-        job.result()
+    # the first part on this thread, the others on threads of their own (started per call: no pool outlives a
+    # step, so nothing is left running when the experiments fork their workers)
+    errors: list[BaseException] = []
+
+    def part(a: int, b: int) -> None:
+        try:
+            _tap_sums(xs, gs, int(d), out, a, b)
+        except BaseException as e:  # noqa: BLE001 - re-raised on the calling thread below
+            errors.append(e)
+
+    others = [threading.Thread(target=part, args=ab) for ab in zip(cuts[1:-1], cuts[2:], strict=True)]
+    for t in others:
+        t.start()
+    part(cuts[0], cuts[1])
+    for t in others:
+        t.join()
+    if errors:
+        raise errors[0]
     return torch.from_numpy(out.sum(0).T.reshape(-1, 3, 3).copy())
