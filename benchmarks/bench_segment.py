@@ -2,8 +2,8 @@
 
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
-[--lovasz W] [--lovasz-stride K] [--lr LR] [--class-uniform U] [--jitter-fraction F] [--train-threads T] [--dilation D16,D8,D4,D2]
-[--local-contrast] [--loss-sample R] [--lovasz-speed] [--malloc kept|glibc]``
+[--lovasz W] [--lovasz-stride K] [--lr LR] [--class-uniform U] [--jitter-fraction F] [--train-threads T]
+[--dilation D16,D8,D4,D2] [--local-contrast] [--loss-sample R] [--lovasz-speed] [--malloc kept|glibc]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
