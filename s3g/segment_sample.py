@@ -8,8 +8,8 @@ its last spatial convolution: BatchNorm, ReLU, a 1x1 convolution, BatchNorm, ReL
 drawn positions' rows only (:meth:`~s3g.segmenter.SegNet.tail_rows`), so they, the softmax and the losses cost about
 ``r`` of theirs, the tail's BatchNorm statistics are the drawn rows', and the gradient reaches the trunk at those
 positions alone. (Running the tail on every position and the head on the drawn ones, the first form, made a
-training step 1.2 times slower for no better held-out score: 0.823 and 0.823 at seeds 0 and 1 against 0.833 and
-0.825, 100 epochs on 1 thread.)
+training step 1.17 times slower on 2 threads for no better held-out score: 0.823 and 0.823 at seeds 0 and 1
+against 0.833 and 0.825, 100 epochs on 1 thread.)
 
 Why the edges: away from a boundary the net is right within a few epochs, and its pixels add loss
 and cost but little gradient; the errors left are at boundaries and on the thin classes (a pole or

@@ -46,7 +46,7 @@ from torch.nn import functional as F
 from torch.nn.utils.fusion import fuse_conv_bn_eval
 
 from s3g.segment_features import local_contrast
-from s3g.segment_ops import _DilatedDepthwise, _DilatedDepthwiseFn  # noqa: F401 (the tests' import)
+from s3g.segment_ops import _DilatedDepthwise
 
 __all__ = [
     "SegmenterConfig",

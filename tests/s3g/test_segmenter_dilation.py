@@ -10,9 +10,9 @@ import torch
 from torch import nn
 
 from s3g.errors import ModelError
-from s3g.segment_ops import kernel_gradient
+from s3g.segment_ops import _DilatedDepthwise, _DilatedDepthwiseFn, kernel_gradient
 from s3g.segment_train import SegTrainConfig, train_segnet
-from s3g.segmenter import CONTEXT_DILATION, SegmenterConfig, SegNet, _DilatedDepthwise, _DilatedDepthwiseFn
+from s3g.segmenter import CONTEXT_DILATION, SegmenterConfig, SegNet
 from s3g.segmenter_files import load_segnet, save_segnet
 
 torch.set_num_threads(1)
