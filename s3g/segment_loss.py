@@ -135,10 +135,8 @@ _TO_CATEGORY = torch.zeros(19, NUM_CATEGORIES)
 for _t, _c in TRAIN_ID_TO_CATEGORY.items():
     _TO_CATEGORY[_t, _c] = 1.0
 _INT32_MAX = torch.iinfo(torch.int32).max
-#: (256,) int64: trainId (or void, 255) -> S2G category (void for void and for values that are no trainId).
-_CATEGORY_OF = torch.full((256,), VOID, dtype=torch.int64)
-for _t, _c in TRAIN_ID_TO_CATEGORY.items():
-    _CATEGORY_OF[_t] = _c
+#: (256,) int64: :func:`~s3g.labels.to_categories` as a table, for torch labels (void for values that are no trainId).
+_CATEGORY_OF = torch.from_numpy(to_categories(np.arange(256, dtype=np.uint8)[None], check=False)[0].astype(np.int64))
 
 
 def lovasz_categories(logits: torch.Tensor, y: torch.Tensor, stride: int = 1, fold: int = 1) -> torch.Tensor:
