@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import hashlib
 import json
 import os
@@ -48,6 +49,7 @@ if TYPE_CHECKING:
 __all__ = [
     "LABEL_KINDS",
     "SEGMENTER_THREADS",
+    "LABEL_THREADS",
     "LabelSource",
     "torch_threads",
     "parse_labels",
@@ -58,9 +60,20 @@ __all__ = [
 
 #: Season of each default session code (a stress query's code adds a trailing ``q``).
 _CODE_SEASON = {"EX": "spring", "WI": "winter", "SP": "spring", "SU": "summer", "AU": "autumn"}
-#: torch CPU threads of the learned segmenter's training and inference: fixed, so that its weights and
-#: labels are the same bytes on any machine (float sums split over threads differ in the last bits).
+#: torch CPU threads of the learned segmenter's training: fixed, so that its weights are the same bytes on any
+#: machine (float sums split over threads differ in the last bits).
 SEGMENTER_THREADS = 2
+#: torch CPU threads of each labelling job, fixed in the same way; the jobs run on ``cfg.workers`` processes.
+#: On the demo's render a frame's labels were the same bytes on 1 and 2 threads, and 2 processes of 1 thread
+#: labelled about twice as many frames a second as 1 process of 2 (the half-size net's layers are too small
+#: to share out over threads).
+LABEL_THREADS = 1
+#: Frames of a session per labelling job: a multiple of every ``frames_per_pass``, so that each forward
+#: pass holds the same frames as a serial run's.
+LABEL_CHUNK = 128
+#: Frames (over every session to label) from which the learned labels are written on worker processes:
+#: starting one, torch and the model loaded, takes a few seconds, a frame about 25 ms.
+LABEL_PARALLEL_FRAMES = 400
 
 
 def segmenter_configs(cfg: ExperimentConfig):
@@ -93,6 +106,17 @@ def torch_threads(n: int):
         yield
     finally:
         torch.set_num_threads(before)
+
+
+@contextlib.contextmanager
+def _cv2_threads(n: int):
+    """OpenCV's own thread pool (the logits' resize; ``OMP_NUM_THREADS`` does not size it) at ``n`` inside the block."""
+    before = cv2.getNumThreads()
+    cv2.setNumThreads(n)
+    try:
+        yield
+    finally:
+        cv2.setNumThreads(before)
 
 
 def _files_digest(*folders: Path) -> str:
@@ -183,24 +207,89 @@ def _season(code: str) -> str:
     return _CODE_SEASON.get(code[:2], "summer")
 
 
-def _write_folder(out_root: Path, folder: str, frames, make, hw: tuple[int, int]) -> None:
-    """``out_root/<folder>/lb3/Cam5/<utime>.png`` for every frame, replacing the folder.
-
-    ``make(frames, hw)`` yields ``(frame, trainIds)`` for every frame, in order. ``hw`` is the ground-truth
-    label resolution (H, W); an output of another size is resized to it (nearest).
-    """
-    from common.files import atomic_write_bytes
-    from render.png import encode_png
+def _label_dir(out_root: Path, folder: str) -> Path:
+    """``out_root/<folder>/lb3/Cam5``, emptied (created when missing)."""
     from s3g.datasets import CAMERA_SUBDIR
 
     dst = out_root / folder / CAMERA_SUBDIR
     shutil.rmtree(dst, ignore_errors=True)
     dst.mkdir(parents=True)
+    return dst
+
+
+def _write_ids(dst: Path, utime, ids: np.ndarray, hw: tuple[int, int]) -> None:
+    """``dst/<utime>.png``: 8-bit trainIds at ``hw`` (H, W); an output of another size is resized to it (nearest)."""
+    from common.files import atomic_write_bytes
+    from render.png import encode_png
+
+    ids = np.ascontiguousarray(ids, dtype=np.uint8)
+    if ids.shape != hw:
+        ids = cv2.resize(ids, (hw[1], hw[0]), interpolation=cv2.INTER_NEAREST)
+    atomic_write_bytes(dst / f"{utime}.png", encode_png(ids), fsync=False)
+
+
+def _write_folder(out_root: Path, folder: str, frames, make, hw: tuple[int, int]) -> None:
+    """``out_root/<folder>/lb3/Cam5/<utime>.png`` for every frame, replacing the folder.
+
+    ``make(frames, hw)`` yields ``(frame, trainIds)`` for every frame, in order. ``hw`` is the ground-truth
+    label resolution (H, W).
+    """
+    dst = _label_dir(out_root, folder)
     for f, ids in make(frames, hw):
-        ids = np.ascontiguousarray(ids, dtype=np.uint8)
-        if ids.shape != hw:
-            ids = cv2.resize(ids, (hw[1], hw[0]), interpolation=cv2.INTER_NEAREST)
-        atomic_write_bytes(dst / f"{f.utime}.png", encode_png(ids), fsync=False)
+        _write_ids(dst, f.utime, ids, hw)
+
+
+@functools.lru_cache(maxsize=1)
+def _segnet(model_dir: str, weights_sha256: str):
+    """The model of ``model_dir``, loaded once per process and weights (a retrained folder is loaded afresh)."""
+    from s3g.segmenter_files import load_segnet
+
+    return load_segnet(Path(model_dir))[0]
+
+
+def _learned_job(args: tuple) -> int:
+    """Label a run of a session's frames with the learned segmenter (a worker-process job); returns the count.
+
+    ``args``: ``(model folder, its weights' SHA-256, [(image path, utime), ...], hw, destination folder)``; the
+    PNGs are written here.
+    """
+    from s3g.segment_eval import predict_images, read_rgb
+
+    model_dir, sha, items, hw, dst = args
+    with torch_threads(LABEL_THREADS), _cv2_threads(LABEL_THREADS):
+        preds = predict_images(_segnet(model_dir, sha), ((read_rgb(path), hw, utime) for path, utime in items))
+        for utime, ids in preds:
+            _write_ids(Path(dst), utime, ids, hw)
+    return len(items)
+
+
+def _write_learned(cfg: ExperimentConfig, pipe: Pipeline, model_dir: Path, todo: list) -> None:
+    """Write the learned labels of every ``(session folder, frames, hw, destination, stamp, text)`` of ``todo``.
+
+    The sessions' frames go out in runs of :data:`LABEL_CHUNK` to :func:`_learned_job` on ``cfg.workers``
+    processes (0: one per core; in this process below :data:`LABEL_PARALLEL_FRAMES` frames); each session's
+    stamp is written once its last run is back. The labels are the same bytes for any number of workers.
+    """
+    from common.files import atomic_write_text
+    from common.progress import progress_bar
+    from experiments.run.jobs import parallel_map
+
+    sha = json.loads((model_dir / "config.json").read_text())["weights_sha256"]
+    jobs, owner = [], []
+    for k, (_, frames, hw, dst, _, _) in enumerate(todo):
+        for a in range(0, len(frames), LABEL_CHUNK):
+            run = [(str(f.image_path), f.utime) for f in frames[a : a + LABEL_CHUNK]]
+            jobs.append((str(model_dir), sha, run, tuple(hw), str(dst)))
+            owner.append(k)
+    total = sum(len(t[1]) for t in todo)
+    workers = (cfg.workers or os.cpu_count() or 1) if total >= LABEL_PARALLEL_FRAMES else 1
+    left = [owner.count(k) for k in range(len(todo))]
+    with progress_bar(total=total, desc="labels learned", unit="frame", disable=not pipe.progress, leave=False) as bar:
+        for k, n in zip(owner, parallel_map(_learned_job, jobs, workers), strict=True):
+            bar.update(n)
+            left[k] -= 1
+            if not left[k]:
+                atomic_write_text(todo[k][4], todo[k][5])
 
 
 def _per_frame(make):
@@ -228,18 +317,12 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
     if ls.kind == "gt":
         return src, record
     if ls.kind == "learned":
-        from s3g.segment_eval import predict_images
-        from s3g.segmenter_files import load_segnet
-
         model_dir = train_segmenter(cfg, pipe, src)
-        model, _ = load_segnet(model_dir)
         # The weights' digest, not the cache key (which hashes paths and file times): results.json stays
         # byte-identical wherever the cache lies.
         record["segmenter"] = json.loads((model_dir / "config.json").read_text())["weights_sha256"][:16]
         tag = f"learned|{model_dir.name}"
-
-        def make_for(code):
-            return lambda frames, hw: predict_images(model, ((read_rgb(f.image_path), hw, f) for f in frames))
+        make_for = None  # written by _write_learned
     elif ls.kind == "segnoise":
         from common.seeds import derive_seed
         from experiments.stress.segnoise import SegNoise, apply_segnoise
@@ -265,14 +348,20 @@ def prepare_labels(cfg: ExperimentConfig, pipe: Pipeline, src: DataSource) -> tu
 
     root = pipe.entry("labels", hashlib.sha256(f"{tag}|{src.root.resolve()}".encode()).hexdigest()[:16])
     pipe.header("labels", f"{ls.name}: {len(src.sessions)} sessions")
-    for code, folder in pipe.bar(sorted(src.sessions.items()), f"labels {ls.name}", unit="session"):
+    todo = []
+    sessions = sorted(src.sessions.items())
+    for code, folder in sessions if make_for is None else pipe.bar(sessions, f"labels {ls.name}", unit="session"):
         done = root / ".done" / folder
         want = f"{tag}|{_files_digest(*_folders(src, folder))}"
         if not pipe.fresh and done.is_file() and done.read_text() == want:
             continue
         data = load_session(src.root, folder, labels_root=src.labels_root, require_images=ls.kind != "segnoise")
         hw = read_label_png(data.frames[0].label_path).shape if data.frames else (0, 0)
-        with torch_threads(SEGMENTER_THREADS) if ls.kind == "learned" else contextlib.nullcontext():
-            _write_folder(root, folder, data.frames, make_for(code), hw)
+        if make_for is None:  # the learned source: every session's frames at once, on worker processes
+            todo.append((folder, data.frames, hw, _label_dir(root, folder), done, want))
+            continue
+        _write_folder(root, folder, data.frames, make_for(code), hw)
         atomic_write_text(done, want)
+    if todo:
+        _write_learned(cfg, pipe, model_dir, todo)
     return dataclasses.replace(src, labels_root=root), record

@@ -181,6 +181,40 @@ def test_learned_labels_train_once_mirror_images_and_are_trainids(small):
     assert out3.labels_root != out.labels_root
 
 
+def test_learned_labels_on_worker_processes_are_the_in_process_bytes(small, monkeypatch):
+    """Runs of a few frames on 2 spawned workers write what one process writes, and what the model predicts."""
+    import experiments.run.labels as labels
+    from s3g.segment_eval import read_rgb
+    from s3g.segmenter import predict_train_ids
+    from s3g.segmenter_files import load_segnet
+
+    cfg, cache, src = small
+    cfg = cfg.replace(labels="learned")
+    serial, _ = prepare_labels(cfg, Pipeline(cache, progress=False), src)  # workers = 1: in this process
+    root = serial.labels_root
+    want = {p.relative_to(root): p.read_bytes() for p in sorted(root.rglob("*.png"))}
+    frames = {s: len(list((src.root / "images" / s / CAMERA_SUBDIR).iterdir())) for s in cfg.sessions}
+    monkeypatch.setattr(labels, "LABEL_PARALLEL_FRAMES", 1)
+    monkeypatch.setattr(labels, "LABEL_CHUNK", 10)  # several runs per session, the last one short
+    assert all(n > 20 and n % 10 for n in frames.values()), frames
+    for stamp in (root / ".done").iterdir():
+        stamp.unlink()
+    pipe = Pipeline(cache, progress=False)
+    par, _ = prepare_labels(cfg.replace(workers=2), pipe, src)
+    assert par.labels_root == root and [h.split("/")[0] for h in pipe.cache_hits] == ["segmenter"]
+    got = {p.relative_to(root): p.read_bytes() for p in sorted(root.rglob("*.png"))}
+    assert got.keys() == want.keys() and sum(frames.values()) == len(got)
+    assert [k for k in want if got[k] != want[k]] == []
+    assert sorted(p.name for p in (root / ".done").iterdir()) == sorted(cfg.sessions)
+    # The bytes are the model's own prediction at the ground truth's resolution.
+    model = load_segnet(labels.train_segmenter(cfg, Pipeline(cache, progress=False), src))[0]  # a cache hit
+    session = sorted(cfg.sessions)[0]
+    image = sorted((src.root / "images" / session / CAMERA_SUBDIR).iterdir())[5]
+    png = root / session / CAMERA_SUBDIR / f"{image.stem}.png"
+    hw = read_label_png(src.root / "labels" / session / CAMERA_SUBDIR / png.name).shape
+    assert np.array_equal(read_label_png(png), predict_train_ids(model, read_rgb(image), hw))
+
+
 def test_gt_source_is_the_dataset_itself(small):
     cfg, cache, src = small
     out, rec = prepare_labels(cfg, Pipeline(cache, progress=False), src)
