@@ -63,10 +63,12 @@ _CODE_SEASON = {"EX": "spring", "WI": "winter", "SP": "spring", "SU": "summer", 
 #: torch CPU threads of the learned segmenter's training: fixed, so that its weights are the same bytes on any
 #: machine (float sums split over threads differ in the last bits).
 SEGMENTER_THREADS = 2
-#: torch CPU threads of each labelling job, fixed in the same way; the jobs run on ``cfg.workers`` processes.
-#: On the demo's render a frame's labels were the same bytes on 1 and 2 threads, and 2 processes of 1 thread
-#: labelled about twice as many frames a second as 1 process of 2 (the half-size net's layers are too small
-#: to share out over threads).
+#: torch CPU threads of each labelling job of the half-size net (``segment_input = "half"``), fixed in the same
+#: way; its jobs run on ``cfg.workers`` processes. Its layers are too small to share out over threads: on the
+#: demo's render one process of 2 threads labelled 47 frames/s, 2 processes of 1 thread 67. The folded net's
+#: (``"fold"``) are not: it labels in this process on :data:`SEGMENTER_THREADS` threads (2 threads ran it 1.9
+#: times as fast as 1, 2 processes of 1 thread 0.8 times). Either net's labels were the same bytes on 1 and 2
+#: threads.
 LABEL_THREADS = 1
 #: Frames of a session per labelling job: a multiple of every ``frames_per_pass``, so that each forward
 #: pass holds the same frames as a serial run's.
@@ -250,13 +252,13 @@ def _segnet(model_dir: str, weights_sha256: str):
 def _learned_job(args: tuple) -> int:
     """Label a run of a session's frames with the learned segmenter (a worker-process job); returns the count.
 
-    ``args``: ``(model folder, its weights' SHA-256, [(image path, utime), ...], hw, destination folder)``; the
-    PNGs are written here.
+    ``args``: ``(model folder, its weights' SHA-256, torch threads, [(image path, utime), ...], hw, destination
+    folder)``; the PNGs are written here.
     """
     from s3g.segment_eval import predict_images, read_rgb
 
-    model_dir, sha, items, hw, dst = args
-    with torch_threads(LABEL_THREADS), _cv2_threads(LABEL_THREADS):
+    model_dir, sha, threads, items, hw, dst = args
+    with torch_threads(threads), _cv2_threads(threads):
         preds = predict_images(_segnet(model_dir, sha), ((read_rgb(path), hw, utime) for path, utime in items))
         for utime, ids in preds:
             _write_ids(Path(dst), utime, ids, hw)
@@ -266,23 +268,28 @@ def _learned_job(args: tuple) -> int:
 def _write_learned(cfg: ExperimentConfig, pipe: Pipeline, model_dir: Path, todo: list) -> None:
     """Write the learned labels of every ``(session folder, frames, hw, destination, stamp, text)`` of ``todo``.
 
-    The sessions' frames go out in runs of :data:`LABEL_CHUNK` to :func:`_learned_job` on ``cfg.workers``
-    processes (0: one per core; in this process below :data:`LABEL_PARALLEL_FRAMES` frames); each session's
-    stamp is written once its last run is back. The labels are the same bytes for any number of workers.
+    The sessions' frames go out in runs of :data:`LABEL_CHUNK` to :func:`_learned_job`: for the half-size net on
+    ``cfg.workers`` processes of :data:`LABEL_THREADS` threads (0: one per core; in this process below
+    :data:`LABEL_PARALLEL_FRAMES` frames), for the folded net in this process (see :data:`LABEL_THREADS`). Each
+    session's stamp is written once its last run is back. The labels are the same bytes for any number of workers.
     """
     from common.files import atomic_write_text
     from common.progress import progress_bar
     from experiments.run.jobs import parallel_map
 
     sha = json.loads((model_dir / "config.json").read_text())["weights_sha256"]
+    total = sum(len(t[1]) for t in todo)
+    if _segnet(str(model_dir), sha).config.space_to_depth > 1:
+        workers, threads = 1, SEGMENTER_THREADS
+    else:
+        workers = (cfg.workers or os.cpu_count() or 1) if total >= LABEL_PARALLEL_FRAMES else 1
+        threads = LABEL_THREADS
     jobs, owner = [], []
     for k, (_, frames, hw, dst, _, _) in enumerate(todo):
         for a in range(0, len(frames), LABEL_CHUNK):
             run = [(str(f.image_path), f.utime) for f in frames[a : a + LABEL_CHUNK]]
-            jobs.append((str(model_dir), sha, run, tuple(hw), str(dst)))
+            jobs.append((str(model_dir), sha, threads, run, tuple(hw), str(dst)))
             owner.append(k)
-    total = sum(len(t[1]) for t in todo)
-    workers = (cfg.workers or os.cpu_count() or 1) if total >= LABEL_PARALLEL_FRAMES else 1
     left = [owner.count(k) for k in range(len(todo))]
     with progress_bar(total=total, desc="labels learned", unit="frame", disable=not pipe.progress, leave=False) as bar:
         for k, n in zip(owner, parallel_map(_learned_job, jobs, workers), strict=True):

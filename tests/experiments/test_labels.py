@@ -199,8 +199,18 @@ def test_learned_labels_on_worker_processes_are_the_in_process_bytes(small, monk
     assert all(n > 20 and n % 10 for n in frames.values()), frames
     for stamp in (root / ".done").iterdir():
         stamp.unlink()
+    import experiments.run.jobs as jobs
+
+    seen, parallel_map = [], jobs.parallel_map
+
+    def spy(fn, items, workers):
+        seen.append((workers, sorted({job[2] for job in items}), len(items)))
+        return parallel_map(fn, items, workers)
+
+    monkeypatch.setattr(jobs, "parallel_map", spy)
     pipe = Pipeline(cache, progress=False)
     par, _ = prepare_labels(cfg.replace(workers=2), pipe, src)
+    assert seen == [(2, [labels.LABEL_THREADS], sum(-(-n // 10) for n in frames.values()))]
     assert par.labels_root == root and [h.split("/")[0] for h in pipe.cache_hits] == ["segmenter"]
     got = {p.relative_to(root): p.read_bytes() for p in sorted(root.rglob("*.png"))}
     assert got.keys() == want.keys() and sum(frames.values()) == len(got)
@@ -213,6 +223,25 @@ def test_learned_labels_on_worker_processes_are_the_in_process_bytes(small, monk
     png = root / session / CAMERA_SUBDIR / f"{image.stem}.png"
     hw = read_label_png(src.root / "labels" / session / CAMERA_SUBDIR / png.name).shape
     assert np.array_equal(read_label_png(png), predict_train_ids(model, read_rgb(image), hw))
+
+
+def test_folded_nets_labels_run_in_this_process_on_the_segmenter_threads(small, monkeypatch):
+    import experiments.run.jobs as jobs
+    import experiments.run.labels as labels
+
+    cfg, cache, src = small
+    cfg = cfg.replace(labels="learned", segment_input="fold", workers=2)
+    monkeypatch.setattr(labels, "LABEL_PARALLEL_FRAMES", 1)
+    seen, parallel_map = [], jobs.parallel_map
+
+    def spy(fn, items, workers):
+        seen.append((workers, sorted({job[2] for job in items})))
+        return parallel_map(fn, items, workers)
+
+    monkeypatch.setattr(jobs, "parallel_map", spy)
+    out, _ = prepare_labels(cfg, Pipeline(cache, progress=False), src)
+    assert seen == [(1, [labels.SEGMENTER_THREADS])]
+    assert all(len(list((out.labels_root / s / CAMERA_SUBDIR).glob("*.png"))) > 20 for s in cfg.sessions)
 
 
 def test_gt_source_is_the_dataset_itself(small):
