@@ -30,6 +30,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
+from s3g.belief import belief_features  # noqa: E402
 from s3g.env import ActiveLocalizationEnv  # noqa: E402
 from s3g.episodes import ViewTable, evaluate  # noqa: E402
 from s3g.particle_filter import FilterConfig, ParticleFilter, RouteMap  # noqa: E402
@@ -81,6 +82,8 @@ def bench_filter(classes: int) -> None:
     print(f"  systematic resampling                    {_us(lambda: pf.maybe_resample(rng), 5000):7.1f} µs")
     print(f"  full step (move, update, resample)       {_us(lambda: pf.step(0.0, rr, rng), 5000):7.1f} µs")
     print(f"  belief + RR of belief                    {_us(lambda: reciprocal_rank(pf.belief()), 5000):7.1f} µs")
+    feats = lambda: belief_features(pf, 0, 10, 10)  # noqa: E731
+    print(f"  belief features (10 actions' class mass) {_us(feats, 3000):7.1f} µs")
     env = ActiveLocalizationEnv(table, route)
     env.reset(seed=0)
 

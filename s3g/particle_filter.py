@@ -99,6 +99,11 @@ class RouteMap:
         """Route length ``s[-1] - s[0]``, metres."""
         return float(self.along_m[-1] - self.along_m[0])
 
+    def cell_table(self) -> tuple[float, float, np.ndarray]:
+        """``(origin, cells per metre, classes)`` of the lookup behind :meth:`place_at`: the class at ``x`` is
+        ``classes[clip(int((x - origin) * cells per metre), 0, len - 1)]`` (the int truncating toward zero)."""
+        return float(self.along_m[0]), self._inv_res, self._lut
+
     def place_at(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Place class (N,) int64 of the map frame nearest each distance in ``x`` (N,) metres."""
         scaled = np.array(x, dtype=np.float64)  # a copy: place_at_into overwrites its input

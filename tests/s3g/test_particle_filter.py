@@ -84,6 +84,10 @@ def test_place_at_is_nearest_frame(gaps, xs):
     scratch = x.copy()
     assert route.place_at_into(scratch, cells, into) is into
     np.testing.assert_array_equal(into, got)
+    # The lookup table behind both, read as cell_table documents it.
+    origin, per_m, classes = route.cell_table()
+    cell = np.clip(np.trunc((x - origin) * per_m).astype(np.int64), 0, classes.size - 1)
+    np.testing.assert_array_equal(classes[cell], got)
 
 
 def test_systematic_resampling_is_unbiased():
