@@ -15,7 +15,9 @@ Every source but ``gt`` writes a label folder that mirrors ``images/``
 (``CACHE/labels/<key>/<session>/lb3/Cam5/<utime>.png``, 8-bit trainIds at the ground-truth
 label resolution), which :func:`prepare_labels` hands on as the data source's
 ``labels_root``. A session folder is written once: ``CACHE/labels/<key>/.done/<session>``
-holds a digest of its input files, and a changed input rewrites it.
+holds a digest of its input files, and a changed input rewrites it. The learned source's
+half-size net labels on ``cfg.workers`` processes of one thread (:data:`LABEL_THREADS`), the
+same bytes for any number of them.
 
 Example:
     >>> parse_labels("segnoise:mild")
