@@ -225,6 +225,31 @@ def test_learned_labels_on_worker_processes_are_the_in_process_bytes(small, monk
     assert np.array_equal(read_label_png(png), predict_train_ids(model, read_rgb(image), hw))
 
 
+def test_a_corrupt_image_on_a_labelling_worker_is_one_error_naming_it(small, monkeypatch, tmp_path):
+    import hashlib
+    import shutil
+
+    import experiments.run.labels as labels
+    from s3g.errors import ImageError
+
+    cfg, cache, src = small
+    root = tmp_path / "data"
+    shutil.copytree(src.root, root)
+    session = sorted(cfg.sessions)[0]
+    bad = sorted((root / "images" / session / CAMERA_SUBDIR).iterdir())[7]
+    bad.write_bytes(b"not a png")
+    monkeypatch.setattr(labels, "LABEL_PARALLEL_FRAMES", 1)
+    pipe = Pipeline(cache, progress=False)
+    copy = DataSource("synthetic", root, None, src.sessions)
+    model_dir = labels.train_segmenter(cfg.replace(labels="learned"), pipe, copy)  # trained on the copy's EX
+    with pytest.raises(ImageError, match=f"^{bad}: not a readable image$"):
+        prepare_labels(cfg.replace(labels="learned", workers=2), pipe, copy)
+    key = hashlib.sha256(f"learned|{model_dir.name}|{root.resolve()}".encode()).hexdigest()[:16]
+    out = pipe.entry("labels", key)
+    assert (out / session / CAMERA_SUBDIR).is_dir()  # the copy's label folder, started
+    assert not (out / ".done").exists()  # and no session marked done: a rerun labels them all again
+
+
 def test_folded_nets_labels_run_in_this_process_on_the_segmenter_threads(small, monkeypatch):
     import experiments.run.jobs as jobs
     import experiments.run.labels as labels
