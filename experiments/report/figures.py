@@ -13,14 +13,19 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
-from experiments.run.scoring import fit_baseline, time_classifier, time_graph_build
 from s3g.codec import bit_costs
 from s3g.datasets import load_session
 from s3g.label_io import read_label_png
 
-__all__ = ["graph_stats", "bit_stats", "speed_figures", "sample_indices"]
+__all__ = ["graph_stats", "bit_stats", "speed_figures", "sample_indices", "BITS_PARALLEL_GRAPHS"]
+
+#: Graphs from which :func:`bit_stats` codes them on worker processes (about 10 ms a graph; a worker
+#: starts in about a second).
+BITS_PARALLEL_GRAPHS = 400
 
 
 def sample_indices(n: int, k: int) -> np.ndarray:
@@ -45,17 +50,36 @@ def graph_stats(exp) -> dict:
     return out
 
 
+def _bits_job(graphs: list) -> list[dict]:
+    """:func:`s3g.codec.bit_costs` of each graph, as dicts (a worker-process job)."""
+    return [bit_costs(g).as_dict() for g in graphs]
+
+
 def bit_stats(exp, per_session: int = 200) -> dict:
-    """Mean bits per S2G by part and merge setting over a sample of the test seasons."""
+    """Mean bits per S2G by part and merge setting over a sample of the test seasons.
+
+    From :data:`BITS_PARALLEL_GRAPHS` graphs on, they are coded on the config's ``workers`` processes, one job
+    per season and merge setting (the arithmetic coder is pure Python: 16.5 s for the demo's 1600 graphs in
+    one process); the sums run here in a fixed order, so the figures are the same bytes for any number of
+    workers.
+    """
+    from experiments.run.jobs import parallel_map
+
     tests = sorted({t for _, t in exp.cfg.pairs})
+    keys = [(merge, season) for merge in (True, False) for season in tests]
+    jobs = []
+    for merge, season in keys:
+        items = exp.datasets[(season, merge)].items
+        jobs.append([items[int(i)].graph for i in sample_indices(len(items), per_session)])
+    graphs = sum(len(job) for job in jobs)
+    workers = (exp.cfg.workers or os.cpu_count() or 1) if graphs >= BITS_PARALLEL_GRAPHS else 1
+    costs = dict(zip(keys, parallel_map(_bits_job, jobs, workers), strict=True))
     out = {}
     for merge in (True, False):
         sums: dict[str, float] = {}
         count = 0
         for season in tests:
-            items = exp.datasets[(season, merge)].items
-            for i in sample_indices(len(items), per_session):
-                d = bit_costs(items[int(i)].graph).as_dict()
+            for d in costs[(merge, season)]:
                 for part in ("fixed", "entropy"):
                     for k, v in d[part].items():
                         sums[f"{part}_{k}"] = sums.get(f"{part}_{k}", 0.0) + v
@@ -71,6 +95,8 @@ def speed_figures(exp, n: int = 100) -> dict:
 
     Uses up to ``n`` evenly spaced frames of the first pair's test season.
     """
+    from experiments.run.scoring import fit_baseline, time_classifier, time_graph_build  # torch: not in bit_stats' jobs
+
     test = exp.cfg.pairs[0][1]
     mapr = exp.cfg.pairs[0][0]
     sess = load_session(exp.src.root, exp.src.sessions[test], labels_root=exp.src.labels_root)
