@@ -66,11 +66,11 @@ _CODE_SEASON = {"EX": "spring", "WI": "winter", "SP": "spring", "SU": "summer", 
 #: machine (float sums split over threads differ in the last bits).
 SEGMENTER_THREADS = 2
 #: torch CPU threads of each labelling job of the half-size net (``segment_input = "half"``), fixed in the same
-#: way; its jobs run on ``cfg.workers`` processes. Its layers are too small to share out over threads: on the
-#: demo's render one process of 2 threads labelled 47 frames/s, 2 processes of 1 thread 67. The folded net's
-#: (``"fold"``) are not: it labels in this process on :data:`SEGMENTER_THREADS` threads (2 threads ran it 1.9
-#: times as fast as 1, 2 processes of 1 thread 0.8 times). Either net's labels were the same bytes on 1 and 2
-#: threads.
+#: way; its jobs run on ``cfg.workers`` processes. It gains little from a second thread (at one, torch runs its
+#: 1x1 convolutions on a slower path): on the demo's render one process of 2 threads labelled 47 frames/s,
+#: 2 processes of 1 thread 67. The folded net (``"fold"``) shares out: it labels in this process on
+#: :data:`SEGMENTER_THREADS` threads (2 threads ran it 1.9 times as fast as 1, 2 processes of 1 thread 0.8
+#: times). Either net's labels were the same bytes on 1 and 2 threads.
 LABEL_THREADS = 1
 #: Frames of a session per labelling job: a multiple of every ``frames_per_pass``, so that each forward
 #: pass holds the same frames as a serial run's.
