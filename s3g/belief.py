@@ -84,7 +84,7 @@ def _max_class_mass(x, w, w_sum, shift, node_w, lo, hi, origin, inv_res, lut, c)
     the class of ``x[i] + shift[a, k]`` clamped to ``[lo, hi]`` read in ``lut`` (:meth:`RouteMap.cell_table`).
 
     One pass over actions, nodes and particles in that order, each product and sum the float operations of the
-    array form it replaced (a bincount over the flattened (A, K, N) weights): the same bytes, 5 times faster.
+    array form it replaced (a bincount over the flattened (A, K, N) weights): the same bytes, 2.1-2.4 times faster.
     """
     a_n, k_n = shift.shape
     top = lut.size - 1
