@@ -100,27 +100,26 @@ def segmenter_configs(cfg: ExperimentConfig):
 
 
 @contextlib.contextmanager
+def _thread_count(get, set_, n: int):
+    """``set_(n)`` inside the block, then ``set_`` back to what ``get()`` said before it."""
+    before = get()
+    set_(n)
+    try:
+        yield
+    finally:
+        set_(before)
+
+
 def torch_threads(n: int):
     """Run torch on ``n`` CPU threads inside the block, then restore the caller's count."""
     import torch
 
-    before = torch.get_num_threads()
-    torch.set_num_threads(n)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(before)
+    return _thread_count(torch.get_num_threads, torch.set_num_threads, n)
 
 
-@contextlib.contextmanager
 def _cv2_threads(n: int):
     """OpenCV's own thread pool (the logits' resize; ``OMP_NUM_THREADS`` does not size it) at ``n`` inside the block."""
-    before = cv2.getNumThreads()
-    cv2.setNumThreads(n)
-    try:
-        yield
-    finally:
-        cv2.setNumThreads(before)
+    return _thread_count(cv2.getNumThreads, cv2.setNumThreads, n)
 
 
 def _files_digest(*folders: Path) -> str:
