@@ -38,7 +38,11 @@ def die_once(task: tuple[str, int, bool]) -> tuple[int, int]:
     folder, i, kill = task
     marker = Path(folder) / f"killed-{i}"
     if kill and not marker.exists():
-        marker.write_text(str(os.getpid()))
+        # Written whole or not at all: when one worker dies the pool kills the others, and a
+        # kill between open() and write() would leave an empty marker for the rerun to find.
+        part = marker.with_name(f"{marker.name}.{os.getpid()}.part")
+        part.write_text(str(os.getpid()))
+        os.replace(part, marker)
         os.kill(os.getpid(), signal.SIGKILL)
     return i, os.getpid()
 
