@@ -3,7 +3,8 @@
 Run: ``.venv/bin/python benchmarks/bench_segment.py [--data DATA] [--threads 1 2] [--speed-only]
 [--recipe demo|best] [--full-size] [--epochs N] [--jitter J] [--seed S] [--frames N] [--patch P] [--batch-size B]
 [--lovasz W] [--lovasz-stride K] [--lr LR] [--class-uniform U] [--jitter-fraction F] [--train-threads T]
-[--dilation D16,D8,D4,D2] [--local-contrast] [--loss-sample R] [--lovasz-speed] [--malloc kept|glibc]``
+[--dilation D16,D8,D4,D2] [--channels C2,C4,C8,C16] [--detail-channels D] [--local-contrast]
+[--loss-sample R] [--lovasz-speed] [--malloc kept|glibc]``
 
 Accuracy: a recipe trained on the EX session's training split, on 2 threads, as the demo trains.
 
@@ -155,12 +156,21 @@ def _fmt(scores: dict) -> str:
 
 
 def _model_config(
-    cfg: ExperimentConfig, full_size: bool, recipe: str = "demo", dilation=None, local_contrast=False, **train
+    cfg: ExperimentConfig,
+    full_size: bool,
+    recipe: str = "demo",
+    dilation=None,
+    local_contrast=False,
+    channels=None,
+    detail_channels=None,
+    **train,
 ):
     """A recipe's segmenter settings (module docstring); ``--full-size``: the demo's input at the label size.
 
     ``dilation``: the net's decoder dilation (``None``: the config's ``segment_dilation``); ``local_contrast``: the
-    config's ``segment_local_contrast`` on (the net's 3x3 local-contrast input channels). ``train``:
+    config's ``segment_local_contrast`` on (the net's 3x3 local-contrast input channels); ``channels``: the stem's and
+    encoder stages' channels and ``detail_channels`` the full-resolution branch's (``None``: those of
+    :class:`~s3g.segmenter.SegmenterConfig`). ``train``:
     overrides of the training config; those that are ``None`` keep the recipe's value.
     """
     if dilation is not None:
@@ -175,6 +185,10 @@ def _model_config(
     mc, tc = segmenter_configs(cfg)
     if full_size and recipe == "demo":
         mc = dataclasses.replace(mc, width=_FRAME_HW[1], height=_FRAME_HW[0])
+    if channels is not None:
+        mc = dataclasses.replace(mc, channels=tuple(channels))
+    if detail_channels is not None:
+        mc = dataclasses.replace(mc, detail_channels=int(detail_channels))
     return mc, dataclasses.replace(tc, **{k: v for k, v in train.items() if v is not None})
 
 
@@ -188,6 +202,8 @@ def bench_accuracy(
     frames: int | None = None,
     dilation=None,
     local_contrast: bool = False,
+    channels=None,
+    detail_channels=None,
     **train,
 ) -> dict:
     """Train a recipe's segmenter on ``session``'s training split, score its held-out block and the other sessions.
@@ -197,7 +213,7 @@ def bench_accuracy(
     cfg = ExperimentConfig()
     if frames is not None:
         cfg = cfg.replace(segment_frames=frames)
-    mc, tc = _model_config(cfg, full_size, recipe, dilation, local_contrast, **train)
+    mc, tc = _model_config(cfg, full_size, recipe, dilation, local_contrast, channels, detail_channels, **train)
     images, labels = load_training_frames(data, session, mc, progress=False)  # resized to the model input
     first = next(iter(sorted((data / "labels" / session).rglob("*.png"))), None)
     hw = None if first is None else read_label_png(first).shape
@@ -211,8 +227,9 @@ def bench_accuracy(
         f"{data} {session}: {len(images)} frames; training on {sel.size} of the {tr.size} outside the held-out "
         f"block (frames {va[0]}..{va[-1]}, gap {tc.val_gap}), recipe {recipe}: model input {mc.width}x{mc.height}, "
         f"space-to-depth {mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}, "
-        f"local contrast {mc.local_contrast}, Lovasz {tc.lovasz:g}, jitter fraction {tc.jitter_fraction:g}, "
-        f"loss sample {tc.loss_sample:g}, "
+        f"channels {mc.channels}, detail channels {mc.detail_channels}, local contrast {mc.local_contrast}, "
+        f"Lovasz {tc.lovasz:g}, "
+        f"jitter fraction {tc.jitter_fraction:g}, loss sample {tc.loss_sample:g}, "
         f"{tc.epochs} epochs, seed {seed}"
     )
     before = torch.get_num_threads()
@@ -317,6 +334,15 @@ def main() -> None:
         help="decoder dilation D16,D8,D4,D2 (default: the config's segment_dilation; 1,1,1,1: none)",
     )
     ap.add_argument(
+        "--channels",
+        type=lambda t: tuple(int(v) for v in t.split(",")),
+        default=None,
+        help="channels of the stem and the encoder stages at 1/2, 1/4, 1/8, 1/16 (default: SegmenterConfig's)",
+    )
+    ap.add_argument(
+        "--detail-channels", type=int, default=None, help="channels of the full-resolution branch (SegmenterConfig's)"
+    )
+    ap.add_argument(
         "--local-contrast",
         action="store_true",
         help="three more input channels, the 3x3 local standard deviation of each RGB channel (SegmenterConfig)",
@@ -347,7 +373,15 @@ def main() -> None:
     if args.speed_only:
         with torch.random.fork_rng():
             torch.manual_seed(0)
-            mc = _model_config(ExperimentConfig(), args.full_size, args.recipe, args.dilation, args.local_contrast)[0]
+            mc = _model_config(
+                ExperimentConfig(),
+                args.full_size,
+                args.recipe,
+                args.dilation,
+                args.local_contrast,
+                args.channels,
+                args.detail_channels,
+            )[0]
             model = SegNet(mc).fused()
     else:
         with tempfile.TemporaryDirectory(prefix="bench-segment-") as tmp:
@@ -369,6 +403,8 @@ def main() -> None:
                 args.frames,
                 args.dilation,
                 args.local_contrast,
+                args.channels,
+                args.detail_channels,
                 epochs=args.epochs,
                 jitter=args.jitter,
                 patch=args.patch,
@@ -404,7 +440,8 @@ def main() -> None:
             print(
                 f"inference 308x404 frames, model input {mc.width}x{mc.height} (space-to-depth "
                 f"{mc.space_to_depth}, flip average {mc.flip_average}, dilation {mc.dilation}, "
-                f"local contrast {mc.local_contrast}), {th} thread(s), "
+                f"channels {mc.channels}, detail channels {mc.detail_channels}, local contrast {mc.local_contrast}), "
+                f"{th} thread(s), "
                 f"{heap}: {fps[1]:6.1f} frames/s one at a time; in batches of 2, 4, 8: "
                 + ", ".join(f"{fps[b]:.1f} ({fps[b] / fps[1]:.2f} times)" for b in (2, 4, 8))
                 + "; page faults per frame "
