@@ -3,23 +3,14 @@
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
-from pathlib import Path
 
 import pytest
-
-
-def _bench():
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_segment.py"
-    spec = importlib.util.spec_from_file_location("bench_segment", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+from bench_modules import load_benchmark
 
 
 @pytest.mark.parametrize("recipe", ["demo", "best"])
 def test_channel_overrides_change_only_the_widths(recipe):
-    bench = _bench()
+    bench = load_benchmark("bench_segment")
     cfg = bench.ExperimentConfig()
     mc, tc = bench._model_config(cfg, False, recipe)
     wide, wide_tc = bench._model_config(cfg, False, recipe, channels=(48, 64, 96, 128), detail_channels=24)

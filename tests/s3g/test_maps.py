@@ -7,6 +7,7 @@ import zlib
 
 import numpy as np
 import pytest
+from bench_modules import load_benchmark
 
 from s3g.baselines import KNNClassifier, NBNNClassifier
 from s3g.codec import GraphDescriptor
@@ -94,19 +95,8 @@ def test_classifiers_and_filter_on_imported_map(tmp_path) -> None:
     np.testing.assert_array_equal(route.place_at(route.along_m), labels)
 
 
-def _bench_map():
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_map.py"
-    spec = importlib.util.spec_from_file_location("bench_map", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def test_bench_map_curve_spacing_and_full_map_knn() -> None:
-    bench = _bench_map()
+    bench = load_benchmark("bench_map")
     items, queries = _items(40, seed=1), _items(15, seed=2)
     grid = PlaceGrid(0.0, 60.0, -6.0, 6.0, 4, 1)
     rows = bench.curve(items, queries, grid, every=(1, 2))
@@ -135,7 +125,7 @@ def test_bench_map_gcn_trained_on_the_decoded_map() -> None:
     from s3g.gcn import GCNConfig
     from s3g.training import TrainConfig, train_gcn
 
-    bench = _bench_map()
+    bench = load_benchmark("bench_map")
     items, queries = _items(40, seed=1), _items(15, seed=2)
     grid = PlaceGrid(0.0, 60.0, -6.0, 6.0, 4, 1)
     tc = TrainConfig(epochs=5, patience=5)
