@@ -40,6 +40,7 @@ __all__ = [
     "frames_per_pass",
     "predict_images",
     "evaluate_session",
+    "WorstFrames",
     "apply_session",
 ]
 
@@ -183,7 +184,54 @@ def predict_images(model, items, *, batch: int | None = None):
     yield from flush()
 
 
-def evaluate_session(model, root, session: str, *, labels_root=None, progress: bool = True) -> np.ndarray:
+class WorstFrames:
+    """The worst frame of each of ``k`` equal stretches of a session's ``total`` frames, as they are offered.
+
+    Stretch ``j`` holds the frames ``i`` with ``i * k // total == j`` (time order): one frame a stretch, so the
+    kept frames spread along the route instead of being ``k`` neighbours at one bad place. A frame's score is its
+    pixels in the wrong one of the 7 categories: truth not void, the prediction's category another (a void
+    prediction counts as wrong). Ties go to the earlier frame. :attr:`frames` lists the kept ones, worst first.
+
+    Example:
+        >>> w = WorstFrames(1, 2)
+        >>> t = np.array([[0, 8]], np.uint8)
+        >>> w.offer(0, t, np.array([[1, 8]], np.uint8)); w.offer(1, t, np.array([[8, 8]], np.uint8))
+        >>> [(f["index"], f["errors"], f["pixels"]) for f in w.frames]
+        [(1, 1, 2)]
+    """
+
+    def __init__(self, k: int, total: int) -> None:
+        for name, v in (("k", k), ("total", total)):
+            if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                raise ValueError(f"WorstFrames: {name} must be a non-negative integer, got {v!r}")
+        self.k, self.total = min(k, total), total
+        self._best: dict[int, dict] = {}  # stretch -> its worst frame so far
+
+    def offer(self, index: int, truth: np.ndarray, pred: np.ndarray) -> None:
+        """Score frame ``index`` (``(H, W)`` uint8 trainIds, truth and prediction); keep it if its stretch's worst."""
+        if not 0 <= index < self.total:
+            raise ValueError(f"WorstFrames: frame index {index} outside 0..{self.total - 1}")
+        if self.k == 0:
+            return
+        known = truth < _N
+        cat_t = _TO_CAT[np.minimum(truth, _N - 1)]
+        cat_p = np.where(pred < _N, _TO_CAT[np.minimum(pred, _N - 1)], -1)
+        errors = int((known & (cat_t != cat_p)).sum())
+        j = index * self.k // self.total
+        kept = self._best.get(j)
+        if kept is None or (errors, -index) > (kept["errors"], -kept["index"]):
+            self._best[j] = {"index": int(index), "errors": errors, "pixels": int(known.sum()), "truth": truth}
+            self._best[j]["pred"] = pred
+
+    @property
+    def frames(self) -> list[dict]:
+        """The kept frames, worst first: ``index``, ``errors``, ``pixels`` (non-void), ``truth`` and ``pred``."""
+        return sorted(self._best.values(), key=lambda r: (-r["errors"], r["index"]))
+
+
+def evaluate_session(
+    model, root, session: str, *, labels_root=None, progress: bool = True, worst: WorstFrames | None = None
+) -> np.ndarray:
     """The 19 x 19 confusion of ``model`` over a session's frames, predicted at the label resolution.
 
     Args:
@@ -192,20 +240,24 @@ def evaluate_session(model, root, session: str, *, labels_root=None, progress: b
         session: session name.
         labels_root: ground-truth folder mirroring ``images/`` (default ``root/labels``).
         progress: a bar over frames.
+        worst: offered every frame (its index in :func:`~s3g.datasets.load_session`'s frames, truth, prediction);
+            its ``total`` the session's frame count.
     """
     data = load_session(root, session, labels_root=labels_root, require_images=True)
     conf = np.zeros((_N, _N), dtype=np.int64)
 
     def items():
-        for f in data.frames:
+        for i, f in enumerate(data.frames):
             truth = read_label_png(f.label_path)
-            yield read_rgb(f.image_path), truth.shape, truth
+            yield read_rgb(f.image_path), truth.shape, (i, truth)
 
     preds = predict_images(model, items())
-    for truth, pred in progress_bar(
+    for (i, truth), pred in progress_bar(
         preds, total=len(data.frames), desc=f"eval {session}", unit="frame", disable=not progress, leave=False
     ):
         conf += confusion(pred, truth)
+        if worst is not None:
+            worst.offer(i, truth, pred)
     return conf
 
 

@@ -8,8 +8,9 @@ Example::
 
 ``apply`` writes ``LABELS/<session>/lb3/Cam5/<utime>.png`` (trainIds at the label
 resolution), a folder that ``--labels-root`` / ``labels_root`` reads like a user
-segmenter's output. ``eval`` writes ``segmentation.json``, ``segmentation.md`` and one
-confusion plot per session.
+segmenter's output. ``eval`` writes ``segmentation.json``, ``segmentation.md``, and per session a
+confusion plot and ``errors_<session>.png``: of each of ``--overlays`` equal stretches of the session, the
+frame with the most pixels in the wrong category, as RGB, truth, prediction and its errors.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ import torch
 
 from common.files import atomic_write_json, atomic_write_text
 from experiments.cli.render import parse_size
-from s3g.segment_eval import apply_session, evaluate_session, iou_scores
+from s3g.datasets import load_session
+from s3g.segment_eval import WorstFrames, apply_session, evaluate_session, iou_scores, read_rgb
 from s3g.segment_train import (
     CLASS_WEIGHTS,
     SegTrainConfig,
@@ -48,6 +50,8 @@ DEFAULT_SPACE_TO_DEPTH, DEFAULT_LOVASZ, DEFAULT_LOVASZ_STRIDE = 2, 2.0, 2
 #: ``--loss-sample``: the losses at the label edges and a uniform draw of the rest, a quarter of the positions in all
 #: (:mod:`s3g.segment_sample`).
 DEFAULT_LOSS_SAMPLE = 0.25
+#: ``eval --overlays``: frames in each session's ``errors_<session>.png`` (at most ``MAX_OVERLAYS``).
+DEFAULT_OVERLAYS, MAX_OVERLAYS = 4, 32
 
 
 def _dilation(text: str) -> tuple[int, ...]:
@@ -171,8 +175,17 @@ def add_parser(subparsers) -> None:
     e.add_argument("--data", required=True, help="dataset root (NCLT layout, with ground-truth labels/)")
     e.add_argument("--sessions", required=True, help="sessions to score, comma-separated (e.g. EX,WI,SP,SU,AU)")
     e.add_argument("--labels-root", default=None, help="ground-truth folder mirroring images/ (default DATA/labels)")
-    e.add_argument("--out", default=None, help="folder for segmentation.json, segmentation.md and confusion plots")
+    e.add_argument(
+        "--out", default=None, help="folder for segmentation.json, segmentation.md, confusion plots and error overlays"
+    )
     e.add_argument("--threads", type=int, default=0, help="torch CPU threads (default: torch's choice)")
+    e.add_argument(
+        "--overlays",
+        type=int,
+        default=DEFAULT_OVERLAYS,
+        help=f"with --out: errors_<session>.png shows the worst frame of each of this many stretches of the session "
+        f"(0: none; default {DEFAULT_OVERLAYS})",
+    )
     e.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     _no_flip(e)
     e.set_defaults(func=run_eval)
@@ -296,10 +309,16 @@ def run_eval(args: argparse.Namespace) -> int:
     from experiments.report.segment_report import plot_confusion, segmentation_markdown
 
     sessions = _sessions(args.sessions, "--sessions")
+    if not 0 <= args.overlays <= MAX_OVERLAYS:
+        raise ValueError(f"--overlays: expected 0..{MAX_OVERLAYS} frames, got {args.overlays}")
     _threads(args.threads)
     model, cfg = _load(args)
+    keep = args.overlays if args.out is not None else 0
+    frames = {s: load_session(args.data, s, labels_root=args.labels_root, require_images=True) for s in sessions}
+    worst = {s: WorstFrames(keep, len(frames[s])) for s in sessions}
     confs = {
-        s: evaluate_session(model, args.data, s, labels_root=args.labels_root, progress=args.progress) for s in sessions
+        s: evaluate_session(model, args.data, s, labels_root=args.labels_root, progress=args.progress, worst=worst[s])
+        for s in sessions
     }
     scores = {s: iou_scores(c) for s, c in confs.items()}
     md = segmentation_markdown(scores, model=str(args.model), train_session=cfg.get("train", {}).get("session"))
@@ -309,9 +328,31 @@ def run_eval(args: argparse.Namespace) -> int:
         record = {"model": str(args.model), "data": str(args.data), "flip_average": model.config.flip_average}
         record["sessions"] = scores
         record["confusion"] = {s: c.tolist() for s, c in confs.items()}
-        atomic_write_json(out / "segmentation.json", record)
         atomic_write_text(out / "segmentation.md", md)
+        record["overlays"] = {}
         for s, c in confs.items():
             plot_confusion(c, out / f"confusion_{s}.png", title=f"{s}: mIoU {scores[s]['miou'] or 0:.3f}")
+            if worst[s].frames:
+                record["overlays"][s] = _write_overlays(frames[s], s, worst[s].frames, out / f"errors_{s}.png")
+        atomic_write_json(out / "segmentation.json", record)
         print(f"-> {out}")
     return 0
+
+
+def _write_overlays(data, session: str, frames: list[dict], path: Path) -> list[dict]:
+    """``errors_<session>.png`` of the worst frames (:func:`error_overlays`); their utimes and error counts.
+
+    ``data``: the session (:func:`~s3g.datasets.load_session`) whose frames :class:`WorstFrames` indexed.
+    """
+    from experiments.report.segment_report import error_overlays
+
+    rows, listed = [], []
+    for f in frames:
+        frame = data.frames[f["index"]]
+        share = f["errors"] / max(f["pixels"], 1)
+        utime = frame.image_path.stem
+        title = f"{session} {utime}: {share:.1%} of its labelled pixels in the wrong category"
+        rows.append({"title": title, "rgb": read_rgb(frame.image_path), "truth": f["truth"], "pred": f["pred"]})
+        listed.append({"utime": utime, "wrong_category_pixels": f["errors"], "labelled_pixels": f["pixels"]})
+    error_overlays(rows, path)
+    return listed

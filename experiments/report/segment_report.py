@@ -1,4 +1,4 @@
-"""Reports of the learned segmenter: the per-session mIoU table and confusion plots.
+"""Reports of the learned segmenter: the per-session mIoU table, confusion plots and error overlays.
 
 Example:
     >>> import numpy as np
@@ -14,10 +14,15 @@ from pathlib import Path
 
 import numpy as np
 
-from common.files import atomic_open
+from common.files import atomic_open, atomic_write_bytes
 from common.trainids import TRAIN_ID_NAMES
+from s3g.labels import TRAIN_ID_TO_CATEGORY, colorize_train_ids
 
-__all__ = ["segmentation_markdown", "plot_confusion"]
+__all__ = ["segmentation_markdown", "plot_confusion", "error_overlays", "ERROR_RGB"]
+
+#: Colour of a pixel whose predicted category is wrong in :func:`error_overlays`' last panel.
+ERROR_RGB = (255, 0, 255)
+_TO_CAT = np.array([TRAIN_ID_TO_CATEGORY[i] for i in range(19)] + [-1] * 237)  # 19..255 (void): no category
 
 
 def _f(v) -> str:
@@ -77,4 +82,50 @@ def plot_confusion(conf: np.ndarray, path: str | Path, *, title: str = "") -> Pa
     with atomic_open(path) as fh:
         fig.savefig(fh, format="png")
     plt.close(fig)
+    return Path(path)
+
+
+def error_overlays(rows: list[dict], path: str | Path) -> Path:
+    """One PNG, a row per frame: its RGB, truth and prediction (the Cityscapes palette) and its category errors.
+
+    Args:
+        rows: dicts with ``title`` (the caption above the row), ``rgb`` (``(H, W, 3)`` uint8), ``truth`` and ``pred``
+            (``(h, w)`` uint8 trainIds, 255 void, of one size); the RGB is resized to the labels' size.
+        path: the PNG to write (atomically).
+
+    The last panel is the RGB at 40 % brightness with each pixel of non-void truth whose predicted category (of the 7)
+    differs from the truth's in :data:`ERROR_RGB` (a void prediction counts as wrong).
+
+    Raises:
+        ValueError: no rows, or a row whose arrays do not fit.
+    """
+    import cv2
+
+    if not rows:
+        raise ValueError("error_overlays: no frames")
+    h, w = np.shape(rows[0]["truth"])
+    bar, font = 18, cv2.FONT_HERSHEY_SIMPLEX
+    blocks = [np.full((bar, 4 * w, 3), 255, np.uint8)]
+    for j, name in enumerate(("RGB", "truth", "prediction", "wrong category")):
+        cv2.putText(blocks[0], name, (j * w + 4, bar - 5), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+    for r in rows:
+        rgb, truth, pred = np.asarray(r["rgb"]), np.asarray(r["truth"]), np.asarray(r["pred"])
+        if truth.shape != (h, w) or pred.shape != (h, w) or rgb.ndim != 3 or rgb.shape[2] != 3:
+            raise ValueError(
+                f"error_overlays: {r.get('title', '?')}: RGB {rgb.shape}, truth {truth.shape} and prediction "
+                f"{pred.shape} do not fit labels of {h}x{w}"
+            )
+        if rgb.shape[:2] != (h, w):
+            rgb = cv2.resize(rgb, (w, h), interpolation=cv2.INTER_AREA)
+        wrong = (truth < 19) & (_TO_CAT[truth] != _TO_CAT[pred])
+        err = (rgb.astype(np.float32) * 0.4).astype(np.uint8)
+        err[wrong] = ERROR_RGB
+        caption = np.full((bar, 4 * w, 3), 255, np.uint8)
+        cv2.putText(caption, str(r.get("title", "")), (4, bar - 5), font, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+        panels = [rgb.astype(np.uint8), colorize_train_ids(truth), colorize_train_ids(pred), err]
+        blocks += [caption, np.concatenate(panels, 1)]
+    ok, png = cv2.imencode(".png", np.ascontiguousarray(np.concatenate(blocks, 0)[:, :, ::-1]))
+    if not ok:
+        raise ValueError(f"error_overlays: could not encode {path}")
+    atomic_write_bytes(path, png.tobytes())
     return Path(path)

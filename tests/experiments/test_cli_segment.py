@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 
+import cv2
 import numpy as np
 import pytest
 import torch
@@ -13,6 +14,7 @@ from tiny_data import SIZE, render_tiny
 from experiments.cli import main
 from s3g.datasets import load_session
 from s3g.label_io import read_label_png
+from s3g.labels import to_categories
 from s3g.segment_eval import confusion, iou_scores, read_rgb
 from s3g.segmenter import CONTEXT_DILATION, predict_train_ids
 from s3g.segmenter_files import load_segnet
@@ -148,12 +150,43 @@ def test_no_flip_average_predicts_from_the_frame_alone(trained, capsys):
     assert json.loads((report / "segmentation.json").read_text())["flip_average"] is False
 
 
+def test_eval_overlays_show_each_stretchs_frame_with_the_most_category_errors(trained, capsys):
+    base, data, model = trained
+    labels, report = base / "LABELS3", base / "report-overlays"
+    assert (
+        main(["segment", "apply", "--model", str(model), "--data", str(data), "--session", "WI", "--out", str(labels)])
+        == 0
+    )
+    argv = ["segment", "eval", "--model", str(model), "--data", str(data), "--sessions", "WI", "--out", str(report)]
+    assert main(argv + ["--no-progress", "--overlays", "2"]) == 0
+    capsys.readouterr()
+    # independently: each applied frame's pixels whose category differs from the truth's (void truth left out)
+    counts = []
+    for f in load_session(data, "WI", labels_root=labels):
+        pred, truth = read_label_png(f.label_path), read_label_png(data / "labels" / f.label_path.relative_to(labels))
+        known = truth != 255
+        counts.append((-int((known & (to_categories(pred) != to_categories(truth))).sum()), f.image_path.stem))
+    half = [sorted(counts[i] for i in range(len(counts)) if i * 2 // len(counts) == j)[0] for j in (0, 1)]
+    worst = sorted(half)  # the worst frame of each half of the session (the earlier one on a tie), worst first
+    listed = json.loads((report / "segmentation.json").read_text())["overlays"]["WI"]
+    assert [(-r["wrong_category_pixels"], r["utime"]) for r in listed] == worst
+    h, w = read_label_png(load_session(data, "WI").frames[0].label_path).shape
+    png = cv2.imread(str(report / "errors_WI.png"))
+    assert png.shape == (18 + 2 * (18 + h), 4 * w, 3)  # a header, then a caption and four panels per frame
+    assert not (report / "errors_SP.png").exists()
+    assert main(argv[:-1] + [str(base / "report-none"), "--no-progress", "--overlays", "0"]) == 0
+    assert not list((base / "report-none").glob("errors_*.png"))
+    assert json.loads((base / "report-none" / "segmentation.json").read_text())["overlays"] == {}
+
+
 @pytest.mark.parametrize(
     "extra",
     [
         ["apply", "--session", "NOPE", "--out", "{base}/x"],
         ["eval", "--sessions", "WI,WI"],
         ["eval", "--sessions", "NOPE"],
+        ["eval", "--sessions", "WI", "--overlays", "-1", "--out", "{base}/y"],
+        ["eval", "--sessions", "WI", "--overlays", "33", "--out", "{base}/y"],
     ],
 )
 def test_bad_input_one_line(trained, capsys, extra):
