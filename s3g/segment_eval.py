@@ -27,7 +27,7 @@ from common.trainids import TRAIN_ID_NAMES
 from s3g.datasets import CAMERA_SUBDIR, load_session
 from s3g.errors import DatasetError, ImageError
 from s3g.label_io import read_label_png
-from s3g.labels import CATEGORIES, TRAIN_ID_TO_CATEGORY
+from s3g.labels import CATEGORIES, TRAIN_ID_TO_CATEGORY, to_categories
 from s3g.segmenter import predict_batch
 
 __all__ = [
@@ -214,9 +214,7 @@ class WorstFrames:
         if self.k == 0:
             return
         known = truth < _N
-        cat_t = _TO_CAT[np.minimum(truth, _N - 1)]
-        cat_p = np.where(pred < _N, _TO_CAT[np.minimum(pred, _N - 1)], -1)
-        errors = int((known & (cat_t != cat_p)).sum())
+        errors = int((known & (to_categories(truth, check=False) != to_categories(pred, check=False))).sum())
         j = index * self.k // self.total
         kept = self._best.get(j)
         if kept is None or (errors, -index) > (kept["errors"], -kept["index"]):

@@ -314,10 +314,17 @@ def run_eval(args: argparse.Namespace) -> int:
     _threads(args.threads)
     model, cfg = _load(args)
     keep = args.overlays if args.out is not None else 0
-    frames = {s: load_session(args.data, s, labels_root=args.labels_root, require_images=True) for s in sessions}
-    worst = {s: WorstFrames(keep, len(frames[s])) for s in sessions}
+    # the sessions' frames, that the kept frames' indices name (listed only when there are overlays to write)
+    frames = (
+        {s: load_session(args.data, s, labels_root=args.labels_root, require_images=True) for s in sessions}
+        if keep
+        else {}
+    )
+    worst = {s: WorstFrames(keep, len(d)) for s, d in frames.items()}
     confs = {
-        s: evaluate_session(model, args.data, s, labels_root=args.labels_root, progress=args.progress, worst=worst[s])
+        s: evaluate_session(
+            model, args.data, s, labels_root=args.labels_root, progress=args.progress, worst=worst.get(s)
+        )
         for s in sessions
     }
     scores = {s: iou_scores(c) for s, c in confs.items()}
@@ -332,7 +339,7 @@ def run_eval(args: argparse.Namespace) -> int:
         record["overlays"] = {}
         for s, c in confs.items():
             plot_confusion(c, out / f"confusion_{s}.png", title=f"{s}: mIoU {scores[s]['miou'] or 0:.3f}")
-            if worst[s].frames:
+            if s in worst and worst[s].frames:
                 record["overlays"][s] = _write_overlays(frames[s], s, worst[s].frames, out / f"errors_{s}.png")
         atomic_write_json(out / "segmentation.json", record)
         print(f"-> {out}")

@@ -16,13 +16,12 @@ import numpy as np
 
 from common.files import atomic_open, atomic_write_bytes
 from common.trainids import TRAIN_ID_NAMES
-from s3g.labels import TRAIN_ID_TO_CATEGORY, colorize_train_ids
+from s3g.labels import colorize_train_ids, to_categories
 
 __all__ = ["segmentation_markdown", "plot_confusion", "error_overlays", "ERROR_RGB"]
 
 #: Colour of a pixel whose predicted category is wrong in :func:`error_overlays`' last panel.
 ERROR_RGB = (255, 0, 255)
-_TO_CAT = np.array([TRAIN_ID_TO_CATEGORY[i] for i in range(19)] + [-1] * 237)  # 19..255 (void): no category
 
 
 def _f(v) -> str:
@@ -117,7 +116,7 @@ def error_overlays(rows: list[dict], path: str | Path) -> Path:
             )
         if rgb.shape[:2] != (h, w):
             rgb = cv2.resize(rgb, (w, h), interpolation=cv2.INTER_AREA)
-        wrong = (truth < 19) & (_TO_CAT[truth] != _TO_CAT[pred])
+        wrong = (truth < 19) & (to_categories(truth, check=False) != to_categories(pred, check=False))
         err = (rgb.astype(np.float32) * 0.4).astype(np.uint8)
         err[wrong] = ERROR_RGB
         caption = np.full((bar, 4 * w, 3), 255, np.uint8)

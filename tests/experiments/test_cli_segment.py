@@ -32,6 +32,14 @@ def trained(tmp_path_factory):
     return base, data, model
 
 
+def _apply(model, data, sessions: str, out) -> None:
+    """``s3g segment apply`` of ``sessions`` into ``out``; it must succeed."""
+    assert (
+        main(["segment", "apply", "--model", str(model), "--data", str(data), "--session", sessions, "--out", str(out)])
+        == 0
+    )
+
+
 def test_train_writes_model_and_record(trained):
     _, _, model = trained
     cfg = json.loads((model / "config.json").read_text())
@@ -101,10 +109,7 @@ def test_apply_mirrors_images(trained):
 def test_eval_matches_applied_labels(trained, capsys):
     base, data, model = trained
     out, report = base / "LABELS2", base / "report"
-    assert (
-        main(["segment", "apply", "--model", str(model), "--data", str(data), "--session", "WI,SP", "--out", str(out)])
-        == 0
-    )
+    _apply(model, data, "WI,SP", out)
     capsys.readouterr()
     argv = ["segment", "eval", "--model", str(model), "--data", str(data), "--sessions", "WI,SP", "--out", str(report)]
     assert main(argv + ["--no-progress"]) == 0
@@ -153,10 +158,7 @@ def test_no_flip_average_predicts_from_the_frame_alone(trained, capsys):
 def test_eval_overlays_show_each_stretchs_frame_with_the_most_category_errors(trained, capsys):
     base, data, model = trained
     labels, report = base / "LABELS3", base / "report-overlays"
-    assert (
-        main(["segment", "apply", "--model", str(model), "--data", str(data), "--session", "WI", "--out", str(labels)])
-        == 0
-    )
+    _apply(model, data, "WI", labels)
     argv = ["segment", "eval", "--model", str(model), "--data", str(data), "--sessions", "WI", "--out", str(report)]
     assert main(argv + ["--no-progress", "--overlays", "2"]) == 0
     capsys.readouterr()
